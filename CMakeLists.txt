@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(handflow VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(HANDFLOW_BUILD_TESTS "Build the tests" ON)
+option(HANDFLOW_BUILD_BENCHMARKS "Build the benchmarks" ON)
+set(HANDFLOW_SANITIZE "" CACHE STRING "Sanitizers: '', 'thread' or 'address,undefined'")
+
+add_compile_options(-Wall -Wextra)
+if(HANDFLOW_SANITIZE)
+  add_compile_options(-fsanitize=${HANDFLOW_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${HANDFLOW_SANITIZE})
+endif()
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui calib3d features2d photo)
+find_package(TBB REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Where built plugins land, so the CLI and tests find them without installing.
+set(HANDFLOW_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
+
+add_subdirectory(core)
+add_subdirectory(nodes)
+add_subdirectory(plugins)
+
+if(HANDFLOW_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(HANDFLOW_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,24 @@
+# The engine: packets, node contract, registry, graph files, scheduler, profiler, plugins,
+# NodeRunner and the CLI. A shared library so that plugins link against the same registry.
+add_library(handflow_core SHARED
+  catalogue.cpp
+  cli.cpp
+  graph_config.cpp
+  mat.cpp
+  node.cpp
+  node_runner.cpp
+  params.cpp
+  plugin.cpp
+  profiler.cpp
+  registry.cpp
+  scheduler.cpp
+)
+target_include_directories(handflow_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(handflow_core
+  PUBLIC TBB::tbb opencv_core nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS})
+target_compile_definitions(handflow_core PRIVATE HANDFLOW_VERSION="${PROJECT_VERSION}")
+
+add_executable(handflow main.cpp)
+target_link_libraries(handflow PRIVATE handflow_builtin)
+set_target_properties(handflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,345 @@
+#include "core/cli.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "core/catalogue.hpp"
+#include "core/plugin.hpp"
+
+namespace hf {
+namespace {
+
+std::map<std::string, Command>& commands() {
+  static std::map<std::string, Command> c;
+  return c;
+}
+
+std::atomic<Scheduler*> g_active{nullptr};
+std::atomic<int> g_interrupts{0};
+
+void on_sigint(int) {
+  if (g_interrupts.fetch_add(1) > 0) _exit(130);  // a second Ctrl-C: leave now
+  if (Scheduler* s = g_active.load()) s->request_stop();
+}
+
+const std::vector<std::string> kValueFlags = {"--set", "--swap", "--plugin", "--frames", "--warmup",
+                                              "--threads", "--out", "--profile", "--json"};
+
+int64_t to_int(const std::string& flag, const std::string& v, int64_t lo) {
+  try {
+    size_t used = 0;
+    const long long x = std::stoll(v, &used);
+    if (used == v.size() && x >= lo) return x;
+  } catch (const std::exception&) {
+  }
+  throw ConfigError(flag + " expects an integer >= " + std::to_string(lo) + ", got '" + v + "'");
+}
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw RuntimeError("cannot write " + path);
+    out << text;
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+// --show: a display sink on every image output of a render-stage node.
+void add_displays(GraphConfig& g) {
+  const char* d = std::getenv("DISPLAY");
+  const char* w = std::getenv("WAYLAND_DISPLAY");
+  if ((!d || !*d) && (!w || !*w))
+    throw ConfigError("--show needs a display, but neither DISPLAY nor WAYLAND_DISPLAY is set");
+  std::vector<NodeConfig> extra;
+  for (const auto& n : g.nodes) {
+    const NodeSpec* s = Registry::global().find(n.type);
+    if (!s || s->stage != "render") continue;
+    for (const auto& o : s->outputs) {
+      if (o.type != "Mat") continue;
+      NodeConfig c;
+      c.id = "show_" + n.id + "_" + o.name;
+      c.type = "display";
+      c.location = c.type_location = "--show";
+      c.params.push_back({"title", {n.id + "." + o.name, "--show"}});
+      InputConfig in;
+      in.port = "image";
+      in.from_node = n.id;
+      in.from_port = o.name;
+      in.overflow = "drop_oldest";
+      in.capacity = 1;
+      in.location = "--show";
+      c.inputs.push_back(in);
+      extra.push_back(std::move(c));
+    }
+  }
+  if (extra.empty()) throw ConfigError("--show: the graph has no render node with an image output");
+  for (auto& c : extra) g.nodes.push_back(std::move(c));
+}
+
+void print_help() {
+  std::cout << "handflow " << HANDFLOW_VERSION
+            << " - dataflow engine for real-time hand tracking\n\nusage: handflow COMMAND [ARGS]\n\ncommands:\n";
+  for (const auto& [name, c] : commands()) std::cout << "  " << c.usage << "\n      " << c.summary << "\n";
+  std::cout << "\ncommon options: --set id.param=value  --swap id=type  --plugin PATH\n"
+               "environment: HANDFLOW_PLUGIN_PATH (plugin folders), HANDFLOW_DATA (real data folder)\n"
+               "exit codes: 0 ok, 1 runtime error, 2 invalid graph or arguments, 130 interrupted\n";
+}
+
+int cmd_run(const std::vector<std::string>& args) {
+  const GraphArgs a = parse_graph_args(
+      args, {"--set", "--swap", "--plugin", "--frames", "--threads", "--out", "--profile", "--show"});
+  const ValidGraph g = load_graph(a);
+  RunOptions o;
+  o.threads = a.threads;
+  o.max_frames = a.frames;
+  o.out_dir = a.out.empty() ? default_out_dir(g) : a.out;
+  o.trace = !a.profile.empty();
+  const RunReport r = run_graph(g, o, isatty(STDERR_FILENO), a.profile);
+  std::fprintf(stderr, "handflow: graph '%s': %llu frames in %.2f s (%.1f fps, latency p50 %.0f us), outputs in %s\n",
+               g.name.c_str(), static_cast<unsigned long long>(r.frames_total), r.seconds, r.fps,
+               r.latency_p50_us, o.out_dir.string().c_str());
+  for (const auto& s : r.sources)
+    if (s.dropped)
+      std::fprintf(stderr, "handflow: source '%s' dropped %llu frames (drop_oldest)\n", s.id.c_str(),
+                   static_cast<unsigned long long>(s.dropped));
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "handflow: error: %s\n", r.error.c_str());
+    return kExitRuntime;
+  }
+  if (r.interrupted) {
+    std::fprintf(stderr, "handflow: interrupted; every node was drained and closed\n");
+    return 130;
+  }
+  return kExitOk;
+}
+
+int cmd_validate(const std::vector<std::string>& args) {
+  const ValidGraph g = load_graph(parse_graph_args(args, {"--set", "--swap", "--plugin"}));
+  int sources = 0;
+  for (const auto& n : g.nodes) sources += n.spec->is_source();
+  std::printf("%s: graph '%s' is valid: %zu nodes (%d sources)\n", g.file.c_str(), g.name.c_str(), g.nodes.size(),
+              sources);
+  return kExitOk;
+}
+
+int cmd_dot(const std::vector<std::string>& args) {
+  std::cout << to_dot(load_graph(parse_graph_args(args, {"--set", "--swap", "--plugin"})));
+  return kExitOk;
+}
+
+int cmd_nodes(const std::vector<std::string>& args) {
+  bool markdown = false, json = false;
+  std::string name, out;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--markdown") markdown = true;
+    else if (args[i] == "--json") json = true;
+    else if (args[i] == "--plugin" && i + 1 < args.size()) load_plugin(args[++i]);
+    else if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
+    else if (args[i].rfind("--", 0) == 0) throw ConfigError("nodes: unknown option '" + args[i] + "'");
+    else name = args[i];
+  }
+  load_plugins_from_env();
+  std::vector<const NodeSpec*> specs = Registry::global().all();
+  if (!name.empty()) specs = {&Registry::global().get(name)};
+  const std::string text = json       ? catalogue_json(specs).dump(2) + "\n"
+                           : markdown ? catalogue_markdown(specs)
+                                      : catalogue_text(specs, !name.empty());
+  if (out.empty()) std::cout << text;
+  else write_file_atomic(out, text);
+  return kExitOk;
+}
+
+int cmd_bench(const std::vector<std::string>& args) {
+  GraphArgs a = parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames", "--warmup", "--threads", "--out",
+                                        "--json", "--profile"});
+  const ValidGraph g = load_graph(a);
+  RunOptions o;
+  o.threads = a.threads;
+  o.max_frames = a.frames >= 0 ? a.frames : 300;
+  o.warmup = a.warmup >= 0 ? a.warmup : 30;
+  o.out_dir = a.out.empty() ? default_out_dir(g) + "/bench" : a.out;
+  o.trace = !a.profile.empty();
+  const RunReport r = run_graph(g, o, isatty(STDERR_FILENO), a.profile);
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "handflow: error: %s\n", r.error.c_str());
+    return kExitRuntime;
+  }
+  std::cout << r.table();
+  if (!a.json.empty()) {
+    const auto parent = std::filesystem::path(a.json).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    write_file_atomic(a.json, r.to_json().dump(2) + "\n");
+  }
+  return r.interrupted ? 130 : kExitOk;
+}
+
+const bool kBuiltins = [] {
+  register_command({"run", "run GRAPH [--set id.param=v]... [--swap id=type]... [--frames N] [--threads N] "
+                           "[--out DIR] [--profile trace.json] [--show]",
+                    "run a graph; outputs go under DIR (default out/<graph>/)", cmd_run});
+  register_command({"validate", "validate GRAPH [--set ...] [--swap ...]", "check a graph file without running it",
+                    cmd_validate});
+  register_command({"nodes", "nodes [NAME] [--markdown | --json] [--out FILE]",
+                    "the node catalogue: every node with its ports and parameters", cmd_nodes});
+  register_command({"dot", "dot GRAPH", "print the graph as Graphviz DOT", cmd_dot});
+  register_command({"bench", "bench GRAPH [--frames N] [--warmup N] [--threads N] [--json FILE]",
+                    "run a graph and print per-node latency (p50/p90/p99/max), throughput and memory", cmd_bench});
+  return true;
+}();
+
+}  // namespace
+
+void register_command(Command c) {
+  const std::string name = c.name;
+  commands()[name] = std::move(c);
+}
+
+GraphArgs parse_graph_args(const std::vector<std::string>& args, const std::vector<std::string>& allowed) {
+  GraphArgs a;
+  auto allowed_flag = [&](const std::string& f) { return std::find(allowed.begin(), allowed.end(), f) != allowed.end(); };
+  for (size_t i = 0; i < args.size(); ++i) {
+    std::string flag = args[i], value;
+    if (flag.rfind("--", 0) != 0) {
+      if (!a.graph.empty()) throw ConfigError("unexpected argument '" + flag + "' (the graph is '" + a.graph + "')");
+      a.graph = flag;
+      continue;
+    }
+    if (const auto eq = flag.find('='); eq != std::string::npos) {
+      value = flag.substr(eq + 1);
+      flag.resize(eq);
+    } else if (std::find(kValueFlags.begin(), kValueFlags.end(), flag) != kValueFlags.end()) {
+      if (i + 1 >= args.size()) throw ConfigError(flag + " needs a value");
+      value = args[++i];
+    }
+    if (!allowed_flag(flag)) {
+      std::string list;
+      for (const auto& f : allowed) list += " " + f;
+      throw ConfigError("unknown option '" + flag + "'; this command takes:" + list);
+    }
+    if (flag == "--set") a.sets.push_back(value);
+    else if (flag == "--swap") a.swaps.push_back(value);
+    else if (flag == "--plugin") a.plugins.push_back(value);
+    else if (flag == "--frames") a.frames = to_int(flag, value, 0);
+    else if (flag == "--warmup") a.warmup = to_int(flag, value, 0);
+    else if (flag == "--threads") a.threads = static_cast<int>(to_int(flag, value, 0));
+    else if (flag == "--out") a.out = value;
+    else if (flag == "--profile") a.profile = value;
+    else if (flag == "--json") a.json = value;
+    else if (flag == "--show") a.show = true;
+  }
+  if (a.graph.empty()) throw ConfigError("no graph file given");
+  return a;
+}
+
+ValidGraph load_graph(const GraphArgs& a) {
+  load_plugins_from_env();
+  for (const auto& p : a.plugins) load_plugin(p);
+  GraphConfig g = load_graph_file(a.graph);
+  for (const auto& p : g.plugins) load_plugin(p);
+  std::vector<std::string> notes;
+  for (const auto& s : a.swaps) apply_swap(g, s, &notes);
+  for (const auto& s : a.sets) apply_set(g, s);
+  if (a.show) add_displays(g);
+  for (const auto& n : notes) std::fprintf(stderr, "handflow: note: %s\n", n.c_str());
+  return validate(g, Registry::global());
+}
+
+std::string default_out_dir(const ValidGraph& g) { return "out/" + g.name; }
+
+RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress, const std::string& trace_path) {
+  Scheduler sched(g, opts);
+  g_interrupts = 0;
+  g_active = &sched;
+  struct sigaction sa {}, old_sa{};
+  sa.sa_handler = on_sigint;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_sa);
+  std::mutex mu;
+  std::condition_variable cv;
+  bool finished = false;
+  std::thread reporter;
+  if (progress) {
+    reporter = std::thread([&] {
+      std::unique_lock lock(mu);
+      while (!cv.wait_for(lock, std::chrono::milliseconds(500), [&] { return finished; })) {
+        const Progress p = sched.progress();
+        const double fps = p.seconds > 0 ? p.frames_done / p.seconds : 0;
+        if (p.frames_expected > 0 && fps > 0)
+          std::fprintf(stderr, "\r  %s: frame %lld/%lld  %.1f fps  ETA %.1f s   ", g.name.c_str(),
+                       static_cast<long long>(p.frames_done), static_cast<long long>(p.frames_expected), fps,
+                       (p.frames_expected - p.frames_done) / fps);
+        else
+          std::fprintf(stderr, "\r  %s: frame %lld  %.1f fps   ", g.name.c_str(), static_cast<long long>(p.frames_done),
+                       fps);
+      }
+      std::fprintf(stderr, "\n");
+    });
+  }
+  RunReport r;
+  std::string error;
+  try {
+    r = sched.run();
+  } catch (...) {
+    error = "open";
+    {
+      std::lock_guard lock(mu);
+      finished = true;
+    }
+    cv.notify_all();
+    if (reporter.joinable()) reporter.join();
+    g_active = nullptr;
+    sigaction(SIGINT, &old_sa, nullptr);
+    sched.close();
+    throw;
+  }
+  {
+    std::lock_guard lock(mu);
+    finished = true;
+  }
+  cv.notify_all();
+  if (reporter.joinable()) reporter.join();
+  const std::string close_errors = sched.close();
+  g_active = nullptr;
+  sigaction(SIGINT, &old_sa, nullptr);
+  if (!close_errors.empty()) r.error += (r.error.empty() ? "" : "\n") + close_errors;
+  if (!trace_path.empty()) sched.write_trace(trace_path);
+  return r;
+}
+
+int cli_main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    print_help();
+    return args.empty() ? kExitInvalid : kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::cout << "handflow " << HANDFLOW_VERSION << "\n";
+    return kExitOk;
+  }
+  auto it = commands().find(args[0]);
+  if (it == commands().end()) {
+    std::fprintf(stderr, "handflow: unknown command '%s'; run 'handflow --help'\n", args[0].c_str());
+    return kExitInvalid;
+  }
+  try {
+    return it->second.run(std::vector<std::string>(args.begin() + 1, args.end()));
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "handflow: error: %s\n", e.what());
+    return kExitInvalid;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "handflow: error: %s\n", e.what());
+    return kExitRuntime;
+  }
+}
+
+}  // namespace hf

@@ -1,0 +1,74 @@
+#include "core/node.hpp"
+
+#include <cstring>
+
+namespace hf {
+
+bool same_type(const TypeOps* a, const TypeOps* b) {
+  return a == b || (a && b && std::strcmp(a->name, b->name) == 0);
+}
+
+void Packet::throw_bad_type(const char* wanted) const {
+  throw RuntimeError(std::string("packet of frame ") + std::to_string(ts_.frame) + " holds " + type() +
+                     ", expected " + wanted);
+}
+
+nlohmann::json Packet::to_json() const {
+  nlohmann::json j;
+  j["frame"] = ts_.frame;
+  j["t"] = ts_.media_time_s;
+  j["type"] = type();
+  if (empty()) {
+    j["value"] = nullptr;
+  } else if (ops_->to_json) {
+    nlohmann::json v;
+    ops_->to_json(data_.get(), v);
+    j["value"] = std::move(v);
+  } else {
+    j["value"] = std::string("<") + type() + " has no JSON form>";
+  }
+  return j;
+}
+
+const ParamSpec* NodeSpec::find_param(std::string_view n) const {
+  for (const auto& p : params)
+    if (p.name == n) return &p;
+  return nullptr;
+}
+
+int NodeSpec::input_index(std::string_view n) const {
+  for (size_t i = 0; i < inputs.size(); ++i)
+    if (inputs[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+int NodeSpec::output_index(std::string_view n) const {
+  for (size_t i = 0; i < outputs.size(); ++i)
+    if (outputs[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+void ParamSet::apply(void* params) const {
+  for (size_t i = 0; i < values_.size(); ++i) spec_->params[i].set(params, values_[i]);
+}
+
+std::filesystem::path NodeEnv::output_path(const std::string& p) const {
+  std::filesystem::path path(p);
+  if (path.is_relative()) path = out_dir / path;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  return path;
+}
+
+int ProcessContext::input_slot(std::string_view port) const {
+  const int i = spec_.input_index(port);
+  if (i < 0) throw std::logic_error("node '" + spec_.name + "' has no input port '" + std::string(port) + "'");
+  return i;
+}
+
+int ProcessContext::output_slot(std::string_view port) const {
+  const int i = spec_.output_index(port);
+  if (i < 0) throw std::logic_error("node '" + spec_.name + "' has no output port '" + std::string(port) + "'");
+  return i;
+}
+
+}  // namespace hf

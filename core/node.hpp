@@ -1,0 +1,262 @@
+// The node contract: what a node declares (ports, parameters, concurrency) and the lifecycle the
+// scheduler and the NodeRunner drive (construct with Params -> open -> process per frame -> close;
+// reset between streams).
+//
+// A node is written like this (see nodes/generic/identity.cpp):
+//
+//   struct IdentityParams { int64_t work_us = 0; };
+//   class Identity final : public hf::Node {
+//    public:
+//     using Params = IdentityParams;
+//     static hf::NodeSpec spec() {
+//       return hf::SpecBuilder<Identity>("identity", "generic")
+//           .summary("Passes its input through, optionally after busy work.")
+//           .input<hf::AnyType>("in", "any packet")
+//           .output_like("out", "in", "the same packet")
+//           .param(&Params::work_us, "work_us", "busy-spin this long per frame", 0, 10'000'000)
+//           .parallel()
+//           .example("- id: work\n  type: identity\n  inputs: { in: src.image }")
+//           .build();
+//     }
+//     explicit Identity(const Params& p) : p_(p) {}
+//     void process(hf::ProcessContext& ctx) override;
+//    private:
+//     Params p_;
+//   };
+//   HF_REGISTER_NODE(Identity)   // in the .cpp
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/packet.hpp"
+#include "core/params.hpp"
+
+namespace hf {
+
+enum class Concurrency { serial, parallel };
+
+struct PortSpec {
+  std::string name;
+  std::string type;  // a TypeName, or "any"
+  std::string doc;
+  std::string like;  // outputs only: the output's type is that of this input port ("" = `type`)
+  bool optional = false;  // inputs only: may be left unconnected (then always empty)
+};
+
+class Node;
+class ParamSet;
+
+struct NodeSpec {
+  std::string name;
+  std::string stage;  // nodes/<stage>/ folder: capture, segment, hand, ...
+  std::string summary;
+  std::string reference;  // the document and section it implements, if any
+  std::string example;    // a YAML snippet
+  std::vector<PortSpec> inputs, outputs;
+  std::vector<ParamSpec> params;
+  Concurrency concurrency = Concurrency::serial;
+  // Builds the node from checked parameter values (every param present).
+  std::function<std::unique_ptr<Node>(const ParamSet&)> factory;
+
+  bool is_source() const { return inputs.empty(); }
+  const ParamSpec* find_param(std::string_view n) const;
+  int input_index(std::string_view n) const;   // -1 when absent
+  int output_index(std::string_view n) const;  // -1 when absent
+};
+
+// The checked values of one node's parameters, in spec order.
+class ParamSet {
+ public:
+  ParamSet(const NodeSpec* spec, std::vector<ParamValue> values)
+      : spec_(spec), values_(std::move(values)) {}
+  const NodeSpec& spec() const { return *spec_; }
+  const std::vector<ParamValue>& values() const { return values_; }
+  // Applies every value to a Params struct through the spec's setters.
+  void apply(void* params) const;
+
+ private:
+  const NodeSpec* spec_;
+  std::vector<ParamValue> values_;
+};
+
+// What a node may use at open(): who it is and where its files go.
+struct NodeEnv {
+  std::string node_id;
+  std::filesystem::path out_dir;  // the run's output folder (created before open)
+  // Resolves a relative output path under out_dir and creates its parent folder.
+  std::filesystem::path output_path(const std::string& p) const;
+};
+
+// One frame's view of a node's ports, given to process().
+class ProcessContext {
+ public:
+  ProcessContext(const NodeSpec& spec, const Timestamp& ts, const Packet* const* inputs,
+                 Packet* outputs)
+      : spec_(spec), ts_(ts), inputs_(inputs), outputs_(outputs) {}
+
+  int64_t frame() const { return ts_.frame; }
+  const Timestamp& timestamp() const { return ts_; }
+
+  const Packet& input(std::string_view port) const { return *inputs_[input_slot(port)]; }
+  const Packet& input(int index) const { return *inputs_[index]; }
+  // The value, or nullptr when the packet is empty; throws when it holds another type.
+  template <class T>
+  const T* get(std::string_view port) const {
+    return input(port).get_if<T>();
+  }
+  // The value; throws RuntimeError naming the port when the packet is empty.
+  template <class T>
+  const T& require(std::string_view port) const {
+    const T* v = get<T>(port);
+    if (!v) throw RuntimeError("input '" + std::string(port) + "' is empty");
+    return *v;
+  }
+
+  void emit(std::string_view port, Packet p) { outputs_[output_slot(port)] = std::move(p); }
+  template <class T>
+  void emit(std::string_view port, T value) {
+    outputs_[output_slot(port)] = Packet::make(std::move(value), ts_);
+  }
+  void emit_empty(std::string_view port) { outputs_[output_slot(port)] = Packet::empty(ts_); }
+
+  // Sources only: there is no frame `frame()`; the stream has ended.
+  void end_of_stream() { end_of_stream_ = true; }
+  bool ended() const { return end_of_stream_; }
+  // Sources only: the time within the stream of this frame (seconds).
+  void set_media_time(double s) { ts_.media_time_s = s; }
+
+ private:
+  int input_slot(std::string_view port) const;
+  int output_slot(std::string_view port) const;
+
+  const NodeSpec& spec_;
+  Timestamp ts_;
+  const Packet* const* inputs_;
+  Packet* outputs_;
+  bool end_of_stream_ = false;
+};
+
+class Node {
+ public:
+  virtual ~Node() = default;
+  // Acquires resources (files, devices, lookup tables). Throws on failure.
+  virtual void open(const NodeEnv&) {}
+  // One frame. Outputs not emitted become empty packets.
+  virtual void process(ProcessContext& ctx) = 0;
+  // Flushes and releases. Called once after the last frame, also after an error.
+  virtual void close() {}
+  // Forgets per-stream state (filters, trackers, counters) before a new stream.
+  virtual void reset() {}
+  // Sources only: a live device whose frames keep coming whether or not we are ready.
+  virtual bool live() const { return false; }
+  // Sources only: how many frames the stream has, when known (for progress and ETA).
+  virtual int64_t expected_frames() const { return -1; }
+};
+
+// Builds a NodeSpec for node class N, whose nested `Params` struct holds its parameters.
+template <class N>
+class SpecBuilder {
+ public:
+  using Params = typename N::Params;
+
+  SpecBuilder(std::string name, std::string stage) {
+    spec_.name = std::move(name);
+    spec_.stage = std::move(stage);
+  }
+  SpecBuilder& summary(std::string s) { return set(spec_.summary, std::move(s)); }
+  SpecBuilder& reference(std::string s) { return set(spec_.reference, std::move(s)); }
+  SpecBuilder& example(std::string s) { return set(spec_.example, std::move(s)); }
+  SpecBuilder& parallel() {
+    spec_.concurrency = Concurrency::parallel;
+    return *this;
+  }
+  template <class T>
+  SpecBuilder& input(std::string name, std::string doc) {
+    spec_.inputs.push_back({std::move(name), type_name<T>(), std::move(doc), ""});
+    return *this;
+  }
+  // An input that may be left unconnected in the graph file; it is then always empty.
+  template <class T>
+  SpecBuilder& optional_input(std::string name, std::string doc) {
+    spec_.inputs.push_back({std::move(name), type_name<T>(), std::move(doc), "", true});
+    return *this;
+  }
+  template <class T>
+  SpecBuilder& output(std::string name, std::string doc) {
+    spec_.outputs.push_back({std::move(name), type_name<T>(), std::move(doc), ""});
+    return *this;
+  }
+  // An output whose type is whatever is connected to input `like_input`.
+  SpecBuilder& output_like(std::string name, std::string like_input, std::string doc) {
+    spec_.outputs.push_back({std::move(name), "any", std::move(doc), std::move(like_input)});
+    return *this;
+  }
+  // A numeric, boolean or list parameter; min/max are inclusive and optional.
+  template <class F>
+  SpecBuilder& param(F Params::*field, std::string name, std::string doc,
+                     std::optional<double> min = std::nullopt,
+                     std::optional<double> max = std::nullopt) {
+    ParamSpec& p = add(field, std::move(name), std::move(doc));
+    p.min = min;
+    p.max = max;
+    return *this;
+  }
+  // A string parameter restricted to `choices`.
+  SpecBuilder& choice(std::string Params::*field, std::string name, std::string doc,
+                      std::vector<std::string> choices) {
+    add(field, std::move(name), std::move(doc)).choices = std::move(choices);
+    return *this;
+  }
+  // A string parameter naming a file: input paths are read as given (after ${VAR} expansion),
+  // output paths resolve under the run's output folder.
+  SpecBuilder& path(std::string Params::*field, std::string name, std::string doc, PathRole role) {
+    add(field, std::move(name), std::move(doc)).path = role;
+    return *this;
+  }
+
+  NodeSpec build() {
+    spec_.factory = [](const ParamSet& values) -> std::unique_ptr<Node> {
+      Params p{};
+      values.apply(&p);
+      if constexpr (std::is_constructible_v<N, const Params&>)
+        return std::make_unique<N>(p);
+      else
+        return std::make_unique<N>();
+    };
+    return spec_;
+  }
+
+ private:
+  template <class T>
+  SpecBuilder& set(T& field, T value) {
+    field = std::move(value);
+    return *this;
+  }
+  template <class F>
+  ParamSpec& add(F Params::*field, std::string name, std::string doc) {
+    using Traits = ParamTraits<F>;
+    ParamSpec p;
+    p.name = std::move(name);
+    p.kind = Traits::kind;
+    p.default_value = Traits::to(Params{}.*field);
+    p.doc = std::move(doc);
+    p.set = [field](void* params, const ParamValue& v) {
+      static_cast<Params*>(params)->*field = Traits::from(v);
+    };
+    spec_.params.push_back(std::move(p));
+    return spec_.params.back();
+  }
+
+  NodeSpec spec_;
+};
+
+// For nodes without parameters.
+struct NoParams {};
+
+}  // namespace hf

@@ -1,0 +1,45 @@
+// Plugins: shared libraries that add node types. A plugin exports exactly one C function,
+//
+//   extern "C" int handflow_register_plugin(hf::PluginHost* host, int abi_version);
+//
+// (write it with HF_PLUGIN_ENTRY). The loader passes kPluginAbiVersion; the plugin returns 0
+// after registering its nodes with host->add(spec), or non-zero when it was built against
+// another ABI. No static initialisers cross the library boundary: nodes registered with
+// HF_REGISTER_NODE inside a plugin would go to the plugin's own copy of nothing, so a plugin
+// lists its nodes explicitly in its entry function.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/registry.hpp"
+
+namespace hf {
+
+// Bump when Node, NodeSpec, Packet or Registry change layout.
+inline constexpr int kPluginAbiVersion = 1;
+
+struct PluginHost {
+  Registry* registry;
+  std::string origin;  // the plugin's path, for messages
+  void add(NodeSpec spec) { registry->add(std::move(spec), origin); }
+};
+
+// Loads one plugin by path; throws ConfigError (missing file, missing symbol, ABI mismatch,
+// registration failure). Loading the same path twice is a no-op.
+void load_plugin(const std::filesystem::path& path, Registry& reg = Registry::global());
+// Loads every *.so in the folders of HANDFLOW_PLUGIN_PATH (':'-separated).
+std::vector<std::string> load_plugins_from_env(Registry& reg = Registry::global());
+
+}  // namespace hf
+
+#define HF_PLUGIN_ENTRY(host_var)                                                         \
+  static void hf_plugin_register(::hf::PluginHost& host_var);                             \
+  extern "C" __attribute__((visibility("default"))) int handflow_register_plugin(         \
+      ::hf::PluginHost* host, int abi_version) {                                          \
+    if (abi_version != ::hf::kPluginAbiVersion) return ::hf::kPluginAbiVersion;           \
+    hf_plugin_register(*host);                                                            \
+    return 0;                                                                             \
+  }                                                                                       \
+  static void hf_plugin_register(::hf::PluginHost& host_var)

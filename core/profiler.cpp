@@ -1,0 +1,162 @@
+#include "core/profiler.hpp"
+
+#include <bit>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace hf {
+
+int Histogram::bucket(int64_t ns) {
+  if (ns < kSub) return ns < 0 ? 0 : static_cast<int>(ns);
+  const int e = 63 - std::countl_zero(static_cast<uint64_t>(ns));  // >= 6
+  const int shift = e - 6;
+  const int b = kSub + shift * kSub + static_cast<int>((ns >> shift) - kSub);
+  return b < kBuckets ? b : kBuckets - 1;
+}
+
+int64_t Histogram::bucket_value(int b) {
+  if (b < kSub) return b;
+  const int shift = (b - kSub) / kSub;
+  const int64_t sub = (b - kSub) % kSub + kSub;
+  return (sub << shift) + ((int64_t{1} << shift) >> 1);  // middle of the bucket
+}
+
+void Histogram::add(int64_t ns) {
+  counts_[bucket(ns)].fetch_add(1, std::memory_order_relaxed);
+  count_.fetch_add(1, std::memory_order_relaxed);
+  int64_t m = max_.load(std::memory_order_relaxed);
+  while (ns > m && !max_.compare_exchange_weak(m, ns, std::memory_order_relaxed)) {
+  }
+}
+
+int64_t Histogram::percentile(double q) const {
+  const uint64_t n = count();
+  if (n == 0) return 0;
+  const uint64_t rank = static_cast<uint64_t>(q * static_cast<double>(n - 1)) + 1;
+  uint64_t seen = 0;
+  for (int b = 0; b < kBuckets; ++b) {
+    seen += counts_[b].load(std::memory_order_relaxed);
+    if (seen >= rank) return std::min(bucket_value(b), max());
+  }
+  return max();
+}
+
+int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+namespace {
+double status_mb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string k = key;
+  while (std::getline(in, line))
+    if (line.compare(0, k.size(), k) == 0) return std::stod(line.substr(k.size() + 1)) / 1024.0;
+  return 0;
+}
+}  // namespace
+
+double peak_rss_mb() { return status_mb("VmHWM"); }
+double current_rss_mb() { return status_mb("VmRSS"); }
+
+void Tracer::record(int track, const TraceEvent& e) {
+  std::lock_guard lock(mu_);
+  events_.emplace_back(track, e);
+}
+
+void Tracer::write(const std::filesystem::path& path, const std::vector<std::string>& names,
+                   int64_t origin_ns) const {
+  std::lock_guard lock(mu_);
+  nlohmann::json events = nlohmann::json::array();
+  std::map<int, bool> tracks;
+  for (const auto& [track, e] : events_) {
+    tracks[track] = true;
+    events.push_back({{"name", names[e.node]},
+                      {"cat", "node"},
+                      {"ph", "X"},
+                      {"pid", 1},
+                      {"tid", track},
+                      {"ts", (e.start_ns - origin_ns) / 1000.0},
+                      {"dur", (e.end_ns - e.start_ns) / 1000.0},
+                      {"args", {{"frame", e.frame}}}});
+  }
+  for (const auto& [track, _] : tracks)
+    events.push_back({{"name", "thread_name"},
+                      {"ph", "M"},
+                      {"pid", 1},
+                      {"tid", track},
+                      {"args", {{"name", track < 1000 ? "worker " + std::to_string(track)
+                                                       : "capture " + std::to_string(track - 1000)}}}});
+  const auto tmp = path.string() + ".partial";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw RuntimeError("cannot write trace file " + path.string());
+    out << nlohmann::json{{"traceEvents", events}, {"displayTimeUnit", "ms"}}.dump() << "\n";
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+nlohmann::json RunReport::to_json() const {
+  nlohmann::json nodes_j = nlohmann::json::array();
+  for (const auto& n : nodes)
+    nodes_j.push_back({{"id", n.id},
+                       {"type", n.type},
+                       {"calls", n.calls},
+                       {"p50_us", n.p50_us},
+                       {"p90_us", n.p90_us},
+                       {"p99_us", n.p99_us},
+                       {"max_us", n.max_us},
+                       {"queue_wait_p50_us", n.queue_wait_p50_us},
+                       {"drops", n.drops}});
+  nlohmann::json sources_j = nlohmann::json::array();
+  for (const auto& s : sources)
+    sources_j.push_back({{"id", s.id}, {"frames", s.frames}, {"dropped", s.dropped}, {"overflow", s.overflow}});
+  return {{"graph", graph},
+          {"frames", frames},
+          {"frames_total", frames_total},
+          {"threads", threads},
+          {"seconds", seconds},
+          {"fps", fps},
+          {"latency_us", {{"p50", latency_p50_us}, {"p99", latency_p99_us}}},
+          {"peak_rss_mb", peak_rss_mb},
+          {"max_frames_in_flight", max_frames_in_flight},
+          {"nodes", nodes_j},
+          {"sources", sources_j},
+          {"error", error}};
+}
+
+std::string RunReport::table() const {
+  std::ostringstream o;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-22s %-22s %8s %9s %9s %9s %9s %9s %7s\n", "node", "type", "calls",
+                "p50 us", "p90 us", "p99 us", "max us", "wait us", "drops");
+  o << line;
+  double sum_p50 = 0;
+  for (const auto& n : nodes) {
+    std::snprintf(line, sizeof line, "%-22s %-22s %8llu %9.1f %9.1f %9.1f %9.1f %9.1f %7llu\n",
+                  n.id.c_str(), n.type.c_str(), static_cast<unsigned long long>(n.calls), n.p50_us, n.p90_us,
+                  n.p99_us, n.max_us, n.queue_wait_p50_us, static_cast<unsigned long long>(n.drops));
+    o << line;
+    sum_p50 += n.p50_us;
+  }
+  std::snprintf(line, sizeof line,
+                "graph %s: %llu frames, %d threads, %.1f fps, latency p50 %.1f us p99 %.1f us, "
+                "sum of node p50 %.1f us, peak RSS %.1f MB\n",
+                graph.c_str(), static_cast<unsigned long long>(frames), threads, fps, latency_p50_us,
+                latency_p99_us, sum_p50, peak_rss_mb);
+  o << line;
+  for (const auto& s : sources)
+    if (s.dropped)
+      o << "source " << s.id << ": " << s.frames << " frames admitted, " << s.dropped << " dropped (" << s.overflow
+        << ")\n";
+  return o.str();
+}
+
+}  // namespace hf

@@ -1,0 +1,614 @@
+// How a frame moves (details in core/README.md):
+//   source pump --Msg--> [gate] --> [sequencer] --> worker --Msg--> successors ...
+// A Msg is a shared FrameState: one packet slot per output port of the graph, a per-node count
+// of arrivals still missing, and a count of nodes still to run. A gate forwards a frame once
+// every predecessor (and @prev producer) has delivered it; a sequencer restores frame order in
+// front of a serial node whose input may arrive out of order. Sources run as serial pumps fed
+// with credits: a source starts with `max_in_flight` credits, spends one per frame, and gets it
+// back when that frame has passed every node, so no queue can hold more than max_in_flight
+// frames and nothing is ever lost (overflow: block). Live sources capture on their own thread
+// into a ring of `queue_capacity` frames and drop the oldest when the graph is behind.
+#include "core/scheduler.hpp"
+
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <climits>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+namespace hf {
+namespace flow = tbb::flow;
+
+namespace {
+
+constexpr int kMaxPorts = 32;
+const Packet kEmptyPacket;
+
+struct FrameState {
+  Timestamp ts;
+  std::vector<Packet> slots;
+  std::unique_ptr<std::atomic<int>[]> pending;  // per node: arrivals still missing
+  std::unique_ptr<int64_t[]> ready_ns;          // per node: when it became ready
+  std::vector<char> admitted;                   // per source (under the frames mutex)
+  std::atomic<int> remaining{0};                // non-source nodes still to run
+};
+using Msg = std::shared_ptr<FrameState>;
+using Credits = int;  // a source pump's message: credits returned (0 = "a live frame arrived")
+
+using Worker = flow::function_node<Msg, Msg>;
+using Gate = flow::multifunction_node<Msg, std::tuple<Msg>, flow::lightweight>;
+using Pump = flow::multifunction_node<Credits, std::tuple<Msg>>;
+
+struct LiveFrame {
+  Timestamp ts;
+  std::vector<Packet> outputs;
+};
+
+struct RtNode {
+  const ValidNode* cfg = nullptr;
+  std::unique_ptr<Node> node;
+  int index = 0;
+  bool source = false;
+  std::vector<int> input_slots;  // -1: unconnected optional input
+  int out_base = 0, n_out = 0;
+  int deps = 0;
+  bool gated = false, sequenced = false;
+  int drop_capacity = 0;  // > 0: drop the oldest frame when more than this many wait
+  std::vector<int> direct_succ;
+  std::atomic<int> waiting{0};
+  std::atomic<uint64_t> calls{0}, drops{0};
+  Histogram proc, wait;
+
+  std::unique_ptr<Worker> worker;
+  std::unique_ptr<flow::sequencer_node<Msg>> seq;
+  std::unique_ptr<Gate> gate;
+  std::unique_ptr<Pump> pump;
+
+  // Source state. The pump is serial, so next/credits/ended are touched by one task at a time.
+  int64_t next = 0;
+  int credits = 0;
+  std::atomic<bool> ended{false};
+  bool live = false;
+  int max_in_flight = 1, queue_capacity = 2;
+  uint64_t admitted = 0;
+  std::mutex live_mu;
+  std::deque<LiveFrame> ring;
+  bool capture_ended = false;
+  uint64_t live_dropped = 0;
+  std::thread capture;
+
+  flow::receiver<Msg>& entry() {
+    if (gate) return *gate;
+    if (seq) return *seq;
+    return *worker;
+  }
+  flow::sender<Msg>& exit() {
+    if (pump) return flow::output_port<0>(*pump);
+    return *worker;
+  }
+};
+
+struct PrevEdge {
+  int from_node = 0, from_output = 0, to_node = 0, slot = 0;
+  std::unique_ptr<Gate> adapter;
+  Packet pending;  // the producer's value of frame pending_frame, waiting for frame + 1
+  int64_t pending_frame = -1;
+};
+
+}  // namespace
+
+struct Scheduler::Impl {
+  const ValidGraph graph;
+  RunOptions opts;
+  std::vector<std::unique_ptr<RtNode>> nodes;
+  std::vector<int> sources;
+  std::vector<std::unique_ptr<PrevEdge>> prev_edges;
+  int n_slots = 0, n_workers = 0, threads = 1;
+  bool opened = false, closed = false;
+
+  std::mutex frames_mu;
+  std::map<int64_t, Msg> frames;
+  int64_t end_frame = LLONG_MAX;
+  int max_seen_in_flight = 0;
+
+  std::atomic<bool> stop{false};
+  std::atomic<int64_t> error_frame{LLONG_MAX};
+  std::mutex error_mu;
+  std::string error;
+
+  std::atomic<int64_t> done{0}, measured{0};
+  int64_t start_ns = 0, measure_start_ns = 0, end_ns = 0;
+  Histogram latency;
+  std::unique_ptr<Tracer> tracer;
+  flow::graph* g = nullptr;
+
+  Impl(const ValidGraph& gr, RunOptions o) : graph(gr), opts(std::move(o)) {}
+
+  void build_runtime();
+  void wire(flow::graph& fg);
+  void on_error(const RtNode& n, int64_t frame, const std::string& what);
+  Msg admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& outs);
+  void end_source(RtNode& s, Pump::output_ports_type& ports);
+  void pump_body(RtNode& s, Credits c, Pump::output_ports_type& ports);
+  void capture_loop(RtNode& s);
+  Msg run_node(RtNode& n, Msg st);
+  void complete(FrameState& st);
+  void record(RtNode& n, int64_t frame, int64_t t0, int64_t t1, int track);
+  RunReport report() const;
+};
+
+void Scheduler::Impl::build_runtime() {
+  const int n = static_cast<int>(graph.nodes.size());
+  for (int i = 0; i < n; ++i) {
+    auto rt = std::make_unique<RtNode>();
+    rt->cfg = &graph.nodes[i];
+    rt->index = i;
+    rt->source = rt->cfg->spec->is_source();
+    rt->out_base = n_slots;
+    rt->n_out = static_cast<int>(rt->cfg->spec->outputs.size());
+    if (rt->n_out > kMaxPorts || static_cast<int>(rt->cfg->spec->inputs.size()) > kMaxPorts)
+      throw ConfigError(graph.file, "node '" + rt->cfg->id + "' has more than 32 ports");
+    n_slots += rt->n_out;
+    if (rt->source) sources.push_back(i);
+    else ++n_workers;
+    nodes.push_back(std::move(rt));
+  }
+  if (sources.empty()) throw ConfigError(graph.file, "graph '" + graph.name + "' has no source node");
+  if (n_workers == 0) throw ConfigError(graph.file, "graph '" + graph.name + "' has only sources; add a sink");
+  for (auto& rt : nodes) {
+    std::set<int> preds;
+    for (const ValidInput& in : rt->cfg->inputs) {
+      if (in.from_node < 0) {
+        rt->input_slots.push_back(-1);
+      } else if (in.prev) {
+        auto e = std::make_unique<PrevEdge>();
+        e->from_node = in.from_node;
+        e->from_output = in.from_output;
+        e->to_node = rt->index;
+        e->slot = n_slots++;
+        rt->input_slots.push_back(e->slot);
+        prev_edges.push_back(std::move(e));
+        ++rt->deps;
+      } else {
+        rt->input_slots.push_back(nodes[in.from_node]->out_base + in.from_output);
+        preds.insert(in.from_node);
+      }
+      if (in.overflow == Overflow::drop_oldest)
+        rt->drop_capacity = rt->drop_capacity ? std::min(rt->drop_capacity, in.capacity) : in.capacity;
+    }
+    rt->deps += static_cast<int>(preds.size());
+    rt->gated = rt->deps > 1 || rt->drop_capacity > 0;
+    bool in_order = !rt->gated;
+    for (int p : preds) {
+      const RtNode& pn = *nodes[p];
+      if (!pn.source && pn.cfg->spec->concurrency == Concurrency::parallel) in_order = false;
+      if (!rt->gated) nodes[p]->direct_succ.push_back(rt->index);
+    }
+    rt->sequenced = !rt->source && rt->cfg->spec->concurrency == Concurrency::serial && !in_order;
+    if (rt->source) {
+      rt->max_in_flight = rt->cfg->max_in_flight;
+      rt->queue_capacity = rt->cfg->queue_capacity;
+    }
+  }
+}
+
+void Scheduler::Impl::wire(flow::graph& fg) {
+  for (auto& up : nodes) {
+    RtNode& n = *up;
+    if (n.source) {
+      n.pump = std::make_unique<Pump>(fg, flow::serial,
+                                      [this, &n](Credits c, Pump::output_ports_type& ports) { pump_body(n, c, ports); });
+      continue;
+    }
+    const auto conc = n.cfg->spec->concurrency == Concurrency::parallel ? flow::unlimited : flow::serial;
+    n.worker = std::make_unique<Worker>(fg, conc, [this, &n](Msg st) { return run_node(n, std::move(st)); });
+    if (n.sequenced) {
+      n.seq = std::make_unique<flow::sequencer_node<Msg>>(fg, [](const Msg& m) {
+        return static_cast<size_t>(m->ts.frame);
+      });
+      flow::make_edge(*n.seq, *n.worker);
+    }
+    if (n.gated) {
+      n.gate = std::make_unique<Gate>(fg, flow::unlimited, [&n](Msg st, Gate::output_ports_type& ports) {
+        if (st->pending[n.index].fetch_sub(1, std::memory_order_acq_rel) == 1) {
+          st->ready_ns[n.index] = now_ns();
+          n.waiting.fetch_add(1, std::memory_order_relaxed);
+          std::get<0>(ports).try_put(st);
+        }
+      });
+      if (n.seq) flow::make_edge(*n.gate, *n.seq);
+      else flow::make_edge(*n.gate, *n.worker);
+    }
+  }
+  for (auto& up : nodes) {
+    std::set<int> preds;
+    for (const ValidInput& in : up->cfg->inputs)
+      if (in.from_node >= 0 && !in.prev) preds.insert(in.from_node);
+    for (int p : preds) flow::make_edge(nodes[p]->exit(), up->entry());
+  }
+  for (auto& up : prev_edges) {
+    PrevEdge& e = *up;
+    e.adapter = std::make_unique<Gate>(fg, flow::unlimited, [this, &e](Msg st, Gate::output_ports_type& ports) {
+      Msg target;
+      const Packet& value = st->slots[nodes[e.from_node]->out_base + e.from_output];
+      {
+        std::lock_guard lock(frames_mu);
+        auto it = frames.find(st->ts.frame + 1);
+        if (it != frames.end()) {
+          target = it->second;
+          target->slots[e.slot] = value;
+        } else if (st->ts.frame + 1 < end_frame) {
+          e.pending = value;
+          e.pending_frame = st->ts.frame;
+        }
+      }
+      if (target) std::get<0>(ports).try_put(target);
+    });
+    flow::make_edge(nodes[e.from_node]->exit(), *e.adapter);
+    flow::make_edge(*e.adapter, nodes[e.to_node]->entry());
+  }
+}
+
+void Scheduler::Impl::on_error(const RtNode& n, int64_t frame, const std::string& what) {
+  {
+    std::lock_guard lock(error_mu);
+    if (frame < error_frame.load()) {
+      error_frame.store(frame);
+      error = "node '" + n.cfg->id + "' (" + n.cfg->spec->name + ") failed on frame " + std::to_string(frame) +
+              ": " + what;
+    }
+  }
+  stop.store(true);
+}
+
+Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& outs) {
+  std::lock_guard lock(frames_mu);
+  if (ts.frame >= end_frame) return nullptr;
+  Msg& st = frames[ts.frame];
+  if (!st) {
+    st = std::make_shared<FrameState>();
+    st->ts = ts;
+    st->slots.resize(n_slots);
+    st->pending = std::make_unique<std::atomic<int>[]>(nodes.size());
+    st->ready_ns = std::make_unique<int64_t[]>(nodes.size());
+    for (size_t i = 0; i < nodes.size(); ++i) st->pending[i].store(nodes[i]->deps, std::memory_order_relaxed);
+    st->admitted.assign(nodes.size(), 0);
+    st->remaining.store(n_workers, std::memory_order_relaxed);
+    for (auto& e : prev_edges) {  // the producer already ran frame - 1 (or there is none)
+      if (ts.frame == 0 || e->pending_frame == ts.frame - 1) {
+        st->slots[e->slot] = ts.frame == 0 ? Packet::empty(ts) : std::move(e->pending);
+        e->pending_frame = -1;
+        st->pending[e->to_node].fetch_sub(1, std::memory_order_relaxed);
+      }
+    }
+    max_seen_in_flight = std::max(max_seen_in_flight, static_cast<int>(frames.size()));
+    if (ts.frame == opts.warmup) measure_start_ns = now_ns();
+  }
+  st->admitted[s.index] = 1;
+  for (int o = 0; o < s.n_out; ++o) st->slots[s.out_base + o] = std::move(outs[o]);
+  const int64_t t = now_ns();
+  for (int d : s.direct_succ) st->ready_ns[d] = t;
+  ++s.admitted;
+  return st;
+}
+
+void Scheduler::Impl::end_source(RtNode& s, Pump::output_ports_type& ports) {
+  if (s.ended.exchange(true)) return;
+  std::vector<Msg> orphans;  // frames other sources admitted that this one will never fill
+  {
+    std::lock_guard lock(frames_mu);
+    end_frame = std::min(end_frame, s.next);
+    for (auto& [f, st] : frames)
+      if (f >= s.next && !st->admitted[s.index]) {
+        for (int o = 0; o < s.n_out; ++o) st->slots[s.out_base + o] = Packet::empty(st->ts);
+        for (int d : s.direct_succ) st->ready_ns[d] = now_ns();
+        orphans.push_back(st);
+      }
+  }
+  for (auto& st : orphans) std::get<0>(ports).try_put(st);
+}
+
+void Scheduler::Impl::pump_body(RtNode& s, Credits c, Pump::output_ports_type& ports) {
+  s.credits += c;
+  while (!s.ended && s.credits > 0) {
+    if (stop.load() || s.next >= end_frame) return end_source(s, ports);
+    std::vector<Packet> outs(s.n_out);
+    Timestamp ts{s.next, now_ns(), 0.0};
+    if (s.live) {
+      std::lock_guard lock(s.live_mu);
+      if (s.ring.empty()) {
+        if (s.capture_ended) break;
+        return;  // the capture thread sends 0 credits when the next frame arrives
+      }
+      LiveFrame f = std::move(s.ring.front());
+      s.ring.pop_front();
+      ts.capture_ns = f.ts.capture_ns;
+      ts.media_time_s = f.ts.media_time_s;
+      for (int o = 0; o < s.n_out; ++o) outs[o] = f.outputs[o].with_timestamp(ts);
+    } else {
+      ProcessContext ctx(*s.cfg->spec, ts, nullptr, outs.data());
+      const int64_t t0 = now_ns();
+      try {
+        s.node->process(ctx);
+      } catch (const std::exception& e) {
+        on_error(s, ts.frame, e.what());
+        return end_source(s, ports);
+      }
+      if (ctx.ended()) return end_source(s, ports);
+      ts = ctx.timestamp();
+      record(s, ts.frame, t0, now_ns(), tbb::this_task_arena::current_thread_index());
+      for (auto& p : outs) p = p.empty() ? Packet::empty(ts) : p.with_timestamp(ts);
+    }
+    Msg st = admit(s, ts, outs);
+    if (!st) return end_source(s, ports);
+    --s.credits;
+    ++s.next;
+    std::get<0>(ports).try_put(st);
+  }
+  if (s.live && !s.ended) {
+    std::lock_guard lock(s.live_mu);
+    if (!s.capture_ended || !s.ring.empty()) return;
+  } else {
+    return;
+  }
+  end_source(s, ports);
+}
+
+void Scheduler::Impl::capture_loop(RtNode& s) {
+  int64_t seq = 0;
+  while (!stop.load() && !s.ended.load()) {
+    std::vector<Packet> outs(s.n_out);
+    Timestamp ts{seq, now_ns(), 0.0};
+    ProcessContext ctx(*s.cfg->spec, ts, nullptr, outs.data());
+    const int64_t t0 = now_ns();
+    try {
+      s.node->process(ctx);
+    } catch (const std::exception& e) {
+      on_error(s, s.next, e.what());
+      break;
+    }
+    if (ctx.ended()) break;
+    record(s, seq, t0, now_ns(), 1000 + s.index);
+    ts = ctx.timestamp();
+    for (auto& p : outs) p = p.empty() ? Packet::empty(ts) : p.with_timestamp(ts);
+    {
+      std::lock_guard lock(s.live_mu);
+      if (static_cast<int>(s.ring.size()) >= s.queue_capacity) {
+        s.ring.pop_front();
+        ++s.live_dropped;
+      }
+      s.ring.push_back({ts, std::move(outs)});
+    }
+    ++seq;
+    s.pump->try_put(0);
+  }
+  {
+    std::lock_guard lock(s.live_mu);
+    s.capture_ended = true;
+  }
+  s.pump->try_put(0);
+  g->release_wait();
+}
+
+Msg Scheduler::Impl::run_node(RtNode& n, Msg st) {
+  const int64_t t0 = now_ns();
+  const int64_t frame = st->ts.frame;
+  bool skip = frame >= error_frame.load(std::memory_order_relaxed);
+  if (n.gated) {
+    const int behind = n.waiting.fetch_sub(1, std::memory_order_relaxed) - 1;
+    if (!skip && n.drop_capacity > 0 && behind >= n.drop_capacity) {
+      skip = true;
+      n.drops.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  Packet* outs = &st->slots[n.out_base];
+  if (!skip) {
+    const Packet* ins[kMaxPorts];
+    for (size_t i = 0; i < n.input_slots.size(); ++i)
+      ins[i] = n.input_slots[i] < 0 ? &kEmptyPacket : &st->slots[n.input_slots[i]];
+    ProcessContext ctx(*n.cfg->spec, st->ts, ins, outs);
+    try {
+      n.node->process(ctx);
+    } catch (const std::exception& e) {
+      on_error(n, frame, e.what());
+    } catch (...) {
+      on_error(n, frame, "unknown exception");
+    }
+  }
+  const bool failed = frame >= error_frame.load(std::memory_order_relaxed);
+  for (int o = 0; o < n.n_out; ++o) {
+    if (failed || (outs[o].empty() && outs[o].frame() != frame)) outs[o] = Packet::empty(st->ts);
+    else if (outs[o].frame() != frame) outs[o] = outs[o].with_timestamp(st->ts);  // a held value
+  }
+  const int64_t t1 = now_ns();
+  if (!skip) {
+    n.calls.fetch_add(1, std::memory_order_relaxed);
+    if (frame >= opts.warmup) {
+      n.proc.add(t1 - t0);
+      n.wait.add(t0 - st->ready_ns[n.index]);
+    }
+    if (tracer) tracer->record(tbb::this_task_arena::current_thread_index(), {n.index, frame, t0, t1});
+  }
+  for (int d : n.direct_succ) st->ready_ns[d] = t1;
+  if (st->remaining.fetch_sub(1, std::memory_order_acq_rel) == 1) complete(*st);
+  return st;
+}
+
+void Scheduler::Impl::record(RtNode& n, int64_t frame, int64_t t0, int64_t t1, int track) {
+  n.calls.fetch_add(1, std::memory_order_relaxed);
+  if (frame >= opts.warmup) n.proc.add(t1 - t0);
+  if (tracer) tracer->record(track, {n.index, frame, t0, t1});
+}
+
+void Scheduler::Impl::complete(FrameState& st) {
+  const int64_t t = now_ns();
+  if (st.ts.frame >= opts.warmup) {
+    latency.add(t - st.ts.capture_ns);
+    measured.fetch_add(1, std::memory_order_relaxed);
+  }
+  std::vector<int> refill;
+  {
+    std::lock_guard lock(frames_mu);
+    for (int s : sources)
+      if (st.admitted[s]) refill.push_back(s);
+    frames.erase(st.ts.frame);
+    end_ns = t;
+  }
+  done.fetch_add(1, std::memory_order_relaxed);
+  for (int s : refill) nodes[s]->pump->try_put(1);
+}
+
+RunReport Scheduler::Impl::report() const {
+  RunReport r;
+  r.graph = graph.name;
+  r.frames = measured.load();
+  r.frames_total = done.load();
+  r.threads = threads;
+  r.seconds = (end_ns - start_ns) / 1e9;
+  const double measured_s = (end_ns - (measure_start_ns ? measure_start_ns : start_ns)) / 1e9;
+  r.fps = measured_s > 0 ? r.frames / measured_s : 0;
+  r.latency_p50_us = latency.percentile(0.5) / 1e3;
+  r.latency_p99_us = latency.percentile(0.99) / 1e3;
+  r.peak_rss_mb = peak_rss_mb();
+  r.max_frames_in_flight = max_seen_in_flight;
+  for (const auto& n : nodes) {
+    NodeReport nr;
+    nr.id = n->cfg->id;
+    nr.type = n->cfg->spec->name;
+    nr.calls = n->calls.load();
+    nr.drops = n->drops.load();
+    nr.p50_us = n->proc.percentile(0.5) / 1e3;
+    nr.p90_us = n->proc.percentile(0.9) / 1e3;
+    nr.p99_us = n->proc.percentile(0.99) / 1e3;
+    nr.max_us = n->proc.max() / 1e3;
+    nr.queue_wait_p50_us = n->wait.percentile(0.5) / 1e3;
+    if (n->source) {
+      nr.drops = n->live_dropped;
+      r.sources.push_back({n->cfg->id, n->admitted, n->live_dropped, n->live ? "drop_oldest" : "block"});
+    }
+    r.nodes.push_back(nr);
+  }
+  r.error = error;
+  r.interrupted = stop.load() && error.empty();
+  return r;
+}
+
+Scheduler::Scheduler(const ValidGraph& graph, RunOptions options)
+    : impl_(std::make_unique<Impl>(graph, std::move(options))) {
+  impl_->build_runtime();
+}
+
+Scheduler::~Scheduler() {
+  if (impl_->opened && !impl_->closed) close();
+}
+
+RunReport Scheduler::run() {
+  Impl& m = *impl_;
+  std::filesystem::create_directories(m.opts.out_dir);
+  if (!m.opened) {
+    for (auto& n : m.nodes) {
+      try {
+        n->node = n->cfg->spec->factory(ParamSet(n->cfg->spec, n->cfg->params));
+        n->node->open(NodeEnv{n->cfg->id, m.opts.out_dir});
+      } catch (const std::exception& e) {
+        m.opened = true;  // close what was opened
+        throw RuntimeError("node '" + n->cfg->id + "' (" + n->cfg->spec->name + ") cannot open: " + e.what());
+      }
+    }
+    m.opened = true;
+  } else {
+    for (auto& n : m.nodes) n->node->reset();
+  }
+  m.frames.clear();
+  m.end_frame = m.opts.max_frames >= 0 ? m.opts.max_frames + m.opts.warmup : LLONG_MAX;
+  m.stop = false;
+  m.error_frame = LLONG_MAX;
+  m.error.clear();
+  m.tracer = m.opts.trace ? std::make_unique<Tracer>(true) : nullptr;
+  for (auto& e : m.prev_edges) e->pending_frame = -1;
+  for (auto& n : m.nodes) {
+    n->next = 0;
+    n->credits = 0;
+    n->ended = false;
+    n->capture_ended = false;
+    n->ring.clear();
+    if (n->source) {
+      n->live = n->cfg->overflow_set ? n->cfg->overflow == Overflow::drop_oldest : n->node->live();
+    }
+  }
+  const int wanted = m.opts.threads >= 0 ? m.opts.threads : m.graph.threads;
+  m.threads = wanted > 0 ? wanted : tbb::info::default_concurrency();
+  tbb::task_arena arena(m.threads);
+  m.start_ns = now_ns();
+  m.end_ns = m.start_ns;
+  arena.execute([&] {
+    flow::graph fg;
+    m.g = &fg;
+    m.wire(fg);
+    for (int s : m.sources) {
+      RtNode& n = *m.nodes[s];
+      if (n.live) {
+        fg.reserve_wait();
+        n.capture = std::thread([&m, &n] { m.capture_loop(n); });
+      }
+    }
+    for (int s : m.sources) m.nodes[s]->pump->try_put(m.nodes[s]->max_in_flight);
+    fg.wait_for_all();
+    for (int s : m.sources)
+      if (m.nodes[s]->capture.joinable()) m.nodes[s]->capture.join();
+    m.g = nullptr;
+  });
+  return m.report();
+}
+
+std::string Scheduler::close() {
+  Impl& m = *impl_;
+  m.closed = true;
+  std::string errors;
+  for (auto& n : m.nodes) {
+    if (!n->node) continue;
+    try {
+      n->node->close();
+    } catch (const std::exception& e) {
+      errors += "node '" + n->cfg->id + "' (" + n->cfg->spec->name + ") failed to close: " + e.what() + "\n";
+    }
+  }
+  return errors;
+}
+
+void Scheduler::request_stop() { impl_->stop.store(true); }
+
+Progress Scheduler::progress() const {
+  Progress p;
+  p.frames_done = impl_->done.load();
+  p.seconds = (now_ns() - impl_->start_ns) / 1e9;
+  int64_t expected = impl_->opts.max_frames >= 0 ? impl_->opts.max_frames + impl_->opts.warmup : -1;
+  for (int s : impl_->sources) {
+    const Node* node = impl_->nodes[s]->node.get();
+    const int64_t e = node ? node->expected_frames() : -1;
+    if (e >= 0) expected = expected < 0 ? e : std::min(expected, e);
+  }
+  p.frames_expected = expected;
+  return p;
+}
+
+void Scheduler::write_trace(const std::filesystem::path& path) const {
+  if (!impl_->tracer) throw RuntimeError("no trace was recorded (RunOptions::trace is off)");
+  std::vector<std::string> names;
+  for (const auto& n : impl_->nodes) names.push_back(n->cfg->id);
+  impl_->tracer->write(path, names, impl_->start_ns);
+}
+
+Node* Scheduler::node(const std::string& id) {
+  for (auto& n : impl_->nodes)
+    if (n->cfg->id == id) return n->node.get();
+  return nullptr;
+}
+
+}  // namespace hf

@@ -1,0 +1,59 @@
+// The scheduler: compiles a validated graph into a tbb::flow::graph and streams frames through it.
+// See core/README.md for packet flow, threading and backpressure.
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "core/graph_config.hpp"
+#include "core/profiler.hpp"
+
+namespace hf {
+
+struct RunOptions {
+  int threads = -1;          // -1: the graph's `scheduler.threads`; 0: all cores
+  int64_t max_frames = -1;   // stop after this many frames (-1: until the sources end)
+  int64_t warmup = 0;        // frames run but left out of the statistics
+  std::filesystem::path out_dir = ".";
+  bool trace = false;        // record a Chrome trace (write it with write_trace)
+};
+
+struct Progress {
+  int64_t frames_done = 0;
+  int64_t frames_expected = -1;  // -1 when unknown
+  double seconds = 0;
+};
+
+class Scheduler {
+ public:
+  Scheduler(const ValidGraph& graph, RunOptions options);
+  ~Scheduler();
+  Scheduler(const Scheduler&) = delete;
+  Scheduler& operator=(const Scheduler&) = delete;
+
+  // Opens every node (first call) or resets every node (later calls), streams until the sources
+  // end, a stop is requested or a node fails, and returns the report. A node error is reported in
+  // RunReport::error ("node 'x' (type) failed on frame 17: ..."), not thrown. Open failures throw
+  // RuntimeError naming the node.
+  RunReport run();
+  // Closes every node (flushes sinks). Called by the destructor when not called before; returns
+  // the close errors, if any.
+  std::string close();
+
+  // Drains the frames in flight and ends the stream. Safe to call from a signal handler.
+  void request_stop();
+  Progress progress() const;
+  void write_trace(const std::filesystem::path& path) const;
+
+  // Access to a node instance (tests).
+  Node* node(const std::string& id);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hf

@@ -1,0 +1,102 @@
+#include "core/registry.hpp"
+#include "nodes/capture/video_source.hpp"
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace hf::nodes {
+namespace {
+bool is_device_index(const std::string& s) {
+  return !s.empty() && s.size() <= 3 && std::all_of(s.begin(), s.end(), ::isdigit);
+}
+bool is_url(const std::string& s) { return s.find("://") != std::string::npos; }
+bool is_glob(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+}  // namespace
+
+NodeSpec VideoSource::spec() {
+  return SpecBuilder<VideoSource>("video_source", "capture")
+      .summary("Frames from a video file, an image-sequence glob, a camera index or a URL (cv::VideoCapture); "
+               "cameras and URLs are live sources (drop_oldest).")
+      .output<cv::Mat>("image", "8UC3 BGR frame")
+      .path(&Params::uri, "uri", "video file, image glob (frames/*.png), device index (0) or URL", PathRole::input)
+      .param(&Params::fps, "fps", "media frame rate for image sequences and files that report none", 0.001, 1e4)
+      .param(&Params::frames, "frames", "stop after this many frames (-1 = all)", -1, 1e12)
+      .param(&Params::loop, "loop", "restart a file or sequence at its end (until `frames`)")
+      .param(&Params::width, "width", "camera: requested width (0 = default)", 0, 16384)
+      .param(&Params::height, "height", "camera: requested height (0 = default)", 0, 16384)
+      .example("- id: camera\n  type: video_source\n  params: { uri: \"${HANDFLOW_DATA:-../shared/data}/opencv-samples/tree.avi\" }")
+      .build();
+}
+
+VideoSource::VideoSource(const Params& p) : p_(p) {
+  live_ = is_device_index(p_.uri) || (is_url(p_.uri) && p_.uri.rfind("file://", 0) != 0);
+}
+
+void VideoSource::open(const NodeEnv&) {
+  if (p_.uri.empty()) throw RuntimeError("no 'uri' given (a video file, image glob, device index or URL)");
+  if (is_glob(p_.uri)) {
+    std::vector<cv::String> found;
+    cv::glob(p_.uri, found, false);
+    files_.assign(found.begin(), found.end());
+    std::sort(files_.begin(), files_.end());
+    if (files_.empty()) throw RuntimeError("no files match '" + p_.uri + "'");
+    return;
+  }
+  if (is_device_index(p_.uri)) {
+    if (!cap_.open(std::stoi(p_.uri)))
+      throw RuntimeError("cannot open camera " + p_.uri + " (no such device, or it is busy)");
+    if (p_.width) cap_.set(cv::CAP_PROP_FRAME_WIDTH, p_.width);
+    if (p_.height) cap_.set(cv::CAP_PROP_FRAME_HEIGHT, p_.height);
+  } else {
+    if (!is_url(p_.uri) && !std::filesystem::exists(p_.uri)) throw RuntimeError("no such file: '" + p_.uri + "'");
+    if (!cap_.open(p_.uri)) throw RuntimeError("cannot open video '" + p_.uri + "' (unknown format or codec)");
+  }
+  file_fps_ = cap_.get(cv::CAP_PROP_FPS);
+  const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);
+  file_frames_ = live_ || n <= 0 ? -1 : static_cast<int64_t>(n);
+}
+
+void VideoSource::reset() {
+  next_ = 0;
+  if (!files_.empty() || live_) return;
+  cap_.set(cv::CAP_PROP_POS_FRAMES, 0);
+}
+
+int64_t VideoSource::expected_frames() const {
+  const int64_t n = files_.empty() ? file_frames_ : static_cast<int64_t>(files_.size());
+  if (p_.frames >= 0) return (n < 0 || p_.loop) ? p_.frames : std::min(p_.frames, n);
+  return p_.loop ? -1 : n;
+}
+
+void VideoSource::process(ProcessContext& ctx) {
+  if (p_.frames >= 0 && next_ >= p_.frames) return ctx.end_of_stream();
+  cv::Mat frame;
+  double t = next_ / (file_fps_ > 0 ? file_fps_ : p_.fps);
+  if (!files_.empty()) {
+    size_t i = static_cast<size_t>(next_);
+    if (i >= files_.size()) {
+      if (!p_.loop) return ctx.end_of_stream();
+      i %= files_.size();
+    }
+    frame = cv::imread(files_[i], cv::IMREAD_COLOR);
+    if (frame.empty()) throw RuntimeError("cannot read image '" + files_[i] + "' (missing, corrupt or not an image)");
+    t = next_ / p_.fps;
+  } else {
+    if (!cap_.read(frame) || frame.empty()) {
+      if (!p_.loop || live_ || next_ == 0) return ctx.end_of_stream();
+      cap_.set(cv::CAP_PROP_POS_FRAMES, 0);
+      if (!cap_.read(frame) || frame.empty()) return ctx.end_of_stream();
+    }
+    if (live_) t = cap_.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+  }
+  if (frame.type() == CV_8UC1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);
+  if (frame.type() == CV_8UC4) cv::cvtColor(frame, frame, cv::COLOR_BGRA2BGR);
+  ctx.set_media_time(t);
+  ctx.emit("image", std::move(frame));
+  ++next_;
+}
+
+HF_REGISTER_NODE(VideoSource)
+
+}  // namespace hf::nodes

@@ -1,0 +1,55 @@
+// video_source: frames from a video file, an image sequence (a glob such as
+// `frames/*.png`), a camera device index ("0") or a URL (rtsp://, http://), via cv::VideoCapture.
+// Cameras and URLs are live: the scheduler drops the oldest frames when the graph is behind
+// (override with `overflow: block` on the node).
+//
+// Outputs: image (Mat 8UC3)
+// Parameters: uri, fps (media time of image sequences and files that report none), frames
+//   (stop after this many; -1 = all), loop (restart a file at its end), width/height (request a
+//   camera mode; 0 = its default)
+//
+//   - id: camera
+//     type: video_source
+//     params: { uri: "${HANDFLOW_DATA:-../shared/data}/opencv-samples/tree.avi" }
+#pragma once
+
+#include <opencv2/videoio.hpp>
+#include <string>
+#include <vector>
+
+#include "core/mat.hpp"
+
+namespace hf::nodes {
+
+struct VideoSourceParams {
+  std::string uri;
+  double fps = 30;
+  int64_t frames = -1;
+  bool loop = false;
+  int width = 0;
+  int height = 0;
+};
+
+class VideoSource final : public Node {
+ public:
+  using Params = VideoSourceParams;
+  static NodeSpec spec();
+  explicit VideoSource(const Params& p);
+  void open(const NodeEnv& env) override;
+  void process(ProcessContext& ctx) override;
+  void close() override { cap_.release(); }
+  void reset() override;
+  bool live() const override { return live_; }
+  int64_t expected_frames() const override;
+
+ private:
+  Params p_;
+  bool live_ = false;
+  std::vector<std::string> files_;  // an image sequence
+  cv::VideoCapture cap_;
+  int64_t next_ = 0;
+  double file_fps_ = 0;
+  int64_t file_frames_ = -1;
+};
+
+}  // namespace hf::nodes

@@ -1,0 +1,40 @@
+// jsonl_writer: one JSON object per frame, {"frame", "t", "type", "value"}, for any packet
+// type with a JSON form. The file appears under its name at close.
+//
+// Inputs: in (any)   Parameters: path, skip_empty
+//
+//   - id: log
+//     type: jsonl_writer
+//     inputs: { in: pose.pose }
+//     params: { path: pose.jsonl }
+#pragma once
+
+#include <fstream>
+#include <string>
+
+#include "core/node.hpp"
+#include "nodes/io/staged_file.hpp"
+
+namespace hf::nodes {
+
+struct JsonlWriterParams {
+  std::string path = "output.jsonl";
+  bool skip_empty = false;
+};
+
+class JsonlWriter final : public Node {
+ public:
+  using Params = JsonlWriterParams;
+  static NodeSpec spec();
+  explicit JsonlWriter(const Params& p) : p_(p) {}
+  void open(const NodeEnv& env) override;
+  void process(ProcessContext& ctx) override;
+  void close() override;
+
+ private:
+  Params p_;
+  StagedFile file_;
+  std::ofstream out_;
+};
+
+}  // namespace hf::nodes

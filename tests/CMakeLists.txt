@@ -1,0 +1,36 @@
+# One test binary per folder: tests/core -> core_tests, tests/nodes/<stage> -> nodes_<stage>_tests,
+# tests/e2e -> e2e_tests. Every *_test.cpp in a folder is compiled into that folder's binary.
+include(GoogleTest)
+
+function(handflow_test_binary name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE handflow_builtin GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    HANDFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HANDFLOW_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    HANDFLOW_PLUGIN_DIR="${HANDFLOW_PLUGIN_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+handflow_test_binary(core_tests ${CMAKE_CURRENT_SOURCE_DIR}/core)
+handflow_test_binary(e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
+file(GLOB stage_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/nodes/*)
+foreach(dir ${stage_dirs})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(stage ${dir} NAME)
+    handflow_test_binary(nodes_${stage}_tests ${dir})
+  endif()
+endforeach()
+
+# Extra test folders with their own CMakeLists (plugins' tests, helper libraries).
+file(GLOB extra_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${extra_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
