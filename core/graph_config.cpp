@@ -348,8 +348,6 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
       if (!in.prev) {
         has_same_frame_input = true;
         deps[i].push_back(from->second);
-      } else if (from->second == i && fs.outputs.empty()) {
-        throw ConfigError(in.location, "a node cannot read its own output");
       }
     }
     for (size_t p = 0; p < s.inputs.size(); ++p)

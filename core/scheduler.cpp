@@ -132,6 +132,7 @@ struct Scheduler::Impl {
 
   void build_runtime();
   void wire(flow::graph& fg);
+  void unwire();
   void on_error(const RtNode& n, int64_t frame, const std::string& what);
   Msg admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& outs);
   void end_source(RtNode& s, Pump::output_ports_type& ports);
@@ -252,6 +253,16 @@ void Scheduler::Impl::wire(flow::graph& fg) {
     });
     flow::make_edge(nodes[e.from_node]->exit(), *e.adapter);
     flow::make_edge(*e.adapter, nodes[e.to_node]->entry());
+  }
+}
+
+void Scheduler::Impl::unwire() {
+  for (auto& e : prev_edges) e->adapter.reset();
+  for (auto& n : nodes) {
+    n->gate.reset();
+    n->seq.reset();
+    n->worker.reset();
+    n->pump.reset();
   }
 }
 
@@ -562,6 +573,7 @@ RunReport Scheduler::run() {
     fg.wait_for_all();
     for (int s : m.sources)
       if (m.nodes[s]->capture.joinable()) m.nodes[s]->capture.join();
+    m.unwire();  // flow nodes must go before the graph they belong to
     m.g = nullptr;
   });
   return m.report();

@@ -1,9 +1,9 @@
 # One test binary per folder: tests/core -> core_tests, tests/nodes/<stage> -> nodes_<stage>_tests,
-# tests/e2e -> e2e_tests. Every *_test.cpp in a folder is compiled into that folder's binary.
+# tests/e2e -> e2e_tests. Every .cpp in a folder (tests and their helpers) goes into that folder's binary.
 include(GoogleTest)
 
 function(handflow_test_binary name dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
   if(NOT sources)
     return()
   endif()

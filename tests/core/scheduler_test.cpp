@@ -1,0 +1,316 @@
+// Scheduler behaviour: order, joins, feedback, backpressure, drops, errors, end of stream.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <future>
+#include <set>
+
+#include "core/profiler.hpp"
+#include "core/scheduler.hpp"
+#include "nodes/generic/null_sink.hpp"
+#include "tests/core/test_nodes.hpp"
+
+namespace hf::test {
+namespace {
+
+template <class N>
+N& node_as(Scheduler& s, const std::string& id) {
+  auto* n = dynamic_cast<N*>(s.node(id));
+  if (!n) throw std::runtime_error("no node " + id);
+  return *n;
+}
+
+// Runs `fn` with a deadline, so a deadlock fails the test instead of hanging it.
+template <class F>
+auto with_timeout(F fn, int seconds = 60) {
+  auto fut = std::async(std::launch::async, fn);
+  if (fut.wait_for(std::chrono::seconds(seconds)) != std::future_status::ready) {
+    ADD_FAILURE() << "timed out after " << seconds << " s";
+    std::abort();  // a hung scheduler cannot be unwound
+  }
+  return fut.get();
+}
+
+TEST(Scheduler, ParallelStageWithRandomDelaysFeedsSerialSinkInOrder) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: order
+scheduler: { threads: 2, max_in_flight: 8 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 300, width: 8, height: 8 } }
+  - { id: work, type: test_random_delay, inputs: { in: src.image }, params: { max_us: 300 } }
+  - { id: sink, type: test_recorder, inputs: { in: work.out } }
+)");
+  Scheduler s(g, {});
+  const RunReport r = with_timeout([&] { return s.run(); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  const auto& frames = node_as<Recorder>(s, "sink").frames;
+  ASSERT_EQ(frames.size(), 300u);
+  for (int64_t i = 0; i < 300; ++i) ASSERT_EQ(frames[i], i);
+  EXPECT_EQ(r.frames_total, 300u);
+}
+
+TEST(Scheduler, ParallelNodeRunsFramesConcurrentlySerialNodeDoesNot) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: concurrent
+scheduler: { threads: 2, max_in_flight: 8 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 60, width: 8, height: 8 } }
+  - { id: par, type: test_concurrency_probe, inputs: { in: src.image }, params: { parallel: true } }
+  - { id: ser, type: test_serial_concurrency_probe, inputs: { in: par.out } }
+  - { id: sink, type: null_sink, inputs: { in: ser.out } }
+)");
+  ConcurrencyProbe::reset();
+  Scheduler s(g, {});
+  const RunReport r = with_timeout([&] { return s.run(); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(ConcurrencyProbe::peak_parallel.load(), 2);
+  EXPECT_EQ(ConcurrencyProbe::peak_serial.load(), 1);
+}
+
+TEST(Scheduler, JoinPairsEveryFrameExactlyOnceAcrossSourcesOfDifferentSpeeds) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: join
+scheduler: { threads: 2, max_in_flight: 4 }
+nodes:
+  - { id: fast, type: test_source, params: { frames: 200, width: 4, height: 4 } }
+  - { id: slow_src, type: test_source, params: { frames: 200, width: 4, height: 4 } }
+  - { id: slow, type: test_random_delay, inputs: { in: slow_src.image }, params: { max_us: 400 } }
+  - { id: join, type: test_join2, inputs: { a: fast.image, b: slow.out } }
+  - { id: sink, type: null_sink, inputs: { in: join.out } }
+)");
+  Scheduler s(g, {});
+  const RunReport r = with_timeout([&] { return s.run(); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  const auto& pairs = node_as<Join2>(s, "join").pairs;
+  ASSERT_EQ(pairs.size(), 200u);
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    EXPECT_EQ(pairs[i][0], static_cast<int64_t>(i));
+    EXPECT_EQ(pairs[i][1], pairs[i][0]);
+    EXPECT_EQ(pairs[i][2], pairs[i][0]);
+  }
+}
+
+TEST(Scheduler, SourcesOfDifferentLengthsEndAtTheShorter) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: lengths
+nodes:
+  - { id: a, type: test_source, params: { frames: 50, width: 4, height: 4 } }
+  - { id: b, type: test_source, params: { frames: 80, width: 4, height: 4 } }
+  - { id: join, type: test_join2, inputs: { a: a.image, b: b.image } }
+  - { id: sink, type: test_recorder, inputs: { in: join.out } }
+)");
+  Scheduler s(g, {});
+  const RunReport r = with_timeout([&] { return s.run(); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  const auto& frames = node_as<Recorder>(s, "sink").frames;
+  // Frames b admitted beyond a's end complete with a's outputs empty; none is lost or hangs.
+  ASSERT_GE(frames.size(), 50u);
+  for (size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i], static_cast<int64_t>(i));
+  for (int64_t f : node_as<Recorder>(s, "sink").empty_frames) EXPECT_GE(f, 50);
+}
+
+TEST(Scheduler, PrevFeedbackReadsThePreviousFrame) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: feedback
+scheduler: { threads: 2, max_in_flight: 4 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 100, width: 4, height: 4 } }
+  - { id: work, type: test_random_delay, inputs: { in: src.image }, params: { max_us: 200 } }
+  - { id: acc, type: test_accumulate, inputs: { tick: work.out, prev: acc.sum@prev } }
+  - { id: log, type: jsonl_writer, inputs: { in: acc.sum }, params: { path: sums.jsonl } }
+)");
+  RunOptions o;
+  o.out_dir = std::filesystem::temp_directory_path() / "handflow-feedback-test";
+  std::filesystem::remove_all(o.out_dir);
+  Scheduler s(g, o);
+  const RunReport r = with_timeout([&] { return s.run(); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_TRUE(s.close().empty());
+  std::ifstream in(o.out_dir / "sums.jsonl");
+  std::string line;
+  int64_t expect = 1;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["value"].get<int64_t>(), expect) << line;
+    EXPECT_EQ(j["frame"].get<int64_t>(), expect - 1);
+    ++expect;
+  }
+  EXPECT_EQ(expect, 101);
+}
+
+TEST(Scheduler, MaxInFlightBoundsFramesBetweenSourceAndSink) {
+  InFlight::reset();
+  const ValidGraph g = graph_from_yaml(R"(
+graph: bounded
+scheduler: { threads: 2, max_in_flight: 2 }
+nodes:
+  - { id: src, type: test_counting_source, params: { frames: 300 } }
+  - { id: a, type: test_random_delay, inputs: { in: src.value }, params: { max_us: 300 } }
+  - { id: b, type: test_random_delay, inputs: { in: a.out }, params: { max_us: 300, seed: 7 } }
+  - { id: sink, type: test_counting_sink, inputs: { in: b.out } }
+)");
+  Scheduler s(g, {});
+  const RunReport r = with_timeout([&] { return s.run(); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(r.frames_total, 300u);
+  EXPECT_LE(InFlight::peak.load(), 2);
+  EXPECT_GE(InFlight::peak.load(), 1);
+  EXPECT_LE(r.max_frames_in_flight, 2);
+  EXPECT_EQ(InFlight::now.load(), 0);
+}
+
+TEST(Scheduler, DropOldestLiveSourceCountsEveryDrop) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: live
+scheduler: { threads: 2, max_in_flight: 1 }
+nodes:
+  - { id: cam, type: test_source, params: { frames: 400, width: 8, height: 8, fps: 2000, live: true },
+      queue_capacity: 2 }
+  - { id: sink, type: test_recorder, inputs: { in: cam.image }, params: { work_us: 2000 } }
+)");
+  Scheduler s(g, {});
+  const RunReport r = with_timeout([&] { return s.run(); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_EQ(r.sources.size(), 1u);
+  const SourceReport& src = r.sources[0];
+  EXPECT_EQ(src.overflow, "drop_oldest");
+  EXPECT_GT(src.dropped, 0u);
+  // Every captured frame was either admitted or dropped; the ring may end with up to
+  // queue_capacity frames that the stream never took because the camera stopped first.
+  const auto& frames = node_as<Recorder>(s, "sink").frames;
+  EXPECT_EQ(frames.size(), src.frames);
+  EXPECT_EQ(src.frames + src.dropped, 400u);
+  for (size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i], static_cast<int64_t>(i));
+}
+
+TEST(Scheduler, BlockPolicyLosesNothingWithSlowSink) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: block
+scheduler: { threads: 2, max_in_flight: 2 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 100, width: 8, height: 8 } }
+  - { id: sink, type: test_recorder, inputs: { in: src.image }, params: { work_us: 300 } }
+)");
+  Scheduler s(g, {});
+  const RunReport r = s.run();
+  EXPECT_EQ(node_as<Recorder>(s, "sink").frames.size(), 100u);
+  EXPECT_EQ(r.sources[0].dropped, 0u);
+}
+
+TEST(Scheduler, DropOldestEdgeSkipsStaleFramesAndCountsThem) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: edge_drop
+scheduler: { threads: 2, max_in_flight: 8 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 300, width: 8, height: 8 } }
+  - { id: fast, type: test_recorder, inputs: { in: src.image } }
+  - { id: slow, type: test_recorder, params: { work_us: 1000 },
+      inputs: { in: { from: src.image, overflow: drop_oldest, capacity: 1 } } }
+)");
+  Scheduler s(g, {});
+  const RunReport r = with_timeout([&] { return s.run(); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(node_as<Recorder>(s, "fast").frames.size(), 300u);
+  const auto& slow = node_as<Recorder>(s, "slow").frames;
+  uint64_t drops = 0;
+  for (const auto& n : r.nodes)
+    if (n.id == "slow") drops = n.drops;
+  EXPECT_GT(drops, 0u);
+  EXPECT_EQ(slow.size() + drops, 300u);
+  for (size_t i = 1; i < slow.size(); ++i) EXPECT_LT(slow[i - 1], slow[i]);
+}
+
+TEST(Scheduler, NodeErrorStopsGraphNamesNodeAndFrameAndFlushesSinks) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: failing
+scheduler: { threads: 2, max_in_flight: 4 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 1000000, width: 8, height: 8 } }
+  - { id: bad, type: test_fail_on, inputs: { in: src.image }, params: { fail_at: 17 } }
+  - { id: sink, type: test_recorder, inputs: { in: bad.out } }
+)");
+  Scheduler s(g, {});
+  const RunReport r = with_timeout([&] { return s.run(); }, 30);
+  EXPECT_NE(r.error.find("node 'bad' (test_fail_on) failed on frame 17: injected failure"), std::string::npos)
+      << r.error;
+  const auto& frames = node_as<Recorder>(s, "sink").frames;
+  ASSERT_GE(frames.size(), 17u);  // everything before the failing frame reached the sink
+  for (int64_t i = 0; i < 17; ++i) EXPECT_EQ(frames[i], i);
+  EXPECT_LT(r.frames_total, 1000u);
+  EXPECT_TRUE(s.close().empty());
+}
+
+TEST(Scheduler, RequestStopDrainsAndEndsTheStream) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: stoppable
+nodes:
+  - { id: src, type: test_source, params: { frames: 100000000, width: 8, height: 8 } }
+  - { id: sink, type: test_recorder, inputs: { in: src.image }, params: { work_us: 100 } }
+)");
+  Scheduler s(g, {});
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    s.request_stop();
+  });
+  const RunReport r = with_timeout([&] { return s.run(); }, 30);
+  stopper.join();
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_TRUE(r.error.empty());
+  EXPECT_EQ(node_as<Recorder>(s, "sink").frames.size(), r.frames_total);
+}
+
+TEST(Scheduler, SecondRunResetsNodes) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: rerun
+nodes:
+  - { id: src, type: test_source, params: { frames: 20, width: 4, height: 4 } }
+  - { id: sink, type: null_sink, inputs: { in: src.image } }
+)");
+  Scheduler s(g, {});
+  s.run();
+  EXPECT_EQ(node_as<nodes::NullSink>(s, "sink").received(), 20);
+  s.run();
+  EXPECT_EQ(node_as<nodes::NullSink>(s, "sink").received(), 20);
+}
+
+TEST(Scheduler, WarmupFramesAreLeftOutOfTheStatistics) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: warm
+nodes:
+  - { id: src, type: test_source, params: { frames: 100, width: 4, height: 4 } }
+  - { id: sink, type: null_sink, inputs: { in: src.image } }
+)");
+  RunOptions o;
+  o.warmup = 10;
+  o.max_frames = 50;
+  Scheduler s(g, o);
+  const RunReport r = s.run();
+  EXPECT_EQ(r.frames_total, 60u);
+  EXPECT_EQ(r.frames, 50u);
+}
+
+TEST(Scheduler, ChromeTraceHasOneSlicePerNodeCallWithFrameIndex) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: traced
+scheduler: { threads: 2 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 30, width: 4, height: 4 } }
+  - { id: work, type: identity, inputs: { in: src.image }, params: { work_us: 100 } }
+  - { id: sink, type: null_sink, inputs: { in: work.out } }
+)");
+  RunOptions o;
+  o.trace = true;
+  Scheduler s(g, o);
+  s.run();
+  const auto path = std::filesystem::temp_directory_path() / "handflow-trace-test.json";
+  s.write_trace(path);
+  std::ifstream in(path);
+  const auto j = nlohmann::json::parse(in);
+  std::map<std::string, std::set<int64_t>> frames;
+  for (const auto& e : j["traceEvents"])
+    if (e["ph"] == "X") frames[e["name"].get<std::string>()].insert(e["args"]["frame"].get<int64_t>());
+  for (const char* id : {"src", "work", "sink"}) EXPECT_EQ(frames[id].size(), 30u) << id;
+}
+
+}  // namespace
+}  // namespace hf::test

@@ -1,0 +1,147 @@
+// Nodes that exist only in the engine tests: recorders, random delays, failure injection.
+#pragma once
+
+#include <atomic>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/graph_config.hpp"
+#include "core/node.hpp"
+#include "core/scheduler.hpp"
+
+namespace hf::test {
+
+// Validates a graph given as YAML text (file name "test.yaml" in messages).
+ValidGraph graph_from_yaml(const std::string& yaml);
+
+// Sink recording the frame index (and emptiness) of every packet it sees, in arrival order.
+struct RecorderParams {
+  int64_t work_us = 0;
+};
+class Recorder final : public Node {
+ public:
+  using Params = RecorderParams;
+  static NodeSpec spec();
+  explicit Recorder(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+  std::vector<int64_t> frames, empty_frames;
+
+ private:
+  Params p_;
+};
+
+// Parallel pass-through sleeping a pseudo-random 0..max_us per frame (deterministic per seed).
+struct DelayParams {
+  int64_t max_us = 500;
+  int64_t seed = 1;
+  bool spin = false;
+};
+class RandomDelay final : public Node {
+ public:
+  using Params = DelayParams;
+  static NodeSpec spec();
+  explicit RandomDelay(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+
+ private:
+  Params p_;
+};
+// The same, serial.
+class SerialDelay final : public Node {
+ public:
+  using Params = DelayParams;
+  static NodeSpec spec();
+  explicit SerialDelay(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+
+ private:
+  Params p_;
+};
+
+// Throws on frame `fail_at` (pass-through otherwise).
+struct FailParams {
+  int64_t fail_at = 17;
+};
+class FailOn final : public Node {
+ public:
+  using Params = FailParams;
+  static NodeSpec spec();
+  explicit FailOn(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+
+ private:
+  Params p_;
+};
+
+// Two inputs; records (frame, frame of a, frame of b) and emits a's packet.
+class Join2 final : public Node {
+ public:
+  using Params = NoParams;
+  static NodeSpec spec();
+  void process(ProcessContext& ctx) override;
+  std::vector<std::array<int64_t, 3>> pairs;
+};
+
+// Counts frames between an instrumented source and sink, across all graphs in the process.
+struct InFlight {
+  static std::atomic<int> now, peak;
+  static void reset() { now = 0, peak = 0; }
+};
+struct CountingSourceParams {
+  int64_t frames = 100;
+};
+class CountingSource final : public Node {
+ public:
+  using Params = CountingSourceParams;
+  static NodeSpec spec();
+  explicit CountingSource(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+
+ private:
+  Params p_;
+  int64_t next_ = 0;
+};
+class CountingSink final : public Node {
+ public:
+  using Params = RecorderParams;
+  static NodeSpec spec();
+  explicit CountingSink(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+
+ private:
+  Params p_;
+};
+
+// Accumulates: out = previous frame's `acc` + 1 (reads its own output @prev).
+class Accumulate final : public Node {
+ public:
+  using Params = NoParams;
+  static NodeSpec spec();
+  void process(ProcessContext& ctx) override;
+};
+
+// Pass-through that busy-waits 2 ms and records how many calls overlap.
+struct ProbeParams {
+  bool parallel = false;
+};
+struct ConcurrencyProbe {
+  static std::atomic<int> active_parallel, peak_parallel, active_serial, peak_serial;
+  static void reset() { active_parallel = peak_parallel = active_serial = peak_serial = 0; }
+};
+class ParallelProbe final : public Node {
+ public:
+  using Params = ProbeParams;
+  static NodeSpec spec();
+  explicit ParallelProbe(const Params&) {}
+  void process(ProcessContext& ctx) override;
+};
+class SerialProbe final : public Node {
+ public:
+  using Params = ProbeParams;
+  static NodeSpec spec();
+  explicit SerialProbe(const Params&) {}
+  void process(ProcessContext& ctx) override;
+};
+
+}  // namespace hf::test
