@@ -36,13 +36,16 @@ find_package(Threads REQUIRED)
 # Where built plugins land, so the CLI and tests find them without installing.
 set(HANDFLOW_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
 
-add_subdirectory(core)
-add_subdirectory(nodes)
-add_subdirectory(plugins)
-
 if(HANDFLOW_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(nodes)
+add_subdirectory(plugins)
+if(HANDFLOW_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(HANDFLOW_BUILD_BENCHMARKS)

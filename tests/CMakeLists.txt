@@ -14,7 +14,9 @@ function(handflow_test_binary name dir)
     HANDFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HANDFLOW_BINARY_DIR="${CMAKE_BINARY_DIR}"
     HANDFLOW_PLUGIN_DIR="${HANDFLOW_PLUGIN_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # From the project root, so the default data folder ../shared/data resolves as for a user.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES TIMEOUT 900)
 endfunction()
 
 handflow_test_binary(core_tests ${CMAKE_CURRENT_SOURCE_DIR}/core)

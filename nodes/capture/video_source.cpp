@@ -37,6 +37,9 @@ void VideoSource::open(const NodeEnv&) {
   if (p_.uri.empty()) throw RuntimeError("no 'uri' given (a video file, image glob, device index or URL)");
   if (is_glob(p_.uri)) {
     std::vector<cv::String> found;
+    const auto dir = std::filesystem::path(p_.uri).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir))
+      throw RuntimeError("no files match '" + p_.uri + "': no folder '" + dir.string() + "'");
     cv::glob(p_.uri, found, false);
     files_.assign(found.begin(), found.end());
     std::sort(files_.begin(), files_.end());

@@ -1,0 +1,103 @@
+// Random DAGs: random fan-in/fan-out, serial/parallel nodes, random delays, frames in flight,
+// thread counts and drop_oldest edges. Every sink must see every frame exactly once, in order
+// (less the frames counted as dropped on its edge), and no graph may hang.
+#include <gtest/gtest.h>
+
+#include <future>
+#include <random>
+#include <sstream>
+
+#include "core/scheduler.hpp"
+#include "tests/core/test_nodes.hpp"
+
+namespace hf::test {
+namespace {
+
+struct RandomGraph {
+  std::string yaml;
+  int64_t frames = 0;
+  std::vector<std::string> sinks;
+};
+
+RandomGraph make_random_graph(std::mt19937& rng) {
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  RandomGraph g;
+  g.frames = pick(20, 80);
+  std::ostringstream y;
+  y << "graph: random\nscheduler: { threads: " << pick(1, 2) << ", max_in_flight: " << pick(1, 6) << " }\nnodes:\n";
+  std::vector<std::string> producers;
+  const int sources = pick(1, 2);
+  for (int s = 0; s < sources; ++s) {
+    y << "  - { id: s" << s << ", type: test_source, params: { frames: " << g.frames << ", width: 4, height: 4 }";
+    if (pick(0, 3) == 0) y << ", max_in_flight: " << pick(1, 4);
+    y << " }\n";
+    producers.push_back("s" + std::to_string(s) + ".image");
+  }
+  std::vector<int> consumers(producers.size(), 0);
+  const int inner = pick(1, 12);
+  const char* single[] = {"identity", "serial_identity", "test_random_delay", "test_serial_delay"};
+  for (int i = 0; i < inner; ++i) {
+    const std::string id = "n" + std::to_string(i);
+    auto input = [&]() {
+      const int k = pick(0, static_cast<int>(producers.size()) - 1);
+      ++consumers[k];
+      return producers[k];
+    };
+    if (pick(0, 3) == 0 && producers.size() >= 2) {
+      y << "  - { id: " << id << ", type: test_join2, inputs: { a: " << input() << ", b: " << input() << " } }\n";
+    } else {
+      const std::string type = single[pick(0, 3)];
+      y << "  - { id: " << id << ", type: " << type << ", inputs: { in: " << input() << " }";
+      if (type.find("delay") != std::string::npos)
+        y << ", params: { max_us: " << pick(0, 200) << ", seed: " << pick(0, 1000) << ", spin: " << (pick(0, 1) ? "true" : "false") << " }";
+      y << " }\n";
+    }
+    producers.push_back(id + ".out");
+    consumers.push_back(0);
+  }
+  // A sink on every output nobody reads, and on a few random ones (fan-out).
+  int k = 0;
+  for (size_t p = 0; p < producers.size(); ++p) {
+    if (consumers[p] > 0 && pick(0, 4) != 0) continue;
+    const std::string id = "sink" + std::to_string(k++);
+    const bool drop = pick(0, 5) == 0;
+    y << "  - { id: " << id << ", type: test_recorder, params: { work_us: " << pick(0, 100) << " }, inputs: { in: ";
+    if (drop) y << "{ from: " << producers[p] << ", overflow: drop_oldest, capacity: " << pick(1, 3) << " }";
+    else y << producers[p];
+    y << " } }\n";
+    g.sinks.push_back(id);
+  }
+  g.yaml = y.str();
+  return g;
+}
+
+TEST(Stress, TwoHundredRandomGraphsDeliverEveryFrame) {
+  std::mt19937 rng(20261213);
+  for (int trial = 0; trial < 200; ++trial) {
+    const RandomGraph rg = make_random_graph(rng);
+    SCOPED_TRACE("trial " + std::to_string(trial) + "\n" + rg.yaml);
+    const ValidGraph g = graph_from_yaml(rg.yaml);
+    Scheduler s(g, {});
+    auto fut = std::async(std::launch::async, [&] { return s.run(); });
+    if (fut.wait_for(std::chrono::seconds(30)) != std::future_status::ready) {
+      ADD_FAILURE() << "graph hung";
+      std::abort();
+    }
+    const RunReport r = fut.get();
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    ASSERT_EQ(r.frames_total, static_cast<uint64_t>(rg.frames));
+    for (const auto& id : rg.sinks) {
+      const auto& frames = dynamic_cast<Recorder*>(s.node(id))->frames;
+      uint64_t drops = 0;
+      for (const auto& n : r.nodes)
+        if (n.id == id) drops = n.drops;
+      ASSERT_EQ(frames.size() + drops, static_cast<uint64_t>(rg.frames)) << id;
+      for (size_t i = 1; i < frames.size(); ++i) ASSERT_LT(frames[i - 1], frames[i]) << id;
+      if (drops == 0)
+        for (size_t i = 0; i < frames.size(); ++i) ASSERT_EQ(frames[i], static_cast<int64_t>(i)) << id;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hf::test
