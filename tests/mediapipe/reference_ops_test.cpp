@@ -2,10 +2,14 @@
 // documented kernel semantics (SAME padding split, half-pixel bilinear resize, PAD, MEAN,
 // RESHAPE, host CONCATENATION...): both run the real models on the same input and must agree.
 // This is what catches a wrong layout or flag, which a plausible-looking output would not.
+// Also: an operator this runtime lacks is a clear error when the model is built.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 #include "plugins/mediapipe_hands/xnn_model.hpp"
@@ -256,6 +260,42 @@ TEST(ReferenceOps, PalmLiteMatchesNaiveInterpreter) {
 TEST(ReferenceOps, PalmFullMatchesNaiveInterpreter) {
   HANDFLOW_REQUIRE_MODEL(path, "palm_detection_full.tflite");
   compare_with_reference(path);
+}
+
+template <typename T>
+T read_at(const std::vector<uint8_t>& bytes, size_t pos) {
+  if (pos + sizeof(T) > bytes.size()) throw std::out_of_range("read_at");
+  T value;
+  std::memcpy(&value, bytes.data() + pos, sizeof(T));
+  return value;
+}
+
+// Offset of the builtin_code field of the model's first operator code, found by hand.
+size_t first_opcode_field(const std::vector<uint8_t>& bytes) {
+  auto field = [&](size_t table, int id) -> size_t {
+    const size_t vtable = table - read_at<int32_t>(bytes, table);
+    const auto offset = read_at<uint16_t>(bytes, vtable + 4 + 2 * id);
+    return offset ? table + offset : 0;
+  };
+  auto follow = [&](size_t pos) { return pos + read_at<uint32_t>(bytes, pos); };
+  const size_t codes = follow(field(read_at<uint32_t>(bytes, 0), 1));  // Model.operator_codes
+  return field(follow(codes + 4), 3);                                  // [0].builtin_code
+}
+
+TEST(XnnModelErrors, RejectsAnUnsupportedOperator) {
+  HANDFLOW_REQUIRE_MODEL(path, "hand_landmark_lite.tflite");
+  std::ifstream in(path, std::ios::binary);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+  const size_t pos = first_opcode_field(bytes);
+  ASSERT_NE(pos, 0u);
+  const int32_t kSquaredDifference = 99;
+  std::memcpy(bytes.data() + pos, &kSquaredDifference, 4);
+  try {
+    XnnModel model(TfliteModel::from_bytes(bytes), 1);
+    FAIL() << "a model with an unsupported operator was built";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("op#99 is not supported"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 # Plugins that must be refused: a wrong ABI version, and a library without the entry point.
 add_library(bad_abi_plugin MODULE bad_abi_plugin.cpp)
 add_library(no_entry_plugin MODULE no_entry_plugin.cpp)
-foreach(t bad_abi_plugin no_entry_plugin)
+# A working plugin with a failure-injection node, for the CLI tests.
+add_library(fail_plugin MODULE fail_plugin.cpp)
+target_link_libraries(fail_plugin PRIVATE handflow_core)
+foreach(t bad_abi_plugin no_entry_plugin fail_plugin)
   set_target_properties(${t} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test_plugins)
 endforeach()
 target_link_libraries(bad_abi_plugin PRIVATE handflow_core)
