@@ -28,10 +28,15 @@ int64_t Histogram::bucket_value(int b) {
 
 void Histogram::add(int64_t ns) {
   counts_[bucket(ns)].fetch_add(1, std::memory_order_relaxed);
-  count_.fetch_add(1, std::memory_order_relaxed);
   int64_t m = max_.load(std::memory_order_relaxed);
   while (ns > m && !max_.compare_exchange_weak(m, ns, std::memory_order_relaxed)) {
   }
+}
+
+uint64_t Histogram::count() const {
+  uint64_t n = 0;
+  for (const auto& c : counts_) n += c.load(std::memory_order_relaxed);
+  return n;
 }
 
 int64_t Histogram::percentile(double q) const {
@@ -46,10 +51,59 @@ int64_t Histogram::percentile(double q) const {
   return max();
 }
 
-int64_t now_ns() {
+namespace {
+
+int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+
+// The profiler reads the clock twice per node call. On virtual machines clock_gettime can cost
+// 30 ns or more (kvm-clock), so where the TSC is invariant we read it directly and scale it to
+// steady-clock nanoseconds, calibrated once over 2 ms.
+struct TscClock {
+  bool usable = false;
+  int64_t ns0 = 0;
+  uint64_t tsc0 = 0;
+  double ns_per_tick = 0;
+
+  TscClock() {
+#if defined(__x86_64__)
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    bool constant = false, nonstop = false;
+    while (std::getline(in, line) && line.rfind("flags", 0) != 0) {
+    }
+    constant = line.find(" constant_tsc") != std::string::npos;
+    nonstop = line.find(" nonstop_tsc") != std::string::npos;
+    if (!constant || !nonstop) return;
+    ns0 = steady_ns();
+    tsc0 = __builtin_ia32_rdtsc();
+    int64_t ns1 = ns0;
+    while (ns1 - ns0 < 2'000'000) ns1 = steady_ns();
+    const uint64_t tsc1 = __builtin_ia32_rdtsc();
+    if (tsc1 <= tsc0) return;
+    ns_per_tick = static_cast<double>(ns1 - ns0) / static_cast<double>(tsc1 - tsc0);
+    usable = ns_per_tick > 0.01 && ns_per_tick < 10;
+#endif
+  }
+};
+
+const TscClock& tsc_clock() {
+  static const TscClock c;
+  return c;
+}
+
+}  // namespace
+
+int64_t now_ns() {
+#if defined(__x86_64__)
+  static const TscClock& c = tsc_clock();
+  if (c.usable)
+    return c.ns0 + static_cast<int64_t>(static_cast<double>(__builtin_ia32_rdtsc() - c.tsc0) * c.ns_per_tick);
+#endif
+  return steady_ns();
 }
 
 namespace {

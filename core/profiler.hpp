@@ -21,8 +21,9 @@ class Histogram {
   static constexpr int kSub = 64;
   static constexpr int kBuckets = kSub + 36 * kSub;  // up to 2^42 ns (~73 min)
 
+  // One relaxed increment (plus a rare CAS for a new maximum): cheap on the hot path.
   void add(int64_t ns);
-  uint64_t count() const { return count_.load(std::memory_order_relaxed); }
+  uint64_t count() const;
   int64_t max() const { return max_.load(std::memory_order_relaxed); }
   // q in [0, 1]; 0 when empty.
   int64_t percentile(double q) const;
@@ -32,7 +33,6 @@ class Histogram {
   static int64_t bucket_value(int b);
 
   std::array<std::atomic<uint64_t>, kBuckets> counts_{};
-  std::atomic<uint64_t> count_{0};
   std::atomic<int64_t> max_{0};
 };
 

@@ -1,9 +1,9 @@
 // How a frame moves (details in core/README.md):
-//   source pump --Msg--> [gate] --> [sequencer] --> worker --Msg--> successors ...
+//   source pump --Msg--> [gate] --> worker --Msg--> successors ...
 // A Msg is a shared FrameState: one packet slot per output port of the graph, a per-node count
 // of arrivals still missing, and a count of nodes still to run. A gate forwards a frame once
-// every predecessor (and @prev producer) has delivered it; a sequencer restores frame order in
-// front of a serial node whose input may arrive out of order. Sources run as serial pumps fed
+// every predecessor (and @prev producer) has delivered it. A serial worker processes frames in
+// index order, holding back early arrivals (tbb::flow itself does not keep arrival order). Sources run as serial pumps fed
 // with credits: a source starts with `max_in_flight` credits, spends one per frame, and gets it
 // back when that frame has passed every node, so no queue can hold more than max_in_flight
 // frames and nothing is ever lost (overflow: block). Live sources capture on their own thread
@@ -15,6 +15,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
+#include <bit>
 #include <climits>
 #include <deque>
 #include <map>
@@ -28,7 +29,10 @@ namespace flow = tbb::flow;
 namespace {
 
 constexpr int kMaxPorts = 32;
+constexpr int kMaxSources = 64;
 const Packet kEmptyPacket;
+
+class FramePool;
 
 struct FrameState {
   Timestamp ts;
@@ -37,11 +41,68 @@ struct FrameState {
   std::unique_ptr<int64_t[]> ready_ns;          // per node: when it became ready
   std::vector<char> admitted;                   // per source (under the frames mutex)
   std::atomic<int> remaining{0};                // non-source nodes still to run
+  std::atomic<int> refs{0};
+  FramePool* pool = nullptr;
 };
-using Msg = std::shared_ptr<FrameState>;
+
+// Frame states are recycled, not freed: a frame costs no allocation once the pool is warm.
+class FramePool {
+ public:
+  FrameState* acquire();
+  void recycle(FrameState* s);
+
+ private:
+  std::mutex mu_;
+  std::vector<std::unique_ptr<FrameState>> all_;
+  std::vector<FrameState*> free_;
+};
+
+// A counted reference to a FrameState, the message every flow edge carries.
+class FrameRef {
+ public:
+  FrameRef() = default;
+  explicit FrameRef(FrameState* s) : s_(s) { s_->refs.fetch_add(1, std::memory_order_relaxed); }
+  FrameRef(const FrameRef& o) : s_(o.s_) {
+    if (s_) s_->refs.fetch_add(1, std::memory_order_relaxed);
+  }
+  FrameRef(FrameRef&& o) noexcept : s_(std::exchange(o.s_, nullptr)) {}
+  FrameRef& operator=(FrameRef o) noexcept {
+    std::swap(s_, o.s_);
+    return *this;
+  }
+  ~FrameRef() {
+    if (s_ && s_->refs.fetch_sub(1, std::memory_order_acq_rel) == 1) s_->pool->recycle(s_);
+  }
+  FrameState* operator->() const { return s_; }
+  FrameState& operator*() const { return *s_; }
+  explicit operator bool() const { return s_ != nullptr; }
+
+ private:
+  FrameState* s_ = nullptr;
+};
+
+FrameState* FramePool::acquire() {
+  std::lock_guard lock(mu_);
+  if (free_.empty()) {
+    all_.push_back(std::make_unique<FrameState>());
+    all_.back()->pool = this;
+    return all_.back().get();
+  }
+  FrameState* s = free_.back();
+  free_.pop_back();
+  return s;
+}
+
+void FramePool::recycle(FrameState* s) {
+  for (auto& p : s->slots) p = Packet();  // release payloads now, not at reuse
+  std::lock_guard lock(mu_);
+  free_.push_back(s);
+}
+
+using Msg = FrameRef;
 using Credits = int;  // a source pump's message: credits returned (0 = "a live frame arrived")
 
-using Worker = flow::function_node<Msg, Msg>;
+using Worker = flow::multifunction_node<Msg, std::tuple<Msg>>;
 using Gate = flow::multifunction_node<Msg, std::tuple<Msg>, flow::lightweight>;
 using Pump = flow::multifunction_node<Credits, std::tuple<Msg>>;
 
@@ -58,7 +119,7 @@ struct RtNode {
   std::vector<int> input_slots;  // -1: unconnected optional input
   int out_base = 0, n_out = 0;
   int deps = 0;
-  bool gated = false, sequenced = false;
+  bool gated = false, serial = false;
   int drop_capacity = 0;  // > 0: drop the oldest frame when more than this many wait
   std::vector<int> direct_succ;
   std::atomic<int> waiting{0};
@@ -66,7 +127,9 @@ struct RtNode {
   Histogram proc, wait;
 
   std::unique_ptr<Worker> worker;
-  std::unique_ptr<flow::sequencer_node<Msg>> seq;
+  // Serial nodes: the next frame to process, and early arrivals at frame % size.
+  int64_t next_frame = 0;
+  std::vector<Msg> early;
   std::unique_ptr<Gate> gate;
   std::unique_ptr<Pump> pump;
 
@@ -77,6 +140,7 @@ struct RtNode {
   bool live = false;
   int max_in_flight = 1, queue_capacity = 2;
   uint64_t admitted = 0;
+  std::vector<Packet> scratch;
   std::mutex live_mu;
   std::deque<LiveFrame> ring;
   bool capture_ended = false;
@@ -85,12 +149,11 @@ struct RtNode {
 
   flow::receiver<Msg>& entry() {
     if (gate) return *gate;
-    if (seq) return *seq;
     return *worker;
   }
   flow::sender<Msg>& exit() {
     if (pump) return flow::output_port<0>(*pump);
-    return *worker;
+    return flow::output_port<0>(*worker);
   }
 };
 
@@ -113,7 +176,10 @@ struct Scheduler::Impl {
   bool opened = false, closed = false;
 
   std::mutex frames_mu;
-  std::map<int64_t, Msg> frames;
+  // Frames in flight, at frame % size: no more than the sources' credits can be alive at once.
+  FramePool pool;  // before `frames`: references must die before the pool
+  std::vector<Msg> frames;
+  int live_frames = 0;
   int64_t end_frame = LLONG_MAX;
   int max_seen_in_flight = 0;
 
@@ -130,6 +196,10 @@ struct Scheduler::Impl {
 
   Impl(const ValidGraph& gr, RunOptions o) : graph(gr), opts(std::move(o)) {}
 
+  Msg* find_frame(int64_t f) {
+    Msg& m = frames[static_cast<size_t>(f) & (frames.size() - 1)];
+    return (m && m->ts.frame == f) ? &m : nullptr;
+  }
   void build_runtime();
   void wire(flow::graph& fg);
   void unwire();
@@ -138,7 +208,7 @@ struct Scheduler::Impl {
   void end_source(RtNode& s, Pump::output_ports_type& ports);
   void pump_body(RtNode& s, Credits c, Pump::output_ports_type& ports);
   void capture_loop(RtNode& s);
-  Msg run_node(RtNode& n, Msg st);
+  void run_node(RtNode& n, const Msg& st);
   void complete(FrameState& st);
   void record(RtNode& n, int64_t frame, int64_t t0, int64_t t1, int track);
   RunReport report() const;
@@ -161,6 +231,7 @@ void Scheduler::Impl::build_runtime() {
     nodes.push_back(std::move(rt));
   }
   if (sources.empty()) throw ConfigError(graph.file, "graph '" + graph.name + "' has no source node");
+  if (sources.size() > kMaxSources) throw ConfigError(graph.file, "graph '" + graph.name + "' has more than 64 sources");
   if (n_workers == 0) throw ConfigError(graph.file, "graph '" + graph.name + "' has only sources; add a sink");
   for (auto& rt : nodes) {
     std::set<int> preds;
@@ -185,13 +256,11 @@ void Scheduler::Impl::build_runtime() {
     }
     rt->deps += static_cast<int>(preds.size());
     rt->gated = rt->deps > 1 || rt->drop_capacity > 0;
-    bool in_order = !rt->gated;
-    for (int p : preds) {
-      const RtNode& pn = *nodes[p];
-      if (!pn.source && pn.cfg->spec->concurrency == Concurrency::parallel) in_order = false;
-      if (!rt->gated) nodes[p]->direct_succ.push_back(rt->index);
-    }
-    rt->sequenced = !rt->source && rt->cfg->spec->concurrency == Concurrency::serial && !in_order;
+    if (!rt->gated)
+      for (int p : preds) nodes[p]->direct_succ.push_back(rt->index);
+    // oneTBB does not keep arrival order between nodes (a bypassed task can wait in a deque while
+    // newer ones run), even from one serial node to the next, so serial nodes reorder themselves.
+    rt->serial = !rt->source && rt->cfg->spec->concurrency == Concurrency::serial;
     if (rt->source) {
       rt->max_in_flight = rt->cfg->max_in_flight;
       rt->queue_capacity = rt->cfg->queue_capacity;
@@ -208,13 +277,26 @@ void Scheduler::Impl::wire(flow::graph& fg) {
       continue;
     }
     const auto conc = n.cfg->spec->concurrency == Concurrency::parallel ? flow::unlimited : flow::serial;
-    n.worker = std::make_unique<Worker>(fg, conc, [this, &n](Msg st) { return run_node(n, std::move(st)); });
-    if (n.sequenced) {
-      n.seq = std::make_unique<flow::sequencer_node<Msg>>(fg, [](const Msg& m) {
-        return static_cast<size_t>(m->ts.frame);
-      });
-      flow::make_edge(*n.seq, *n.worker);
-    }
+    n.worker = std::make_unique<Worker>(fg, conc, [this, &n](const Msg& st, Worker::output_ports_type& ports) {
+      if (!n.serial) {
+        run_node(n, st);
+        std::get<0>(ports).try_put(st);
+        return;
+      }
+      if (st->ts.frame != n.next_frame) {  // early: wait for the frames before it
+        n.early[static_cast<size_t>(st->ts.frame) & (n.early.size() - 1)] = st;
+        return;
+      }
+      Msg cur = st;
+      for (;;) {
+        run_node(n, cur);
+        std::get<0>(ports).try_put(cur);
+        Msg& next = n.early[static_cast<size_t>(++n.next_frame) & (n.early.size() - 1)];
+        if (!next || next->ts.frame != n.next_frame) break;
+        cur = std::move(next);
+        next = Msg();
+      }
+    });
     if (n.gated) {
       n.gate = std::make_unique<Gate>(fg, flow::unlimited, [&n](Msg st, Gate::output_ports_type& ports) {
         if (st->pending[n.index].fetch_sub(1, std::memory_order_acq_rel) == 1) {
@@ -223,8 +305,7 @@ void Scheduler::Impl::wire(flow::graph& fg) {
           std::get<0>(ports).try_put(st);
         }
       });
-      if (n.seq) flow::make_edge(*n.gate, *n.seq);
-      else flow::make_edge(*n.gate, *n.worker);
+      flow::make_edge(*n.gate, *n.worker);
     }
   }
   for (auto& up : nodes) {
@@ -240,9 +321,8 @@ void Scheduler::Impl::wire(flow::graph& fg) {
       const Packet& value = st->slots[nodes[e.from_node]->out_base + e.from_output];
       {
         std::lock_guard lock(frames_mu);
-        auto it = frames.find(st->ts.frame + 1);
-        if (it != frames.end()) {
-          target = it->second;
+        if (Msg* next = find_frame(st->ts.frame + 1)) {
+          target = *next;
           target->slots[e.slot] = value;
         } else if (st->ts.frame + 1 < end_frame) {
           e.pending = value;
@@ -260,8 +340,8 @@ void Scheduler::Impl::unwire() {
   for (auto& e : prev_edges) e->adapter.reset();
   for (auto& n : nodes) {
     n->gate.reset();
-    n->seq.reset();
     n->worker.reset();
+    n->early.clear();
     n->pump.reset();
   }
 }
@@ -280,27 +360,36 @@ void Scheduler::Impl::on_error(const RtNode& n, int64_t frame, const std::string
 
 Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& outs) {
   std::lock_guard lock(frames_mu);
-  if (ts.frame >= end_frame) return nullptr;
-  Msg& st = frames[ts.frame];
-  if (!st) {
-    st = std::make_shared<FrameState>();
-    st->ts = ts;
-    st->slots.resize(n_slots);
-    st->pending = std::make_unique<std::atomic<int>[]>(nodes.size());
-    st->ready_ns = std::make_unique<int64_t[]>(nodes.size());
-    for (size_t i = 0; i < nodes.size(); ++i) st->pending[i].store(nodes[i]->deps, std::memory_order_relaxed);
-    st->admitted.assign(nodes.size(), 0);
-    st->remaining.store(n_workers, std::memory_order_relaxed);
+  if (ts.frame >= end_frame) return Msg();
+  Msg* found = find_frame(ts.frame);
+  if (!found) {
+    Msg& slot = frames[static_cast<size_t>(ts.frame) & (frames.size() - 1)];
+    if (slot)  // credits bound the frames alive, so this is a scheduler bug
+      throw std::logic_error("frame table overflow: frame " + std::to_string(ts.frame) + " meets frame " +
+                             std::to_string(slot->ts.frame) + " (refs " + std::to_string(slot->refs.load()) + ", remaining " + std::to_string(slot->remaining.load()) + ")");
+    slot = Msg(pool.acquire());
+    FrameState& st = *slot;
+    st.ts = ts;
+    st.slots.resize(n_slots);
+    if (!st.pending) {
+      st.pending = std::make_unique<std::atomic<int>[]>(nodes.size());
+      st.ready_ns = std::make_unique<int64_t[]>(nodes.size());
+    }
+    for (size_t i = 0; i < nodes.size(); ++i) st.pending[i].store(nodes[i]->deps, std::memory_order_relaxed);
+    st.admitted.assign(nodes.size(), 0);
+    st.remaining.store(n_workers, std::memory_order_relaxed);
     for (auto& e : prev_edges) {  // the producer already ran frame - 1 (or there is none)
       if (ts.frame == 0 || e->pending_frame == ts.frame - 1) {
-        st->slots[e->slot] = ts.frame == 0 ? Packet::empty(ts) : std::move(e->pending);
+        st.slots[e->slot] = ts.frame == 0 ? Packet::empty(ts) : std::move(e->pending);
         e->pending_frame = -1;
-        st->pending[e->to_node].fetch_sub(1, std::memory_order_relaxed);
+        st.pending[e->to_node].fetch_sub(1, std::memory_order_relaxed);
       }
     }
-    max_seen_in_flight = std::max(max_seen_in_flight, static_cast<int>(frames.size()));
+    max_seen_in_flight = std::max(max_seen_in_flight, ++live_frames);
     if (ts.frame == opts.warmup) measure_start_ns = now_ns();
+    found = &slot;
   }
+  Msg& st = *found;
   st->admitted[s.index] = 1;
   for (int o = 0; o < s.n_out; ++o) st->slots[s.out_base + o] = std::move(outs[o]);
   const int64_t t = now_ns();
@@ -315,8 +404,8 @@ void Scheduler::Impl::end_source(RtNode& s, Pump::output_ports_type& ports) {
   {
     std::lock_guard lock(frames_mu);
     end_frame = std::min(end_frame, s.next);
-    for (auto& [f, st] : frames)
-      if (f >= s.next && !st->admitted[s.index]) {
+    for (auto& st : frames)
+      if (st && st->ts.frame >= s.next && !st->admitted[s.index]) {
         for (int o = 0; o < s.n_out; ++o) st->slots[s.out_base + o] = Packet::empty(st->ts);
         for (int d : s.direct_succ) st->ready_ns[d] = now_ns();
         orphans.push_back(st);
@@ -329,7 +418,8 @@ void Scheduler::Impl::pump_body(RtNode& s, Credits c, Pump::output_ports_type& p
   s.credits += c;
   while (!s.ended && s.credits > 0) {
     if (stop.load() || s.next >= end_frame) return end_source(s, ports);
-    std::vector<Packet> outs(s.n_out);
+    std::vector<Packet>& outs = s.scratch;  // reused: admit() moves the packets out
+    outs.assign(s.n_out, Packet());
     Timestamp ts{s.next, now_ns(), 0.0};
     if (s.live) {
       std::lock_guard lock(s.live_mu);
@@ -407,7 +497,7 @@ void Scheduler::Impl::capture_loop(RtNode& s) {
   g->release_wait();
 }
 
-Msg Scheduler::Impl::run_node(RtNode& n, Msg st) {
+void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
   const int64_t t0 = now_ns();
   const int64_t frame = st->ts.frame;
   bool skip = frame >= error_frame.load(std::memory_order_relaxed);
@@ -448,7 +538,6 @@ Msg Scheduler::Impl::run_node(RtNode& n, Msg st) {
   }
   for (int d : n.direct_succ) st->ready_ns[d] = t1;
   if (st->remaining.fetch_sub(1, std::memory_order_acq_rel) == 1) complete(*st);
-  return st;
 }
 
 void Scheduler::Impl::record(RtNode& n, int64_t frame, int64_t t0, int64_t t1, int track) {
@@ -463,16 +552,18 @@ void Scheduler::Impl::complete(FrameState& st) {
     latency.add(t - st.ts.capture_ns);
     measured.fetch_add(1, std::memory_order_relaxed);
   }
-  std::vector<int> refill;
+  int refill[kMaxSources];
+  int n_refill = 0;
   {
     std::lock_guard lock(frames_mu);
     for (int s : sources)
-      if (st.admitted[s]) refill.push_back(s);
-    frames.erase(st.ts.frame);
+      if (st.admitted[s]) refill[n_refill++] = s;
+    frames[static_cast<size_t>(st.ts.frame) & (frames.size() - 1)] = Msg();
+    --live_frames;
     end_ns = t;
   }
   done.fetch_add(1, std::memory_order_relaxed);
-  for (int s : refill) nodes[s]->pump->try_put(1);
+  for (int i = 0; i < n_refill; ++i) nodes[refill[i]]->pump->try_put(1);
 }
 
 RunReport Scheduler::Impl::report() const {
@@ -536,7 +627,14 @@ RunReport Scheduler::run() {
   } else {
     for (auto& n : m.nodes) n->node->reset();
   }
-  m.frames.clear();
+  size_t credits = 2;
+  for (int s : m.sources) credits += m.nodes[s]->cfg->max_in_flight;
+  m.frames.assign(std::bit_ceil(credits), Msg());
+  m.live_frames = 0;
+  for (auto& n : m.nodes) {
+    n->next_frame = 0;
+    n->early.assign(m.frames.size(), Msg());
+  }
   m.end_frame = m.opts.max_frames >= 0 ? m.opts.max_frames + m.opts.warmup : LLONG_MAX;
   m.stop = false;
   m.error_frame = LLONG_MAX;
@@ -561,6 +659,13 @@ RunReport Scheduler::run() {
   arena.execute([&] {
     flow::graph fg;
     m.g = &fg;
+    struct Unwire {  // also when wait_for_all rethrows: flow nodes must go before the graph
+      Impl& m;
+      ~Unwire() {
+        m.unwire();
+        m.g = nullptr;
+      }
+    } unwire{m};
     m.wire(fg);
     for (int s : m.sources) {
       RtNode& n = *m.nodes[s];
@@ -573,8 +678,6 @@ RunReport Scheduler::run() {
     fg.wait_for_all();
     for (int s : m.sources)
       if (m.nodes[s]->capture.joinable()) m.nodes[s]->capture.join();
-    m.unwire();  // flow nodes must go before the graph they belong to
-    m.g = nullptr;
   });
   return m.report();
 }
