@@ -30,7 +30,8 @@ TEST(HandModel, FlexionBendsTowardsThePalmSide) {
   a.finger[1] = {0, 90, 0, 0};
   const HandSkeleton s = m.skeleton(a, p, 1.0);
   EXPECT_LT(s.joints[1][3].z, s.joints[1][0].z - 40);
-  EXPECT_NEAR(s.joints[1][1].z, s.joints[1][0].z - 34, 0.5);  // proximal phalanx points at the camera
+  EXPECT_NEAR(s.joints[1][1].z, s.joints[1][0].z - 34,
+              0.5);  // proximal phalanx points at the camera
 }
 
 TEST(HandModel, AbductionTowardsTheThumbIsPositive) {
@@ -61,7 +62,8 @@ TEST(Raster, CapsuleDepthMatchesGeometry) {
   buf.reset(cam);
   // A capsule along x at depth 500 mm with radius 10: the nearest surface is 490 mm away.
   ras.draw(Primitive::capsule({-50, 0, 500}, {50, 0, 500}, 10, kLabelPalm, 0), buf);
-  const float z = buf.depth.at<float>(static_cast<int>(cam.cy + 0.5), static_cast<int>(cam.cx + 0.5));
+  const float z =
+      buf.depth.at<float>(static_cast<int>(cam.cy + 0.5), static_cast<int>(cam.cx + 0.5));
   EXPECT_NEAR(z, 490.0, 0.05);
   EXPECT_EQ(buf.label.at<uint8_t>(240, 320), kLabelPalm);
   EXPECT_EQ(buf.label.at<uint8_t>(240, 500), 0);  // x = 500 px is beyond the capsule's end
@@ -74,7 +76,8 @@ TEST(Sequences, OcclusionScriptsFollowTheThesisFigures) {
   std::vector<unsigned> held;
   for (int64_t n = 0; n < s.frames(); ++n) {
     const HandFrame f = s.at(n);
-    if (f.holding && (held.empty() || held.back() != f.scripted_visible)) held.push_back(f.scripted_visible);
+    if (f.holding && (held.empty() || held.back() != f.scripted_visible))
+      held.push_back(f.scripted_visible);
   }
   // {01234} -> {4} -> {04} -> {014} -> {0124} -> {01234}
   const std::vector<unsigned> want = {0x1f, 0x10, 0x11, 0x13, 0x17, 0x1f};

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -27,7 +28,8 @@ TEST(SyntheticStereo, RectifiedPalmDisparityIsFBOverZ) {
   StereoConfig c;
   c.sequence = "palm_pose";
   const StereoSensor s(c);
-  const std::string path = (std::filesystem::temp_directory_path() / "handflow_synth_rig.yml").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "handflow_synth_rig.yml").string();
   write_stereo_rig(s.rig(), path);
   const StereoRig rig = read_stereo_rig(path);
   cv::Mat m1x, m1y, m2x, m2y;
@@ -45,14 +47,22 @@ TEST(SyntheticStereo, RectifiedPalmDisparityIsFBOverZ) {
     cv::remap(fr.right, R, m2x, m2y, cv::INTER_LINEAR);
     cv::cvtColor(L, gl, cv::COLOR_BGR2GRAY);
     cv::cvtColor(R, gr, cv::COLOR_BGR2GRAY);
+    // Match the skin texture, not the shading: the smooth shading and the specular highlight
+    // depend on the viewpoint and would bias the match (as they do with real cameras).
+    for (cv::Mat* g : {&gl, &gr}) {
+      cv::Mat f, low;
+      g->convertTo(f, CV_32F);
+      cv::GaussianBlur(f, low, cv::Size(0, 0), 2.0);
+      *g = f - low;
+    }
     const cv::Point2d pl = rectify(g.palm_center2d, rig.M1, rig.D1, rig.R1, rig.P1);
     const cv::Point2d pr = rectify(g.palm_center2d_right, rig.M2, rig.D2, rig.R2, rig.P2);
     const cv::Mat R1 = rig.R1;
-    const cv::Mat X = R1 * (cv::Mat_<double>(3, 1) << g.palm_center3d.x, g.palm_center3d.y,
-                            g.palm_center3d.z);
+    const cv::Mat X =
+        R1 * (cv::Mat_<double>(3, 1) << g.palm_center3d.x, g.palm_center3d.y, g.palm_center3d.z);
     const double expected = f * B / X.at<double>(2);
-    EXPECT_NEAR(pl.y, pr.y, 0.05);                  // rows aligned
-    EXPECT_NEAR(pl.x - pr.x, expected, 0.05);       // the truth itself is consistent
+    EXPECT_NEAR(pl.y, pr.y, 0.05);             // rows aligned
+    EXPECT_NEAR(pl.x - pr.x, expected, 0.05);  // the truth itself is consistent
     // Match a 21x21 patch of the palm (about 1 cm, where the palm's curvature changes the depth by
     // well under a millimetre) along the rectified row.
     const int h = 10;
@@ -71,6 +81,8 @@ TEST(SyntheticStereo, RectifiedPalmDisparityIsFBOverZ) {
     }
     const double xr = x0 + best.x + sub + (pl.x - cvRound(pl.x));
     EXPECT_NEAR(pl.x - xr, expected, 0.5) << "frame " << n << " Z " << X.at<double>(2);
+    std::printf("palm at Z %.1f mm: disparity %.3f px measured, f*B/Z %.3f px\n", X.at<double>(2),
+                pl.x - xr, expected);
     ++checked;
   }
   EXPECT_EQ(checked, 2);
