@@ -262,6 +262,11 @@ TEST(ReferenceOps, PalmFullMatchesNaiveInterpreter) {
   compare_with_reference(path);
 }
 
+std::vector<uint8_t> read_model(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 template <typename T>
 T read_at(const std::vector<uint8_t>& bytes, size_t pos) {
   if (pos + sizeof(T) > bytes.size()) throw std::out_of_range("read_at");
@@ -284,8 +289,7 @@ size_t first_opcode_field(const std::vector<uint8_t>& bytes) {
 
 TEST(XnnModelErrors, RejectsAnUnsupportedOperator) {
   HANDFLOW_REQUIRE_MODEL(path, "hand_landmark_lite.tflite");
-  std::ifstream in(path, std::ios::binary);
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+  std::vector<uint8_t> bytes = read_model(path);
   const size_t pos = first_opcode_field(bytes);
   ASSERT_NE(pos, 0u);
   const int32_t kSquaredDifference = 99;
@@ -296,6 +300,41 @@ TEST(XnnModelErrors, RejectsAnUnsupportedOperator) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("op#99 is not supported"), std::string::npos) << e.what();
   }
+}
+
+// Regression: one operator input byte changed (tensor 119 -> 118) leaves a branch whose result
+// nobody reads; XNNPACK asserted on it before dead operators were dropped.
+TEST(XnnModelErrors, DropsOperatorsWhoseResultIsUnused) {
+  HANDFLOW_REQUIRE_MODEL(path, "hand_landmark_lite.tflite");
+  std::vector<uint8_t> bytes = read_model(path);
+  constexpr size_t kInputIndexByte = 2034020;  // in the sha256-pinned file
+  ASSERT_GT(bytes.size(), kInputIndexByte);
+  ASSERT_EQ(bytes[kInputIndexByte], 119);
+  bytes[kInputIndexByte] = 118;
+  XnnModel model(TfliteModel::from_bytes(bytes), 1);
+  model.invoke();
+  for (float v : model.output(0)) EXPECT_TRUE(std::isfinite(v));
+}
+
+// Parseable but damaged models either build and run or throw std::runtime_error.
+TEST(XnnModelErrors, SurvivesDamagedModels) {
+  HANDFLOW_REQUIRE_MODEL(path, "palm_detection_lite.tflite");
+  const std::vector<uint8_t> full = read_model(path);
+  std::mt19937 rng(11);
+  int built = 0;
+  for (int round = 0; round < 60; ++round) {
+    std::vector<uint8_t> bytes = full;
+    for (int k = 0; k < 3; ++k) {  // the subgraph's tables are in the last 64 KB
+      bytes[full.size() - 1 - rng() % std::min<size_t>(full.size(), 65536)] ^= 1u << (rng() % 8);
+    }
+    try {
+      XnnModel model(TfliteModel::from_bytes(bytes), 1);
+      model.invoke();
+      ++built;
+    } catch (const std::runtime_error&) {
+    }
+  }
+  EXPECT_GT(built, 0);
 }
 
 }  // namespace

@@ -1,0 +1,169 @@
+#include "nodes/eval/evaluator.hpp"
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <unistd.h>
+
+#include "core/plugin.hpp"
+#include "core/registry.hpp"
+#include "core/scheduler.hpp"
+
+namespace hf::eval {
+namespace {
+
+std::map<std::string, Evaluator>& evaluators() {
+  static std::map<std::string, Evaluator> e;
+  return e;
+}
+
+// Where eval_collect sinks put their packets, by key; one key per collecting sink.
+struct Store {
+  std::mutex mu;
+  std::map<std::string, std::map<int64_t, Packet>> by_key;
+};
+Store& store() {
+  static Store s;
+  return s;
+}
+
+// eval_collect: a sink that keeps every packet for run_collect().
+struct CollectParams {
+  std::string key;
+};
+class Collect final : public Node {
+ public:
+  using Params = CollectParams;
+  static NodeSpec spec() {
+    return SpecBuilder<Collect>("eval_collect", "eval")
+        .summary("Keeps every packet it receives for an evaluation (added by `handflow eval`).")
+        .input<AnyType>("in", "any packet")
+        .param(&Params::key, "key", "where the packets are kept")
+        .parallel()
+        .build();
+  }
+  explicit Collect(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override {
+    std::lock_guard lock(store().mu);
+    store().by_key[p_.key][ctx.frame()] = ctx.input(0);
+  }
+
+ private:
+  Params p_;
+};
+HF_REGISTER_NODE(Collect)
+
+int cmd_eval(const std::vector<std::string>& args) {
+  std::vector<std::string> rest;
+  bool quick = false;
+  for (const auto& a : args) {
+    if (a == "--quick") quick = true;
+    else rest.push_back(a);
+  }
+  EvalOptions opts;
+  opts.graph = parse_graph_args(rest, {"--set", "--swap", "--plugin", "--threads", "--json"});
+  opts.quick = quick;
+  opts.log = &std::cerr;
+  const GraphConfig g = load_graph_file(opts.graph.graph);
+  const Evaluator* e = find_evaluator(g.name);
+  if (!e) {
+    std::string known;
+    for (const auto& [name, _] : evaluators()) known += " " + name;
+    throw ConfigError(g.file, "no evaluation for graph '" + g.name + "'; graphs with one:" + known);
+  }
+  const Metrics m = e->run(opts);
+  std::printf("%-44s %12s  %-10s %s\n", "metric", "value", "target", "");
+  nlohmann::json metrics = nlohmann::json::object();
+  for (const auto& [name, v] : m) {
+    std::printf("%-44s %12.4f  %-10s %s%s\n", name.c_str(), v.value, v.target.c_str(),
+                v.target.empty() ? "" : (meets(v.value, v.target) ? "ok" : "MISSED"),
+                v.note.empty() ? "" : ("  (" + v.note + ")").c_str());
+    metrics[name] = v.value;
+  }
+  if (!opts.graph.json.empty()) {
+    const std::string tmp = opts.graph.json + ".partial";
+    {
+      std::ofstream out(tmp);
+      if (!out) throw RuntimeError("cannot write " + opts.graph.json);
+      out << nlohmann::json{{"graph", g.name}, {"metrics", metrics}}.dump(2) << "\n";
+    }
+    std::filesystem::rename(tmp, opts.graph.json);
+  }
+  return kExitOk;
+}
+
+HF_REGISTER_COMMAND("eval", "eval GRAPH [--json FILE] [--quick] [--set ...] [--swap ...]",
+                    "evaluate a documented system's graph against ground truth (synthetic and real data)", cmd_eval)
+
+}  // namespace
+
+void register_evaluator(Evaluator e) {
+  const std::string name = e.graph_name;
+  evaluators()[name] = std::move(e);
+}
+
+const Evaluator* find_evaluator(const std::string& graph_name) {
+  auto it = evaluators().find(graph_name);
+  return it == evaluators().end() ? nullptr : &it->second;
+}
+
+bool meets(double value, const std::string& target) {
+  if (target.size() < 3) return true;
+  const double x = std::stod(target.substr(2));
+  if (target.rfind("<=", 0) == 0) return value <= x;
+  if (target.rfind(">=", 0) == 0) return value >= x;
+  if (target.rfind("==", 0) == 0) return value == x;
+  return true;
+}
+
+Collected run_collect(const EvalOptions& opts, const std::vector<std::string>& sets,
+                      const std::vector<std::string>& ports, int64_t max_frames) {
+  static std::atomic<int> run_id{0};
+  load_plugins_from_env();
+  for (const auto& p : opts.graph.plugins) load_plugin(p);
+  GraphConfig g = load_graph_file(opts.graph.graph);
+  for (const auto& p : g.plugins) load_plugin(p);
+  for (const auto& s : opts.graph.swaps) apply_swap(g, s, nullptr);
+  for (const auto& s : opts.graph.sets) apply_set(g, s);
+  for (const auto& s : sets) apply_set(g, s);
+  const std::string prefix = "run" + std::to_string(run_id++) + ":";
+  for (const auto& port : ports) {
+    NodeConfig c;
+    c.id = "eval_collect_" + std::to_string(&port - ports.data());
+    c.type = "eval_collect";
+    c.location = c.type_location = "eval";
+    c.params.push_back({"key", {prefix + port, "eval"}});
+    InputConfig in;
+    in.port = "in";
+    in.location = "eval: " + port;
+    const auto dot = port.rfind('.');
+    if (dot == std::string::npos) throw ConfigError("eval: port '" + port + "' must be node.port");
+    in.from_node = port.substr(0, dot);
+    in.from_port = port.substr(dot + 1);
+    c.inputs.push_back(in);
+    g.nodes.push_back(std::move(c));
+  }
+  const ValidGraph vg = validate(g, Registry::global());
+  RunOptions ro;
+  ro.threads = opts.graph.threads;
+  ro.max_frames = max_frames;
+  ro.out_dir = std::filesystem::temp_directory_path() / ("handflow-eval-" + std::to_string(getpid()));
+  Scheduler s(vg, ro);
+  const RunReport r = s.run();
+  const std::string close_errors = s.close();
+  if (!r.error.empty()) throw RuntimeError(r.error);
+  if (!close_errors.empty()) throw RuntimeError(close_errors);
+  Collected out(r.frames_total);
+  std::lock_guard lock(store().mu);
+  for (const auto& port : ports) {
+    auto& frames = store().by_key[prefix + port];
+    for (auto& [f, p] : frames)
+      if (f >= 0 && static_cast<size_t>(f) < out.size()) out[f][port] = std::move(p);
+    store().by_key.erase(prefix + port);
+  }
+  return out;
+}
+
+}  // namespace hf::eval
