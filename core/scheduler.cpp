@@ -19,6 +19,7 @@
 #include <climits>
 #include <deque>
 #include <map>
+#include <unordered_map>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -176,9 +177,10 @@ struct Scheduler::Impl {
   bool opened = false, closed = false;
 
   std::mutex frames_mu;
-  // Frames in flight, at frame % size: no more than the sources' credits can be alive at once.
   FramePool pool;  // before `frames`: references must die before the pool
-  std::vector<Msg> frames;
+  // Frames in flight by index. Credits bound how many are alive, but not their span: a frame can
+  // wait in a parallel node while later ones finish, so this is a map, not a ring.
+  std::unordered_map<int64_t, Msg> frames;
   int live_frames = 0;
   int64_t end_frame = LLONG_MAX;
   int max_seen_in_flight = 0;
@@ -197,8 +199,8 @@ struct Scheduler::Impl {
   Impl(const ValidGraph& gr, RunOptions o) : graph(gr), opts(std::move(o)) {}
 
   Msg* find_frame(int64_t f) {
-    Msg& m = frames[static_cast<size_t>(f) & (frames.size() - 1)];
-    return (m && m->ts.frame == f) ? &m : nullptr;
+    auto it = frames.find(f);
+    return it == frames.end() ? nullptr : &it->second;
   }
   void build_runtime();
   void wire(flow::graph& fg);
@@ -363,10 +365,7 @@ Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& 
   if (ts.frame >= end_frame) return Msg();
   Msg* found = find_frame(ts.frame);
   if (!found) {
-    Msg& slot = frames[static_cast<size_t>(ts.frame) & (frames.size() - 1)];
-    if (slot)  // credits bound the frames alive, so this is a scheduler bug
-      throw std::logic_error("frame table overflow: frame " + std::to_string(ts.frame) + " meets frame " +
-                             std::to_string(slot->ts.frame) + " (refs " + std::to_string(slot->refs.load()) + ", remaining " + std::to_string(slot->remaining.load()) + ")");
+    Msg& slot = frames[ts.frame];
     slot = Msg(pool.acquire());
     FrameState& st = *slot;
     st.ts = ts;
@@ -404,8 +403,8 @@ void Scheduler::Impl::end_source(RtNode& s, Pump::output_ports_type& ports) {
   {
     std::lock_guard lock(frames_mu);
     end_frame = std::min(end_frame, s.next);
-    for (auto& st : frames)
-      if (st && st->ts.frame >= s.next && !st->admitted[s.index]) {
+    for (auto& [f, st] : frames)
+      if (f >= s.next && !st->admitted[s.index]) {
         for (int o = 0; o < s.n_out; ++o) st->slots[s.out_base + o] = Packet::empty(st->ts);
         for (int d : s.direct_succ) st->ready_ns[d] = now_ns();
         orphans.push_back(st);
@@ -558,7 +557,7 @@ void Scheduler::Impl::complete(FrameState& st) {
     std::lock_guard lock(frames_mu);
     for (int s : sources)
       if (st.admitted[s]) refill[n_refill++] = s;
-    frames[static_cast<size_t>(st.ts.frame) & (frames.size() - 1)] = Msg();
+    frames.erase(st.ts.frame);
     --live_frames;
     end_ns = t;
   }
@@ -629,11 +628,12 @@ RunReport Scheduler::run() {
   }
   size_t credits = 2;
   for (int s : m.sources) credits += m.nodes[s]->cfg->max_in_flight;
-  m.frames.assign(std::bit_ceil(credits), Msg());
+  m.frames.clear();
+  m.frames.reserve(2 * credits);
   m.live_frames = 0;
-  for (auto& n : m.nodes) {
+  for (auto& n : m.nodes) {  // early frames at a serial node are all alive: credits bound their span
     n->next_frame = 0;
-    n->early.assign(m.frames.size(), Msg());
+    n->early.assign(std::bit_ceil(credits), Msg());
   }
   m.end_frame = m.opts.max_frames >= 0 ? m.opts.max_frames + m.opts.warmup : LLONG_MAX;
   m.stop = false;
