@@ -33,6 +33,12 @@ void Histogram::add(int64_t ns) {
   }
 }
 
+void Histogram::add_exclusive(int64_t ns) {
+  auto& c = counts_[bucket(ns)];
+  c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  if (ns > max_.load(std::memory_order_relaxed)) max_.store(ns, std::memory_order_relaxed);
+}
+
 uint64_t Histogram::count() const {
   uint64_t n = 0;
   for (const auto& c : counts_) n += c.load(std::memory_order_relaxed);

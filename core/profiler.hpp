@@ -23,6 +23,9 @@ class Histogram {
 
   // One relaxed increment (plus a rare CAS for a new maximum): cheap on the hot path.
   void add(int64_t ns);
+  // The same for a histogram only one thread writes at a time (a serial node's): no locked
+  // instruction at all.
+  void add_exclusive(int64_t ns);
   uint64_t count() const;
   int64_t max() const { return max_.load(std::memory_order_relaxed); }
   // q in [0, 1]; 0 when empty.

@@ -104,6 +104,7 @@ using Msg = FrameRef;
 using Credits = int;  // a source pump's message: credits returned (0 = "a live frame arrived")
 
 using Worker = flow::multifunction_node<Msg, std::tuple<Msg>>;
+using ParallelWorker = flow::function_node<Msg, Msg>;
 using Gate = flow::multifunction_node<Msg, std::tuple<Msg>, flow::lightweight>;
 using Pump = flow::multifunction_node<Credits, std::tuple<Msg>>;
 
@@ -127,7 +128,8 @@ struct RtNode {
   std::atomic<uint64_t> calls{0}, drops{0};
   Histogram proc, wait;
 
-  std::unique_ptr<Worker> worker;
+  std::unique_ptr<Worker> worker;  // serial nodes
+  std::unique_ptr<ParallelWorker> parallel_worker;
   // Serial nodes: the next frame to process, and early arrivals at frame % size.
   int64_t next_frame = 0;
   std::vector<Msg> early;
@@ -150,10 +152,15 @@ struct RtNode {
 
   flow::receiver<Msg>& entry() {
     if (gate) return *gate;
+    return worker_entry();
+  }
+  flow::receiver<Msg>& worker_entry() {
+    if (parallel_worker) return *parallel_worker;
     return *worker;
   }
   flow::sender<Msg>& exit() {
     if (pump) return flow::output_port<0>(*pump);
+    if (parallel_worker) return *parallel_worker;
     return flow::output_port<0>(*worker);
   }
 };
@@ -278,27 +285,28 @@ void Scheduler::Impl::wire(flow::graph& fg) {
                                       [this, &n](Credits c, Pump::output_ports_type& ports) { pump_body(n, c, ports); });
       continue;
     }
-    const auto conc = n.cfg->spec->concurrency == Concurrency::parallel ? flow::unlimited : flow::serial;
-    n.worker = std::make_unique<Worker>(fg, conc, [this, &n](const Msg& st, Worker::output_ports_type& ports) {
-      if (!n.serial) {
+    if (!n.serial) {  // a function_node hands its output on by task bypass: the cheapest hop
+      n.parallel_worker = std::make_unique<ParallelWorker>(fg, flow::unlimited, [this, &n](const Msg& st) {
         run_node(n, st);
-        std::get<0>(ports).try_put(st);
-        return;
-      }
-      if (st->ts.frame != n.next_frame) {  // early: wait for the frames before it
-        n.early[static_cast<size_t>(st->ts.frame) & (n.early.size() - 1)] = st;
-        return;
-      }
-      Msg cur = st;
-      for (;;) {
-        run_node(n, cur);
-        std::get<0>(ports).try_put(cur);
-        Msg& next = n.early[static_cast<size_t>(++n.next_frame) & (n.early.size() - 1)];
-        if (!next || next->ts.frame != n.next_frame) break;
-        cur = std::move(next);
-        next = Msg();
-      }
-    });
+        return st;
+      });
+    } else {
+      n.worker = std::make_unique<Worker>(fg, flow::serial, [this, &n](const Msg& st, Worker::output_ports_type& ports) {
+        if (st->ts.frame != n.next_frame) {  // early: wait for the frames before it
+          n.early[static_cast<size_t>(st->ts.frame) & (n.early.size() - 1)] = st;
+          return;
+        }
+        Msg cur = st;
+        for (;;) {
+          run_node(n, cur);
+          std::get<0>(ports).try_put(cur);
+          Msg& next = n.early[static_cast<size_t>(++n.next_frame) & (n.early.size() - 1)];
+          if (!next || next->ts.frame != n.next_frame) break;
+          cur = std::move(next);
+          next = Msg();
+        }
+      });
+    }
     if (n.gated) {
       n.gate = std::make_unique<Gate>(fg, flow::unlimited, [&n](Msg st, Gate::output_ports_type& ports) {
         if (st->pending[n.index].fetch_sub(1, std::memory_order_acq_rel) == 1) {
@@ -307,7 +315,7 @@ void Scheduler::Impl::wire(flow::graph& fg) {
           std::get<0>(ports).try_put(st);
         }
       });
-      flow::make_edge(*n.gate, *n.worker);
+      flow::make_edge(*n.gate, n.worker_entry());
     }
   }
   for (auto& up : nodes) {
@@ -343,6 +351,7 @@ void Scheduler::Impl::unwire() {
   for (auto& n : nodes) {
     n->gate.reset();
     n->worker.reset();
+    n->parallel_worker.reset();
     n->early.clear();
     n->pump.reset();
   }
@@ -528,10 +537,18 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
   }
   const int64_t t1 = now_ns();
   if (!skip) {
-    n.calls.fetch_add(1, std::memory_order_relaxed);
-    if (frame >= opts.warmup) {
-      n.proc.add(t1 - t0);
-      n.wait.add(t0 - st->ready_ns[n.index]);
+    if (n.serial) {  // one frame at a time: plain stores, no locked instructions on the hot path
+      n.calls.store(n.calls.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      if (frame >= opts.warmup) {
+        n.proc.add_exclusive(t1 - t0);
+        n.wait.add_exclusive(t0 - st->ready_ns[n.index]);
+      }
+    } else {
+      n.calls.fetch_add(1, std::memory_order_relaxed);
+      if (frame >= opts.warmup) {
+        n.proc.add(t1 - t0);
+        n.wait.add(t0 - st->ready_ns[n.index]);
+      }
     }
     if (tracer) tracer->record(tbb::this_task_arena::current_thread_index(), {n.index, frame, t0, t1});
   }
