@@ -189,7 +189,8 @@ struct Scheduler::Impl {
   // wait in a parallel node while later ones finish, so this is a map, not a ring.
   std::unordered_map<int64_t, Msg> frames;
   int live_frames = 0;
-  int64_t end_frame = LLONG_MAX;
+  // The first frame not to admit. Written under frames_mu; pumps also read it without the lock.
+  std::atomic<int64_t> end_frame{LLONG_MAX};
   int max_seen_in_flight = 0;
 
   std::atomic<bool> stop{false};
@@ -411,7 +412,7 @@ void Scheduler::Impl::end_source(RtNode& s, Pump::output_ports_type& ports) {
   std::vector<Msg> orphans;  // frames other sources admitted that this one will never fill
   {
     std::lock_guard lock(frames_mu);
-    end_frame = std::min(end_frame, s.next);
+    end_frame = std::min(end_frame.load(), s.next);
     for (auto& [f, st] : frames)
       if (f >= s.next && !st->admitted[s.index]) {
         for (int o = 0; o < s.n_out; ++o) st->slots[s.out_base + o] = Packet::empty(st->ts);
