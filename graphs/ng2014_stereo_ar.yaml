@@ -1,0 +1,74 @@
+# The stereo AR system of Ng, Tan, Wong (../shared/seeds/000_..., Sec. III): a 5 cm cube and
+# 10 cm axes registered on the palm by the 6DOF hand pose.
+#   camera (synthetic_stereo, writes its true rig to <out>/stereo_rig.yml at open(), before the
+#   other nodes open) -> per view: stereo_rectify -> skin_mask (eq. (1)) -> hand_contour ->
+#   hand_features; both views -> stereo_triangulate (eq. (2)) -> hand_pose (steps 1-7, eq. (3))
+#   -> ar_render -> video + pose JSONL.
+# Calibration: the nodes' `calibration: stereo_rig.yml` is looked up first under the run's output
+# folder (where camera.calibration_out put it), then as given. With a real rig calibrated by
+# graphs/calibrate_stereo.yaml, set the three calibration params to
+# out/calibrate_stereo/stereo_calib.yml and swap the camera for video sources.
+# Skin parameters: eq. (1)'s Cb >= 77 also takes the synthetic room's wooden desk, door and shelf
+# (Cb ~105-110, the hand ~118-126), which join the forearm into one blob, so cb_min is 108 here;
+# the opening (13 px) cuts the thin skin-coloured book spines off the fingers. The paper's exact
+# ranges: --set skin_left.cb_min=77 --set skin_right.cb_min=77.
+# Disparities are refined by patch correlation (points.refine_px: 6; 0 = the paper's feature
+# disparities only). Scenes where a face is larger than the hand: hand_contour select:
+# finger_defects (see nodes/skin/hand_contour.hpp).
+graph: ng2014_stereo_ar
+nodes:
+  - id: camera
+    type: synthetic_stereo
+    params: { sequence: palm_pose, calibration_out: stereo_rig.yml }
+  - id: rect_left
+    type: stereo_rectify
+    inputs: { image: camera.left }
+    params: { calibration: stereo_rig.yml, view: left }
+  - id: rect_right
+    type: stereo_rectify
+    inputs: { image: camera.right }
+    params: { calibration: stereo_rig.yml, view: right }
+  - id: skin_left
+    type: skin_mask
+    inputs: { image: rect_left.image }
+    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 13, close_px: 9 }
+  - id: skin_right
+    type: skin_mask
+    inputs: { image: rect_right.image }
+    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 13, close_px: 9 }
+  - id: contour_left
+    type: hand_contour
+    inputs: { mask: skin_left.mask }
+    params: { min_perimeter: 100, min_area: 300 }
+  - id: contour_right
+    type: hand_contour
+    inputs: { mask: skin_right.mask }
+    params: { min_perimeter: 100, min_area: 300 }
+  - id: features_left
+    type: hand_features
+    inputs: { contour: contour_left.contour }
+    params: { defect_depth_px: 20 }
+  - id: features_right
+    type: hand_features
+    inputs: { contour: contour_right.contour }
+    params: { defect_depth_px: 20 }
+  - id: points
+    type: stereo_triangulate
+    inputs: { left: features_left.features, right: features_right.features,
+              left_image: rect_left.image, right_image: rect_right.image }
+    params: { calibration: stereo_rig.yml, refine_px: 6 }
+  - id: pose
+    type: hand_pose
+    inputs: { points: points.points }
+    params: { calibration: stereo_rig.yml, cube_mm: 50, axes_mm: 100 }
+  - id: render
+    type: ar_render
+    inputs: { image: rect_left.image, pose: pose.pose, features: features_left.features }
+  - id: video
+    type: video_writer
+    inputs: { image: render.image }
+    params: { path: ng2014_ar.avi }
+  - id: pose_log
+    type: jsonl_writer
+    inputs: { in: pose.pose }
+    params: { path: pose.jsonl }

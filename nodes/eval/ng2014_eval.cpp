@@ -1,0 +1,140 @@
+// `handflow eval graphs/ng2014_stereo_ar.yaml`: accuracy of the stereo AR system (Ng, Tan, Wong,
+// 000_..., Sec. III-D, Sec. IV) on synthetic_stereo.
+//
+// The reference pose is the paper's own hand coordinate system built from the true 3D points:
+// O = the true palm centre (on the palm surface facing the camera), X = the true middle fingertip,
+// A = the true thumb tip, all mapped into the rectified left camera frame by the true rig's R1
+// (the frame eq. (2) reconstructs in). The true rig is rebuilt from the graph's camera parameters
+// (baseline_mm, distortion), so a graph running on an estimated calibration is charged for its
+// calibration error. Metrics (frames where the hand is present and a pose was produced):
+//   pose_translation_error_mm.median   |t - O|
+//   pose_rotation_error_deg.median     angle of R_true^T R
+//   palm_middle_distance_error_mm.median  | |X - O|_estimated - |X - O|_true |
+//   cube_reprojection_error_px.median  mean distance of the 8 drawn cube corners to the true cube's
+//                                      projection with P1
+//   detection_rate.palm_pose           frames with a pose / frames with a hand (reported only)
+//   false_hand_rate.no_hand / .distractors  frames with a pose / frames (no hand in the scene)
+#include "nodes/eval/ng2014_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+#include "nodes/ar/hand_pose.hpp"
+#include "nodes/synth/ground_truth.hpp"
+#include "nodes/synth/stereo_rig.hpp"
+
+namespace hf::eval {
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The camera node's value of `param` in the graph file after the user's --set, or `def`.
+double camera_param(const EvalOptions& opts, const std::string& param, double def) {
+  GraphConfig g = load_graph_file(opts.graph.graph);
+  for (const auto& s : opts.graph.sets) apply_set(g, s);
+  for (const auto& n : g.nodes) {
+    if (n.type != "synthetic_stereo") continue;
+    double v = def;
+    for (const auto& [k, src] : n.params)
+      if (k == param) v = std::stod(src.text);
+    return v;
+  }
+  return def;
+}
+
+cv::Vec3d to_rect(const cv::Matx33d& R1, const cv::Point3d& p) { return R1 * cv::Vec3d(p); }
+
+}  // namespace
+
+Ng2014Errors ng2014_frame_errors(const HandFramePose& pose, const synth::GroundTruth& truth,
+                                 const cv::Matx33d& R1, const cv::Matx34d& P1, double cube_mm) {
+  Ng2014Errors e;
+  const cv::Vec3d O = to_rect(R1, truth.palm_center3d);
+  const cv::Vec3d X = to_rect(R1, truth.fingers[2].joints3d[3]);
+  const cv::Vec3d A = to_rect(R1, truth.fingers[0].joints3d[3]);
+  cv::Matx33d R_true;
+  if (!nodes::hand_axes(O, X, A, R_true)) return e;
+  e.valid = true;
+  e.translation_mm = cv::norm(pose.t - O);
+  const cv::Matx33d d = R_true.t() * pose.R;
+  const double c = std::clamp((cv::trace(d) - 1) / 2, -1.0, 1.0);
+  e.rotation_deg = std::acos(c) * 180 / CV_PI;
+  e.palm_middle_mm = std::abs(pose.palm_middle_mm - cv::norm(X - O));
+  const auto corners = nodes::cube_corners(cube_mm);
+  double sum = 0;
+  for (int i = 0; i < 8; ++i)
+    sum += cv::norm(pose.cube2d[i] - nodes::project(P1, R_true * corners[i] + O));
+  e.cube_px = sum / 8;
+  return e;
+}
+
+Metrics ng2014_evaluate(const EvalOptions& opts) {
+  std::ostream* log = opts.log;
+  const synth::StereoRig rig = synth::make_stereo_rig(camera_param(opts, "baseline_mm", 60),
+                                                      camera_param(opts, "distortion", 1));
+  cv::Mat r1, p1;
+  rig.R1.convertTo(r1, CV_64F);
+  rig.P1.convertTo(p1, CV_64F);
+  const cv::Matx33d R1(r1.ptr<double>());
+  const cv::Matx34d P1(p1.ptr<double>());
+  const int64_t pose_frames = opts.quick ? 150 : -1;
+  const int64_t empty_frames = opts.quick ? 30 : -1;
+
+  Metrics m;
+  std::vector<double> et, er, ed, ec;
+  int present = 0, found = 0;
+  {
+    if (log) *log << "ng2014: palm_pose\n";
+    const Collected c = run_collect(opts, {"camera.sequence=palm_pose"},
+                                    {"camera.truth", "pose.pose"}, pose_frames);
+    for (const auto& f : c) {
+      const auto t = f.find("camera.truth");
+      if (t == f.end() || !t->second.holds<synth::GroundTruth>()) continue;
+      const auto& truth = t->second.get<synth::GroundTruth>();
+      if (!truth.hand_present) continue;
+      ++present;
+      const auto p = f.find("pose.pose");
+      if (p == f.end() || !p->second.holds<HandFramePose>()) continue;
+      ++found;
+      const Ng2014Errors e = ng2014_frame_errors(p->second.get<HandFramePose>(), truth, R1, P1, 50);
+      if (!e.valid) continue;
+      et.push_back(e.translation_mm);
+      er.push_back(e.rotation_deg);
+      ed.push_back(e.palm_middle_mm);
+      ec.push_back(e.cube_px);
+    }
+  }
+  const std::string n = std::to_string(et.size()) + " frames with a pose";
+  m["pose_translation_error_mm.median"] = {median(et), "<= 5", n};
+  m["pose_rotation_error_deg.median"] = {median(er), "<= 3", n};
+  m["palm_middle_distance_error_mm.median"] = {median(ed), "<= 5", "paper: 10 cm checked by eye"};
+  m["cube_reprojection_error_px.median"] = {median(ec), "<= 3", n};
+  m["detection_rate.palm_pose"] = {present ? static_cast<double>(found) / present : 0.0, "",
+                                   std::to_string(present) + " frames with a hand"};
+  for (const std::string seq : {"no_hand", "distractors"}) {
+    if (log) *log << "ng2014: " << seq << "\n";
+    const Collected c = run_collect(opts, {"camera.sequence=" + seq}, {"pose.pose"}, empty_frames);
+    int hands = 0;
+    for (const auto& f : c) {
+      const auto p = f.find("pose.pose");
+      if (p != f.end() && p->second.holds<HandFramePose>()) ++hands;
+    }
+    m["false_hand_rate." + seq] = {c.empty() ? 0.0 : static_cast<double>(hands) / c.size(), "== 0",
+                                   std::to_string(c.size()) + " frames"};
+  }
+  return m;
+}
+
+HF_REGISTER_EVALUATOR("ng2014_stereo_ar",
+                      "Ng, Tan, Wong stereo AR: hand pose, palm-middle distance, cube "
+                      "reprojection on palm_pose; false hands on no_hand and distractors",
+                      ng2014_evaluate)
+
+}  // namespace hf::eval

@@ -1,0 +1,23 @@
+// Convex hull and convexity defects of a contour (Ng, Tan, Wong, 000_..., Sec. III-C): the defects
+// whose farthest point lies more than `min_depth_px` from the hull, in contour order. Shared by
+// hand_contour (choosing the hand among skin blobs) and hand_features (fingertips).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace hf::nodes {
+
+struct Defect {
+  int start = 0, end = 0, far = 0;  // contour indices
+  double depth = 0;                 // px
+};
+
+struct Convexity {
+  std::vector<int> hull;  // contour indices of the hull vertices, ascending
+  std::vector<Defect> deep;
+};
+
+Convexity convexity(const std::vector<cv::Point>& contour, double min_depth_px);
+
+}  // namespace hf::nodes

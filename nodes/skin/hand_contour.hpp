@@ -1,0 +1,43 @@
+// hand_contour: the hand candidate of one view (Ng, Tan, Wong, 000_..., Sec. III-B). Among the
+// outer contours of the skin mask, only those with perimeter > min_perimeter (100 px) and area >
+// min_area (300 px^2) are candidates; none = an empty packet ("no hand").
+//   select: largest_perimeter — the paper's rule: the candidate with the largest perimeter.
+//   select: finger_defects — for scenes where another skin region (a face) is larger than the
+//     hand: the candidate with the most convexity defects deeper than defect_depth_px (the gaps
+//     between spread fingers; a face or arm has none or one), largest perimeter on ties; a
+//     candidate needs at least min_finger_defects of them, else no hand.
+//
+// Inputs: mask (Mat 8UC1)   Outputs: contour (HandContour)
+// Parameters: min_perimeter, min_area, select, defect_depth_px, min_finger_defects
+//
+//   - id: contour_left
+//     type: hand_contour
+//     inputs: { mask: skin_left.mask }
+//     params: { select: largest_perimeter }
+#pragma once
+
+#include <string>
+
+#include "core/node.hpp"
+
+namespace hf::nodes {
+
+struct HandContourParams {
+  double min_perimeter = 100, min_area = 300;
+  std::string select = "largest_perimeter";
+  double defect_depth_px = 20;
+  int min_finger_defects = 3;
+};
+
+class HandContourNode final : public Node {
+ public:
+  using Params = HandContourParams;
+  static NodeSpec spec();
+  explicit HandContourNode(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+
+ private:
+  Params p_;
+};
+
+}  // namespace hf::nodes

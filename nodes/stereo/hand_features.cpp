@@ -1,0 +1,133 @@
+#include "nodes/stereo/hand_features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "core/registry.hpp"
+#include "nodes/skin/convexity.hpp"
+
+namespace hf::nodes {
+
+NodeSpec HandFeatures::spec() {
+  return SpecBuilder<HandFeatures>("hand_features", "stereo")
+      .summary("Fingertips (hull vertices between deep convexity defects), palm centre (distance "
+               "transform inside the defects' box) and thumb/middle labels of one view.")
+      .reference("Ng, Tan, Wong, Sec. III-C (Fig. 4) and III-D (thumb, middle fingertip)")
+      .input<HandContour>("contour", "hand contour of one view")
+      .output<HandFeatures2D>("features", "tips, defects, palm centre, labels")
+      .param(&Params::defect_depth_px, "defect_depth_px", "defects shallower than this are noise",
+             0, 1000)
+      .param(&Params::tip_spread_ratio, "tip_spread_ratio",
+             "a tip's hull vertices lie within this many palm radii of their mean", 0, 100)
+      .param(&Params::tip_distance_ratio, "tip_distance_ratio",
+             "a tip lies farther than this many palm radii from the palm centre", 0, 100)
+      .parallel()
+      .example("- id: features_left\n  type: hand_features\n  inputs: { contour: "
+               "contour_left.contour }\n  params: { defect_depth_px: 20 }")
+      .build();
+}
+
+namespace {
+
+// Distance-transform maximum of the filled contour inside `box` (image coordinates).
+void palm_centre(const std::vector<cv::Point>& contour, cv::Rect box, HandFeatures2D& f) {
+  const cv::Rect bounds = cv::boundingRect(contour);
+  const cv::Rect roi(bounds.x - 1, bounds.y - 1, bounds.width + 2, bounds.height + 2);
+  cv::Mat fill = cv::Mat::zeros(roi.size(), CV_8UC1);
+  cv::drawContours(fill, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255),
+                   cv::FILLED, cv::LINE_8, cv::noArray(), 0, -roi.tl());
+  cv::Mat dist;
+  cv::distanceTransform(fill, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::Rect search = (box & roi) - roi.tl();
+  if (search.area() == 0) search = cv::Rect(0, 0, roi.width, roi.height);
+  double max_v = 0;
+  cv::Point max_p;
+  cv::minMaxLoc(dist(search), nullptr, &max_v, nullptr, &max_p);
+  // The maximum is a plateau on a flat palm; its centroid is stable between the two views, where
+  // the argmax alone jumps by pixels (= millimetres of depth).
+  cv::Mat plateau = dist(search) >= static_cast<float>(max_v) - 1.0f;
+  const cv::Moments mo = cv::moments(plateau, true);
+  const cv::Point2f centre = mo.m00 > 0 ? cv::Point2f(static_cast<float>(mo.m10 / mo.m00),
+                                                      static_cast<float>(mo.m01 / mo.m00))
+                                        : cv::Point2f(max_p);
+  f.palm = centre + cv::Point2f(search.tl() + roi.tl());
+  f.palm_radius = static_cast<float>(max_v);
+  f.palm_box = box;
+}
+
+}  // namespace
+
+void label_thumb_middle(HandFeatures2D& f) {
+  f.thumb = f.middle = -1;
+  const int n = static_cast<int>(f.tips.size());
+  if (n < 3) return;
+  std::vector<double> ang(n);
+  for (int i = 0; i < n; ++i) ang[i] = std::atan2(f.tips[i].y - f.palm.y, f.tips[i].x - f.palm.x);
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return ang[a] < ang[b]; });
+  const auto gap = [&](int k) {  // from order[k] to order[k + 1], counter-clockwise, in [0, 2pi)
+    const double g = ang[order[(k + 1) % n]] - ang[order[k]];
+    return g < 0 ? g + 2 * CV_PI : g;
+  };
+  int widest = 0;
+  for (int k = 1; k < n; ++k)
+    if (gap(k) > gap(widest)) widest = k;
+  std::vector<int> seq(n);  // tips in angular order, starting after the wrist-side gap
+  for (int k = 0; k < n; ++k) seq[k] = order[(widest + 1 + k) % n];
+  // seq.front() = order[widest + 1], seq.back() = order[widest]
+  const double first_gap = gap((widest + 1) % n), last_gap = gap((widest + n - 1) % n);
+  f.thumb = first_gap >= last_gap ? seq.front() : seq.back();
+  // Counting from the thumb: index, then middle. The finger lost most often is the little one
+  // (its wrist-side defect is shallow), which this order does not depend on.
+  f.middle = f.thumb == seq.front() ? seq[2] : seq[n - 3];
+}
+
+HandFeatures2D extract_hand_features(const std::vector<cv::Point>& contour,
+                                     const HandFeaturesParams& p, cv::Size image) {
+  HandFeatures2D f;
+  if (contour.size() < 4) return f;
+  const Convexity c = convexity(contour, p.defect_depth_px);
+  for (const auto& d : c.deep) f.defects.push_back(contour[d.far]);
+  const cv::Rect box = f.defects.size() >= 2 ? cv::boundingRect(f.defects) + cv::Size(1, 1)
+                                             : cv::boundingRect(contour);
+  palm_centre(contour, box, f);
+  const int nd = static_cast<int>(c.deep.size());
+  for (int k = 0; k < nd; ++k) {
+    const int from = c.deep[k].end, to = c.deep[(k + 1) % nd].start;
+    std::vector<cv::Point2f> verts;
+    bool cut = false;
+    for (int h : c.hull) {
+      const bool inside = from <= to ? (h >= from && h <= to) : (h >= from || h <= to);
+      if (!inside) continue;
+      verts.emplace_back(contour[h]);
+      const cv::Point q = contour[h];
+      if (image.area() > 0 &&
+          (q.x <= 1 || q.y <= 1 || q.x >= image.width - 2 || q.y >= image.height - 2))
+        cut = true;
+    }
+    if (verts.empty() || cut) continue;
+    cv::Point2f mean(0, 0);
+    for (const auto& v : verts) mean += v;
+    mean *= 1.0f / static_cast<float>(verts.size());
+    double spread = 0;
+    for (const auto& v : verts) spread = std::max(spread, cv::norm(v - mean));
+    if (spread > p.tip_spread_ratio * f.palm_radius) continue;
+    if (cv::norm(mean - f.palm) <= p.tip_distance_ratio * f.palm_radius) continue;
+    f.tips.push_back(mean);
+  }
+  label_thumb_middle(f);
+  return f;
+}
+
+void HandFeatures::process(ProcessContext& ctx) {
+  const HandContour* c = ctx.get<HandContour>("contour");
+  if (!c) return;
+  ctx.emit("features", extract_hand_features(c->points, p_, c->image_size));
+}
+
+HF_REGISTER_NODE(HandFeatures)
+
+}  // namespace hf::nodes

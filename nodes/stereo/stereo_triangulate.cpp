@@ -1,0 +1,124 @@
+#include "nodes/stereo/stereo_triangulate.hpp"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "core/mat.hpp"
+#include "core/registry.hpp"
+#include "nodes/stereo/calibration_file.hpp"
+
+namespace hf::nodes {
+
+NodeSpec StereoTriangulate::spec() {
+  return SpecBuilder<StereoTriangulate>("stereo_triangulate", "stereo")
+      .summary("Palm centre, middle fingertip and thumb tip in 3D from rectified disparity with Q "
+               "(eq. (2)); rejects pairs that are not a hand.")
+      .reference("Ng, Tan, Wong, Sec. III-D, eq. (2)")
+      .input<HandFeatures2D>("left", "features of the rectified left view")
+      .input<HandFeatures2D>("right", "features of the rectified right view")
+      .optional_input<cv::Mat>("left_image", "8UC3 rectified left image (for refinement)")
+      .optional_input<cv::Mat>("right_image", "8UC3 rectified right image (for refinement)")
+      .output<HandFeatures3D>("points", "the three points in the rectified left camera frame (mm)")
+      .param(&Params::calibration, "calibration",
+             "stereo calibration YAML (Q); relative: first under the run's output folder")
+      .param(&Params::max_row_diff_px, "max_row_diff_px",
+             "largest row difference of corresponding features", 0, 1000)
+      .param(&Params::min_hand_mm, "min_hand_mm", "shortest palm-to-middle-tip distance", 0, 1e4)
+      .param(&Params::max_hand_mm, "max_hand_mm", "longest palm-to-middle-tip distance", 0, 1e4)
+      .param(&Params::refine_px, "refine_px",
+             "refine each disparity by patch correlation within +-this (0 = the paper's)", 0, 200)
+      .param(&Params::patch_px, "patch_px", "correlation patch size (odd)", 3, 101)
+      .param(&Params::inset_ratio, "inset_ratio",
+             "fingertip patches move this many palm radii towards the palm", 0, 5)
+      .parallel()
+      .example("- id: points\n  type: stereo_triangulate\n  inputs: { left: "
+               "features_left.features, right: features_right.features }\n"
+               "  params: { calibration: stereo_rig.yml }")
+      .build();
+}
+
+cv::Point3d reproject_eq2(const cv::Matx44d& Q, cv::Point2d left, double disparity) {
+  const cv::Vec4d h = Q * cv::Vec4d(left.x, left.y, disparity, 1.0);
+  return {h[0] / h[3], h[1] / h[3], h[2] / h[3]};
+}
+
+double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p, double d0,
+                        int range, int patch) {
+  const int h = patch / 2;
+  const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
+  const int xr0 = static_cast<int>(std::lround(p.x - d0)) - range;  // search start, right image
+  const cv::Rect tpl(x - h, y - h, 2 * h + 1, 2 * h + 1);
+  const cv::Rect strip(xr0 - h, y - h, 2 * range + 2 * h + 1, 2 * h + 1);
+  const cv::Rect lb(0, 0, left.cols, left.rows), rb(0, 0, right.cols, right.rows);
+  if ((tpl & lb) != tpl || (strip & rb) != strip) return d0;
+  cv::Mat score;
+  cv::matchTemplate(right(strip), left(tpl), score, cv::TM_CCOEFF_NORMED);
+  double best = 0;
+  cv::Point at;
+  cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+  if (!(best > 0.5)) return d0;  // NaN for a flat patch, or no convincing match
+  double sub = 0;
+  if (at.x > 0 && at.x + 1 < score.cols) {
+    const double a = score.at<float>(0, at.x - 1), b = score.at<float>(0, at.x),
+                 c = score.at<float>(0, at.x + 1);
+    const double den = a - 2 * b + c;
+    if (den < 0) sub = 0.5 * (a - c) / den;
+  }
+  const double xr = xr0 + at.x + sub;
+  return x - xr + (p.x - x);
+}
+
+void StereoTriangulate::open(const NodeEnv& env) {
+  const synth::StereoRig rig = load_calibration(p_.calibration, env);
+  cv::Mat q;
+  rig.Q.convertTo(q, CV_64F);
+  Q_ = cv::Matx44d(q.ptr<double>());
+}
+
+void StereoTriangulate::process(ProcessContext& ctx) {
+  const HandFeatures2D* l = ctx.get<HandFeatures2D>("left");
+  const HandFeatures2D* r = ctx.get<HandFeatures2D>("right");
+  if (!l || !r || !l->labelled() || !r->labelled()) return;
+  const cv::Point2d pl[3] = {l->palm, l->tips[l->middle], l->tips[l->thumb]};
+  const cv::Point2d pr[3] = {r->palm, r->tips[r->middle], r->tips[r->thumb]};
+  const cv::Mat* li = ctx.get<cv::Mat>("left_image");
+  const cv::Mat* ri = ctx.get<cv::Mat>("right_image");
+  cv::Mat lg, rg;
+  if (p_.refine_px > 0 && li && ri) {
+    check_mat(*li, CV_8UC3, "input 'left_image'");
+    check_mat(*ri, CV_8UC3, "input 'right_image'");
+    cv::cvtColor(*li, lg, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(*ri, rg, cv::COLOR_BGR2GRAY);
+  }
+  cv::Point3d out[3];
+  double disp[3];
+  for (int i = 0; i < 3; ++i) {
+    disp[i] = pl[i].x - pr[i].x;
+    if (disp[i] <= 0 || std::abs(pl[i].y - pr[i].y) > p_.max_row_diff_px) return;
+    if (!lg.empty()) {
+      cv::Point2d q = pl[i];
+      if (i > 0) {  // a fingertip: correlate a patch on the finger, just inside the tip
+        const cv::Point2d to_palm = cv::Point2d(l->palm) - q;
+        const double len = cv::norm(to_palm);
+        if (len > 0) q += to_palm * (p_.inset_ratio * l->palm_radius / len);
+      }
+      disp[i] = refine_disparity(lg, rg, q, disp[i], p_.refine_px, p_.patch_px);
+      if (disp[i] <= 0) return;
+    }
+    out[i] = reproject_eq2(Q_, pl[i], disp[i]);
+  }
+  const double hand = cv::norm(out[1] - out[0]);
+  if (hand < p_.min_hand_mm || hand > p_.max_hand_mm) return;
+  HandFeatures3D f;
+  f.palm = out[0];
+  f.middle = out[1];
+  f.thumb = out[2];
+  f.disparity_palm = disp[0];
+  f.disparity_middle = disp[1];
+  f.disparity_thumb = disp[2];
+  ctx.emit("points", f);
+}
+
+HF_REGISTER_NODE(StereoTriangulate)
+
+}  // namespace hf::nodes

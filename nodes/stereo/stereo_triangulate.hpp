@@ -1,0 +1,68 @@
+// stereo_triangulate: the palm centre, middle fingertip and thumb tip in 3D from their rectified
+// disparity (Ng, Tan, Wong, 000_..., Sec. III-D, eq. (2)): [X Y Z W]^T = Q [x y d 1]^T with
+// d = x_left - x_right and Q from stereoRectify; the point is (X/W, Y/W, Z/W), in the rectified
+// left camera frame (mm).
+//
+// A pair is rejected (empty output, "no hand") unless both views are labelled, every feature has
+// a positive disparity, the rows of corresponding features agree within max_row_diff_px (rectified
+// views share epipolar lines), and the palm-to-middle-fingertip distance lies in
+// [min_hand_mm, max_hand_mm] (a hand, not a skin-coloured blob with finger-like gaps).
+//
+// Disparity refinement (an addition to the paper, off with refine_px: 0): the contour features of
+// the two views are found independently, and their disparity jitters by pixels (at 400 mm and a
+// 60 mm baseline one pixel is ~5 mm of depth). With the rectified images connected, each
+// feature's disparity is refined by normalised cross-correlation of a patch_px square of the left
+// grey image along the same row of the right image, within +-refine_px of the feature disparity
+// (sub-pixel by a parabola through the peak). Fingertip patches are moved inset_ratio palm radii
+// towards the palm centre so they lie on the finger, not on the background behind its tip.
+//
+// Inputs: left, right (HandFeatures2D), left_image, right_image (Mat 8UC3 rectified, optional)
+// Outputs: points (HandFeatures3D)
+// Parameters: calibration, max_row_diff_px, min_hand_mm, max_hand_mm, refine_px, patch_px,
+//   inset_ratio
+//
+//   - id: points
+//     type: stereo_triangulate
+//     inputs: { left: features_left.features, right: features_right.features }
+//     params: { calibration: stereo_rig.yml }
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "core/node.hpp"
+#include "nodes/stereo/stereo_types.hpp"
+
+namespace hf::nodes {
+
+struct StereoTriangulateParams {
+  std::string calibration = "stereo_rig.yml";
+  double max_row_diff_px = 12;
+  double min_hand_mm = 50, max_hand_mm = 160;
+  int refine_px = 0;
+  int patch_px = 15;
+  double inset_ratio = 0.25;
+};
+
+// The disparity of left point `p` refined by NCC along its row of `right` (grey, 8UC1) within
+// +-range of `d0`; d0 when the patch leaves an image or the correlation is flat.
+double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p, double d0,
+                        int range, int patch);
+
+// Eq. (2).
+cv::Point3d reproject_eq2(const cv::Matx44d& Q, cv::Point2d left, double disparity);
+
+class StereoTriangulate final : public Node {
+ public:
+  using Params = StereoTriangulateParams;
+  static NodeSpec spec();
+  explicit StereoTriangulate(const Params& p) : p_(p) {}
+  void open(const NodeEnv& env) override;
+  void process(ProcessContext& ctx) override;
+
+ private:
+  Params p_;
+  cv::Matx44d Q_;
+};
+
+}  // namespace hf::nodes

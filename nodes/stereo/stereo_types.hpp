@@ -1,0 +1,66 @@
+// Port types of the stereo AR system (Ng, Tan, Wong, 000_..., Sec. III): the hand contour of one
+// view, its 2D features (Sec. III-C), the three triangulated points (eq. (2)) and the hand frame
+// pose with the projected cube and axes (Sec. III-D, eq. (3)).
+//
+// 3D points are in the rectified left camera frame (what Q of eq. (2) reconstructs), millimetres.
+#pragma once
+
+#include <array>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/packet.hpp"
+
+namespace hf {
+
+// The hand candidate of one view (Sec. III-B): the chosen outer contour.
+struct HandContour {
+  std::vector<cv::Point> points;
+  double perimeter = 0, area = 0;
+  int finger_defects = 0;  // defects deeper than the defect threshold (how it was picked)
+  cv::Size image_size;
+};
+
+// Sec. III-C features of one view. thumb/middle index into `tips` (-1 = not labelled).
+struct HandFeatures2D {
+  std::vector<cv::Point2f> tips;     // fingertips, in hull order
+  std::vector<cv::Point> defects;    // farthest points of the deep convexity defects
+  cv::Point2f palm;                  // palm centre (distance-transform maximum in the box)
+  float palm_radius = 0;             // the distance-transform value there
+  cv::Rect palm_box;                 // the box spanned by the convexity points
+  int thumb = -1, middle = -1;
+  bool labelled() const { return thumb >= 0 && middle >= 0; }
+};
+
+// The three points of Sec. III-D reconstructed by eq. (2).
+struct HandFeatures3D {
+  cv::Point3d palm, middle, thumb;
+  double disparity_palm = 0, disparity_middle = 0, disparity_thumb = 0;
+};
+
+// The hand coordinate system in the camera frame (Sec. III-D): X_cam = R X_hand + t; R's columns
+// are the hand axes x (towards the middle tip), y = z x x, z = OX x OA. `phi`, `theta`, `varphi`
+// are the angles of the paper's steps 3, 5, 7 (degrees); `eq3_residual` is the largest element of
+// |(Rz Ry Rx)^T - R|, which must be ~0.
+struct HandFramePose {
+  cv::Matx33d R = cv::Matx33d::eye();
+  cv::Vec3d t{0, 0, 0};
+  double phi = 0, theta = 0, varphi = 0;
+  double eq3_residual = 0;
+  std::array<cv::Point2d, 8> cube2d{};  // rectified left image: bottom face 0-3, top face 4-7
+  std::array<cv::Point2d, 4> axes2d{};  // origin, x end, y end, -z end (the cube side)
+  double palm_middle_mm = 0;
+};
+
+void to_json(nlohmann::json& j, const HandContour& c);
+void to_json(nlohmann::json& j, const HandFeatures2D& f);
+void to_json(nlohmann::json& j, const HandFeatures3D& f);
+void to_json(nlohmann::json& j, const HandFramePose& p);
+
+}  // namespace hf
+
+HF_DECLARE_TYPE(hf::HandContour, "HandContour")
+HF_DECLARE_TYPE(hf::HandFeatures2D, "HandFeatures2D")
+HF_DECLARE_TYPE(hf::HandFeatures3D, "HandFeatures3D")
+HF_DECLARE_TYPE(hf::HandFramePose, "HandFramePose")

@@ -1,0 +1,224 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/mat.hpp"
+#include "core/node_runner.hpp"
+#include "nodes/stereo/hand_features.hpp"
+#include "nodes/stereo/stereo_triangulate.hpp"
+#include "nodes/stereo/stereo_types.hpp"
+#include "nodes/synth/stereo_rig.hpp"
+
+namespace hf {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A drawn right hand, palm towards the viewer, fingers up: a palm disk, five capsule fingers at
+// known angles and lengths (the thumb low on the image right, apart from the others), and a
+// forearm down to the image border. The true tips are the capsule ends.
+struct DrawnHand {
+  cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
+  cv::Point2f palm{320, 300};
+  std::vector<cv::Point2f> tips;  // thumb, index, middle, ring, little
+};
+
+DrawnHand draw_hand(bool mirror = false) {
+  DrawnHand h;
+  const float r = 60, w = 11;  // palm radius, finger half-width
+  cv::circle(h.mask, h.palm, static_cast<int>(r), 255, cv::FILLED);
+  cv::rectangle(h.mask, cv::Point(285, 300), cv::Point(355, 479), 255, cv::FILLED);
+  // angle from the image's up direction (positive towards the thumb), length from the palm centre
+  const double angle[5] = {70, 22, 3, -15, -33}, length[5] = {125, 165, 180, 165, 140};
+  for (int i = 0; i < 5; ++i) {
+    const double a = (mirror ? -angle[i] : angle[i]) * CV_PI / 180;
+    const cv::Point2f dir(static_cast<float>(std::sin(a)), static_cast<float>(-std::cos(a)));
+    const cv::Point2f end = h.palm + dir * static_cast<float>(length[i] - w);
+    cv::line(h.mask, h.palm, end, 255, static_cast<int>(2 * w), cv::LINE_8);
+    cv::circle(h.mask, end, static_cast<int>(w), 255, cv::FILLED);
+    h.tips.push_back(h.palm + dir * static_cast<float>(length[i]));
+  }
+  return h;
+}
+
+HandContour contour_of(const cv::Mat& mask) {
+  std::vector<std::vector<cv::Point>> cs;
+  cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  HandContour c;
+  for (auto& x : cs)
+    if (x.size() > c.points.size()) c.points = x;
+  c.image_size = mask.size();
+  return c;
+}
+
+TEST(HandFeatures, DrawnHandTipsDefectsPalmAndLabels) {
+  for (bool mirror : {false, true}) {
+    const DrawnHand h = draw_hand(mirror);
+    NodeRunner r("type: hand_features\nparams: { defect_depth_px: 20 }");
+    r.set("contour", contour_of(h.mask));
+    r.step();
+    const auto* f = r.get<HandFeatures2D>("features");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(f->tips.size(), 5u) << "mirror " << mirror;  // the forearm cut is not a tip
+    // Each true tip has a detected tip within 8 px (the mean of the cap's hull vertices sits a
+    // little inside the extreme point).
+    for (int i = 0; i < 5; ++i) {
+      double best = 1e9;
+      for (const auto& t : f->tips) best = std::min(best, cv::norm(t - h.tips[i]));
+      EXPECT_LT(best, 8) << "finger " << i << " mirror " << mirror;
+    }
+    // 4 gaps between the fingers, plus the two where the thumb and little finger meet the palm.
+    EXPECT_GE(f->defects.size(), 4u);
+    EXPECT_LT(cv::norm(f->palm - h.palm), 6);
+    EXPECT_NEAR(f->palm_radius, 60, 4);
+    ASSERT_TRUE(f->labelled());
+    EXPECT_LT(cv::norm(f->tips[f->thumb] - h.tips[0]), 8) << "mirror " << mirror;
+    EXPECT_LT(cv::norm(f->tips[f->middle] - h.tips[2]), 8) << "mirror " << mirror;
+  }
+}
+
+TEST(HandFeatures, PalmCentreIgnoresAThickArm) {
+  // Fig. 4c/d: an arm wider than the palm would hold the global distance maximum.
+  DrawnHand h = draw_hand();
+  cv::rectangle(h.mask, cv::Point(240, 380), cv::Point(400, 479), 255, cv::FILLED);
+  cv::Mat dist;
+  cv::distanceTransform(h.mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::Point global;
+  cv::minMaxLoc(dist, nullptr, nullptr, nullptr, &global);
+  ASSERT_GT(global.y, 380);  // the construction does what the test needs
+  const HandFeatures2D f = nodes::extract_hand_features(contour_of(h.mask).points, {}, h.mask.size());
+  EXPECT_LT(f.palm.y, 370);
+  EXPECT_TRUE(f.palm_box.contains(cv::Point(f.palm)));
+}
+
+TEST(HandFeatures, LabelRuleOnConstructedTips) {
+  HandFeatures2D f;
+  f.palm = {0, 0};
+  // Four tips (the little finger missing): thumb apart on the right, middle the farthest.
+  f.tips = {{-60, -150}, {-20, -180}, {25, -170}, {120, -60}};  // ring, middle, index, thumb
+  nodes::label_thumb_middle(f);
+  EXPECT_EQ(f.thumb, 3);
+  EXPECT_EQ(f.middle, 1);
+  f.tips = {{-60, -150}, {-20, -180}};
+  nodes::label_thumb_middle(f);
+  EXPECT_FALSE(f.labelled());  // fewer than three tips cannot be labelled
+}
+
+TEST(HandFeatures, EmptyContourGivesEmptyFeatures) {
+  NodeRunner r("type: hand_features");
+  r.step();
+  EXPECT_TRUE(r.output("features").empty());
+}
+
+fs::path rig_dir(const synth::StereoRig& rig) {
+  const fs::path d = fs::temp_directory_path() / "handflow-stereo-test";
+  fs::create_directories(d);
+  synth::write_stereo_rig(rig, (d / "rig.yml").string());
+  return d;
+}
+
+TEST(StereoRectify, EqualsDirectRemapAndChecksItsInput) {
+  const synth::StereoRig rig = synth::make_stereo_rig(60);
+  const fs::path d = rig_dir(rig);
+  cv::Mat img(480, 640, CV_8UC3);
+  cv::RNG(3).fill(img, cv::RNG::UNIFORM, 0, 256);
+  for (const std::string view : {"left", "right"}) {
+    NodeRunner r("type: stereo_rectify\nparams: { calibration: rig.yml, view: " + view + " }");
+    r.set_out_dir(d);  // the relative calibration is found under the run's output folder
+    r.set("image", img);
+    r.step();
+    const bool left = view == "left";
+    cv::Mat m1, m2, want;
+    cv::initUndistortRectifyMap(left ? rig.M1 : rig.M2, left ? rig.D1 : rig.D2,
+                                left ? rig.R1 : rig.R2, left ? rig.P1 : rig.P2, rig.size,
+                                CV_16SC2, m1, m2);
+    cv::remap(img, want, m1, m2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    EXPECT_EQ(cv::norm(r.output("image").get<cv::Mat>(), want, cv::NORM_INF), 0) << view;
+    r.set("image", cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(0)));
+    EXPECT_THROW(r.step(), RuntimeError);
+    r.set("image", cv::Mat(480, 640, CV_8UC1, cv::Scalar::all(0)));
+    EXPECT_THROW(r.step(), RuntimeError);
+  }
+  NodeRunner missing("type: stereo_rectify\nparams: { calibration: /nonexistent/rig.yml }");
+  missing.set("image", img);
+  EXPECT_THROW(missing.step(), RuntimeError);
+}
+
+HandFeatures2D features_at(cv::Point2d palm, cv::Point2d middle, cv::Point2d thumb) {
+  HandFeatures2D f;
+  f.palm = palm;
+  f.tips = {thumb, middle};
+  f.thumb = 0;
+  f.middle = 1;
+  f.palm_radius = 40;
+  return f;
+}
+
+TEST(StereoTriangulate, KnownDisparityGivesKnownPoint) {
+  const synth::StereoRig rig = synth::make_stereo_rig(60);
+  const fs::path d = rig_dir(rig);
+  const cv::Matx34d P1(rig.P1.ptr<double>()), P2(rig.P2.ptr<double>());
+  const auto proj = [](const cv::Matx34d& P, cv::Point3d X) {
+    const cv::Vec3d h = P * cv::Vec4d(X.x, X.y, X.z, 1);
+    return cv::Point2d(h[0] / h[2], h[1] / h[2]);
+  };
+  const cv::Point3d O(10, 20, 350), X(15, -80, 345), A(70, -10, 355);
+  NodeRunner r("type: stereo_triangulate\nparams: { calibration: rig.yml }");
+  r.set_out_dir(d);
+  r.set("left", features_at(proj(P1, O), proj(P1, X), proj(P1, A)));
+  r.set("right", features_at(proj(P2, O), proj(P2, X), proj(P2, A)));
+  r.step();
+  const auto* p = r.get<HandFeatures3D>("points");
+  ASSERT_NE(p, nullptr);
+  // The features travel as float pixels: 1e-4 mm is their rounding, not the method's.
+  EXPECT_LT(cv::norm(p->palm - O), 1e-4);
+  EXPECT_LT(cv::norm(p->middle - X), 1e-4);
+  EXPECT_LT(cv::norm(p->thumb - A), 1e-4);
+  // The same as OpenCV's own use of Q.
+  const cv::Point2f left_palm(proj(P1, O));
+  std::vector<cv::Point3d> in{{left_palm.x, left_palm.y, p->disparity_palm}}, out;
+  cv::perspectiveTransform(in, out, rig.Q);
+  EXPECT_LT(cv::norm(out[0] - p->palm), 1e-4);
+  // Eq. (2) with f, cx, cy, Tx written out: Z = f Tx / d.
+  const double f = rig.P1.at<double>(0, 0), tx = -rig.P2.at<double>(0, 3) / f;
+  EXPECT_NEAR(p->palm.z, f * tx / p->disparity_palm, 1e-6);
+
+  // Rows that disagree (not the same epipolar line), a negative disparity, an unlabelled view,
+  // a hand-sized check and empty inputs all give "no hand".
+  const auto shifted = [&](cv::Point2d dp) {
+    return features_at(proj(P2, O) + dp, proj(P2, X), proj(P2, A));
+  };
+  for (const HandFeatures2D& right : {shifted({0, 30}), shifted({500, 0})}) {
+    r.set("left", features_at(proj(P1, O), proj(P1, X), proj(P1, A)));
+    r.set("right", right);
+    r.step();
+    EXPECT_TRUE(r.output("points").empty());
+  }
+  HandFeatures2D unlabelled = features_at(proj(P2, O), proj(P2, X), proj(P2, A));
+  unlabelled.thumb = -1;
+  r.set("left", features_at(proj(P1, O), proj(P1, X), proj(P1, A)));
+  r.set("right", unlabelled);
+  r.step();
+  EXPECT_TRUE(r.output("points").empty());
+  r.step();
+  EXPECT_TRUE(r.output("points").empty());
+}
+
+TEST(StereoTriangulate, PatchRefinementRecoversAKnownShift) {
+  cv::Mat left(200, 300, CV_8UC1);
+  cv::RNG(11).fill(left, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(left, left, {5, 5}, 1.5);
+  const double shift = 37.4;  // right(x) = left(x + shift): disparity 37.4
+  const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, -shift, 0, 1, 0);
+  cv::Mat right;
+  cv::warpAffine(left, right, M, left.size(), cv::INTER_CUBIC);
+  const double d = nodes::refine_disparity(left, right, {150, 100}, 33, 8, 15);
+  EXPECT_NEAR(d, shift, 0.25);
+  // Outside the image the feature disparity is kept.
+  EXPECT_EQ(nodes::refine_disparity(left, right, {3, 100}, 33, 8, 15), 33);
+}
+
+}  // namespace
+}  // namespace hf
