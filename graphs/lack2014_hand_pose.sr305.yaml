@@ -1,0 +1,64 @@
+# The Lack 2014 chain (graphs/lack2014_hand_pose.yaml) on real Intel SR305 depth recordings
+# (../shared/data/hands/depth-sr305/, MIT): 16-bit PNGs in units of 0.125 mm, f = 476.007 px,
+# c = (313.683, 242.755). Defaults to the open-spread-palm sequence 20210326-230536; another
+# sequence: --set camera.dir=../shared/data/hands/depth-sr305/20210326-231615.
+# There is no colour stream: the overlay is drawn on the depth map.
+graph: lack2014_hand_pose_sr305
+nodes:
+  - id: camera
+    type: depth_png_source
+    params: { dir: "${HANDFLOW_DATA:-../shared/data}/hands/depth-sr305/20210326-230536",
+              depth_unit_mm: 0.125, fps: 30 }
+  - id: locate
+    type: lack_hand_locate
+    inputs: { depth: camera.depth, palm: kalman.palm@prev }
+    params: { focal_px: 476.007 }
+  - id: segment
+    type: lack_depth_segment
+    inputs: { depth: camera.depth, seed: locate.seed }
+    params: { radius_px: 150, depth_band_mm: 100 }
+  - id: morph
+    type: lack_morphology
+    inputs: { segment: segment.segment, palm: kalman.palm@prev, tips: tips.tips@prev }
+  - id: palm
+    type: lack_palm_center
+    inputs: { segment: morph.segment, depth: camera.depth }
+  - id: tips
+    type: lack_fingertips
+    inputs: { segment: morph.segment, palm: palm.palm, depth: camera.depth }
+  - id: clusters
+    type: lack_finger_clusters
+    inputs: { segment: morph.segment, palm: palm.palm, tips: tips.tips }
+  - id: joints
+    type: lack_base_joints
+    inputs: { clusters: clusters.clusters, palm: palm.palm }
+  - id: numbering
+    type: lack_finger_numbering
+    inputs: { joints: joints.joints, palm: palm.palm }
+  - id: kalman
+    type: lack_kalman
+    inputs: { fingers: numbering.fingers }
+  - id: angles
+    type: lack_joint_angles
+    inputs: { fingers: kalman.fingers }
+    params: { focal_px: 476.007, cx: 313.683, cy: 242.755 }
+  - id: simulation
+    type: hand_model_render
+    inputs: { angles: angles.angles }
+    params: { view: front, width: 480, height: 480 }
+  - id: overlay
+    type: lack_overlay
+    inputs: { image: camera.depth, fingers: kalman.fingers, clusters: clusters.clusters,
+              model: simulation.image }
+  - id: frames
+    type: image_writer
+    inputs: { image: overlay.image }
+    params: { path: "overlay/%06d.png" }
+  - id: log
+    type: jsonl_writer
+    inputs: { in: angles.estimate }
+    params: { path: pose.jsonl }
+  - id: tips_log
+    type: jsonl_writer
+    inputs: { in: tips.tips }
+    params: { path: tips.jsonl }

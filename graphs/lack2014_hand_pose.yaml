@@ -1,0 +1,71 @@
+# The 3D hand pose system of Lack 2014 (../shared/seeds/001_..., chapter 3) on the synthetic
+# Kinect (issue 4). Every stage of the thesis' processing chain (Fig. 3.1) is one node:
+#   locate (3.2 / 3.6.3) -> segment (3.2) -> morph (3.3, 3.6.2) -> palm (3.3) -> tips (3.4.1)
+#   -> clusters (3.4.2) -> joints (3.4.3) -> numbering (3.4.4) -> kalman (3.6.1) -> angles (3.5)
+# The segmentation seed is the previous frame's (smoothed) palm centre via @prev; without one the
+# locator searches the working volume. Outputs (out/lack2014_hand_pose/): overlay.avi (the 2D
+# overlay beside the 3D model posed by the estimated angles), pose.jsonl (per-frame points and
+# angles), overlay/NNNNNN.png every 50th frame.
+# Evaluate with `handflow eval graphs/lack2014_hand_pose.yaml`; real SR305 data:
+# graphs/lack2014_hand_pose.sr305.yaml.
+graph: lack2014_hand_pose
+nodes:
+  - id: camera
+    type: synthetic_rgbd
+    params: { sequence: occlusion_1, repeat: 1, seed: 1 }
+  - id: locate
+    type: lack_hand_locate
+    inputs: { depth: camera.depth, palm: kalman.palm@prev }
+  # 55 px is the thesis' radius for its camera; the synthetic Kinect (f = 525 px) sees a hand
+  # reaching 100 mm from the palm centre at 700-750 mm as 70-75 px, and the seed (the palm centre)
+  # lies below the hand's middle, so the disc is widened to keep the fingertips.
+  - id: segment
+    type: lack_depth_segment
+    inputs: { depth: camera.depth, seed: locate.seed }
+    params: { radius_px: 100, depth_band_mm: 100 }
+  - id: morph
+    type: lack_morphology
+    inputs: { segment: segment.segment, palm: kalman.palm@prev, tips: tips.tips@prev }
+    params: { dilate_px: 5, erode_px: 5, cut_px: 2 }
+  - id: palm
+    type: lack_palm_center
+    inputs: { segment: morph.segment, depth: camera.depth }
+  - id: tips
+    type: lack_fingertips
+    inputs: { segment: morph.segment, palm: palm.palm, depth: camera.depth }
+  - id: clusters
+    type: lack_finger_clusters
+    inputs: { segment: morph.segment, palm: palm.palm, tips: tips.tips }
+    params: { eps: 2.5, min_pts: 4 }
+  - id: joints
+    type: lack_base_joints
+    inputs: { clusters: clusters.clusters, palm: palm.palm }
+  - id: numbering
+    type: lack_finger_numbering
+    inputs: { joints: joints.joints, palm: palm.palm }
+  - id: kalman
+    type: lack_kalman
+    inputs: { fingers: numbering.fingers }
+  - id: angles
+    type: lack_joint_angles
+    inputs: { fingers: kalman.fingers }
+  - id: simulation
+    type: hand_model_render
+    inputs: { angles: angles.angles }
+    params: { view: front, width: 480, height: 480 }
+  - id: overlay
+    type: lack_overlay
+    inputs: { image: camera.color, fingers: kalman.fingers, clusters: clusters.clusters,
+              model: simulation.image }
+  - id: video
+    type: video_writer
+    inputs: { image: overlay.image }
+    params: { path: overlay.avi }
+  - id: frames
+    type: image_writer
+    inputs: { image: overlay.image }
+    params: { path: "overlay/%06d.png", every: 50 }
+  - id: log
+    type: jsonl_writer
+    inputs: { in: angles.estimate }
+    params: { path: pose.jsonl }

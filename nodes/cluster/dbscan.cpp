@@ -1,0 +1,96 @@
+#include "nodes/cluster/dbscan.hpp"
+
+#include <cmath>
+#include <algorithm>
+
+namespace hf::lack {
+namespace {
+
+// Points sorted into a dense array of eps-sized cells over their bounding box (counting sort),
+// so a query reads the 3x3 cells around a point without hashing.
+class Grid {
+ public:
+  Grid(const std::vector<cv::Point2f>& pts, double eps) : pts_(pts), eps_(eps) {
+    float x0 = pts[0].x, y0 = pts[0].y, x1 = x0, y1 = y0;
+    for (const auto& p : pts) {
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
+      x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    }
+    origin_ = {x0, y0};
+    cols_ = static_cast<int>((x1 - x0) / eps_) + 1;
+    rows_ = static_cast<int>((y1 - y0) / eps_) + 1;
+    start_.assign(static_cast<size_t>(cols_) * rows_ + 1, 0);
+    cell_of_.resize(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) {
+      cell_of_[i] = index(cell(pts[i]));
+      ++start_[cell_of_[i] + 1];
+    }
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    order_.resize(pts.size());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t i = 0; i < pts.size(); ++i) order_[fill[cell_of_[i]]++] = static_cast<int>(i);
+  }
+  // Algorithm 3: every point within eps of point i (i itself included).
+  void query(int i, std::vector<int>& out) const {
+    out.clear();
+    const cv::Point c = cell(pts_[i]);
+    const float e2 = static_cast<float>(eps_ * eps_);
+    for (int cy = std::max(0, c.y - 1); cy <= std::min(rows_ - 1, c.y + 1); ++cy)
+      for (int cx = std::max(0, c.x - 1); cx <= std::min(cols_ - 1, c.x + 1); ++cx) {
+        const int k = cy * cols_ + cx;
+        for (int n = start_[k]; n < start_[k + 1]; ++n) {
+          const int j = order_[n];
+          const cv::Point2f d = pts_[j] - pts_[i];
+          if (d.x * d.x + d.y * d.y <= e2) out.push_back(j);
+        }
+      }
+    // In input order, as a scan over the data set returns them.
+    std::sort(out.begin(), out.end());
+  }
+
+ private:
+  cv::Point cell(cv::Point2f p) const {
+    return {static_cast<int>((p.x - origin_.x) / eps_), static_cast<int>((p.y - origin_.y) / eps_)};
+  }
+  int index(cv::Point c) const { return c.y * cols_ + c.x; }
+  const std::vector<cv::Point2f>& pts_;
+  double eps_;
+  cv::Point2f origin_;
+  int cols_ = 0, rows_ = 0;
+  std::vector<int> start_, order_, cell_of_;
+};
+
+}  // namespace
+
+std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min_pts) {
+  const int n = static_cast<int>(pts.size());
+  std::vector<int> label(n, kNoise);
+  if (n == 0 || eps <= 0) return label;
+  std::vector<char> visited(n, 0);
+  const Grid grid(pts, eps);
+  std::vector<int> nb, nb2;
+  int cluster = 0;
+  for (int p = 0; p < n; ++p) {  // Algorithm 1
+    if (visited[p]) continue;
+    visited[p] = 1;
+    grid.query(p, nb);
+    if (static_cast<int>(nb.size()) < min_pts) continue;  // noise (may become a border point)
+    const int c = cluster++;
+    label[p] = c;
+    // Algorithm 2: the neighbour list grows while it is walked.
+    std::vector<int> seeds = nb;
+    for (size_t k = 0; k < seeds.size(); ++k) {
+      const int q = seeds[k];
+      if (!visited[q]) {
+        visited[q] = 1;
+        grid.query(q, nb2);
+        if (static_cast<int>(nb2.size()) >= min_pts)
+          seeds.insert(seeds.end(), nb2.begin(), nb2.end());
+      }
+      if (label[q] == kNoise) label[q] = c;
+    }
+  }
+  return label;
+}
+
+}  // namespace hf::lack

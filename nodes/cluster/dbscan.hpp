@@ -1,0 +1,17 @@
+// DBSCAN (Ester et al. 1996) as in Lack 2014, Algorithms 1-3, with the region query answered by a
+// uniform grid of eps-sized cells (only the 3x3 cells around a point are searched), so clustering
+// n points costs O(n * density) instead of the thesis' O(n^2) scan.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace hf::lack {
+
+inline constexpr int kNoise = -1;
+
+// Cluster labels per point: 0, 1, ... in order of discovery, or kNoise. A point is a core point
+// when at least `min_pts` points (itself included) lie within distance `eps`.
+std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min_pts);
+
+}  // namespace hf::lack

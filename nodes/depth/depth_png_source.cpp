@@ -1,0 +1,72 @@
+#include "nodes/depth/depth_png_source.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/registry.hpp"
+
+namespace hf::lack {
+
+NodeSpec DepthPngSource::spec() {
+  return SpecBuilder<DepthPngSource>("depth_png_source", "depth")
+      .summary("Replays a folder of 16-bit depth PNGs (numeric order) as depth in mm.")
+      .output<cv::Mat>("depth", "16UC1 depth in mm, 0 = no reading")
+      .output<cv::Mat>("color", "8UC3 grey-level view of the depth (near = bright)")
+      .path(&Params::dir, "dir", "folder of 16-bit PNG depth frames", PathRole::input)
+      .param(&Params::depth_unit_mm, "depth_unit_mm", "millimetres per depth count (SR305: 0.125)",
+             1e-6, 1000)
+      .param(&Params::frames, "frames", "stop after this many frames (-1 = all)", -1, 1e12)
+      .param(&Params::fps, "fps", "frame rate (media time)", 0.001, 1e6)
+      .param(&Params::max_mm, "max_mm", "depth shown as black in the colour view", 1, 1e6)
+      .example("- id: camera\n  type: depth_png_source\n"
+               "  params: { dir: ../shared/data/hands/depth-sr305/20210326-230536, "
+               "depth_unit_mm: 0.125 }")
+      .build();
+}
+
+std::vector<std::filesystem::path> depth_png_files(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".png") out.push_back(e.path());
+  const auto num = [](const std::filesystem::path& p) {
+    const std::string s = p.stem().string();
+    return std::all_of(s.begin(), s.end(), ::isdigit) && !s.empty() ? std::stoll(s) : -1;
+  };
+  std::sort(out.begin(), out.end(), [&](const auto& a, const auto& b) {
+    return num(a) != num(b) ? num(a) < num(b) : a < b;
+  });
+  return out;
+}
+
+void DepthPngSource::open(const NodeEnv&) {
+  if (!std::filesystem::is_directory(p_.dir))
+    throw RuntimeError("no such folder: '" + p_.dir + "'");
+  files_ = depth_png_files(p_.dir);
+  if (files_.empty()) throw RuntimeError("no PNG files in '" + p_.dir + "'");
+  if (p_.frames >= 0 && static_cast<size_t>(p_.frames) < files_.size()) files_.resize(p_.frames);
+}
+
+void DepthPngSource::process(ProcessContext& ctx) {
+  if (next_ >= files_.size()) return ctx.end_of_stream();
+  const cv::Mat raw = cv::imread(files_[next_].string(), cv::IMREAD_UNCHANGED);
+  if (raw.type() != CV_16UC1)
+    throw RuntimeError("'" + files_[next_].string() + "' is not a 16-bit depth PNG (" +
+                       describe_mat(raw) + ")");
+  cv::Mat mm;
+  raw.convertTo(mm, CV_16UC1, p_.depth_unit_mm);
+  cv::Mat grey;
+  mm.convertTo(grey, CV_8UC1, -255.0 / p_.max_mm, 255);
+  grey.setTo(0, mm == 0);
+  cv::Mat color;
+  cv::cvtColor(grey, color, cv::COLOR_GRAY2BGR);
+  ctx.set_media_time(next_ / p_.fps);
+  ctx.emit("depth", std::move(mm));
+  ctx.emit("color", std::move(color));
+  ++next_;
+}
+
+HF_REGISTER_NODE(DepthPngSource)
+
+}  // namespace hf::lack

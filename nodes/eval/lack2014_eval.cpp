@@ -1,0 +1,222 @@
+// `handflow eval graphs/lack2014_hand_pose.yaml`: the Lack 2014 system (001_..., chapter 5)
+// measured on synthetic_rgbd with ground truth.
+//
+// Metrics:
+//   finger_id_success.occlusion_1..4  the thesis' Sec. 5.2 protocol per repetition (30 varied
+//       repetitions each; quick: 2): a repetition fails when, in a judged frame, a reported finger
+//       carries a wrong number (its tip is nearest another true finger's tip), or when a finger the
+//       script shows is reported with its number in less than half of a state's judged frames.
+//       Judged frames: the second half of every held state (the thesis rates the state after each
+//       transition, "until full recovery"); transitions are not judged.
+//   angle_mae_deg.base/.middle/.top   lateral_bend (Sec. 5.1, Table 5.1): mean |estimate - truth|
+//       of the four fingers' flexion angles over the held frames of all five steps; a frame
+//       without an estimate counts the thesis' hidden-finger angles (85/75/75) as the estimate.
+//   fingertip_error_px.median         true visible fingertips that are reported with their number,
+//       held frames of occlusion_1..4 (detection rate reported beside it)
+//   palm_error_px.median              palm centre vs. the true 2D palm centre, same frames
+//   false_hand_rate.no_hand           frames of no_hand with a palm reported
+// The graph runs as written (its writers write under the evaluation's temporary folder).
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <ostream>
+#include <set>
+
+#include "nodes/eval/evaluator.hpp"
+#include "nodes/hand/lack_types.hpp"
+#include "nodes/synth/ground_truth.hpp"
+
+namespace hf::eval {
+namespace {
+
+using lack::NumberedFingers;
+using synth::GroundTruth;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Frame {
+  const GroundTruth* truth = nullptr;
+  const NumberedFingers* fingers = nullptr;
+  const lack::HandPoseEstimate* estimate = nullptr;
+};
+
+std::vector<Frame> frames_of(const Collected& c) {
+  std::vector<Frame> out;
+  for (const auto& f : c) {
+    Frame fr;
+    for (const auto& [k, p] : f) {
+      if (p.holds<GroundTruth>()) fr.truth = &p.get<GroundTruth>();
+      if (p.holds<NumberedFingers>()) fr.fingers = &p.get<NumberedFingers>();
+      if (p.holds<lack::HandPoseEstimate>()) fr.estimate = &p.get<lack::HandPoseEstimate>();
+    }
+    out.push_back(fr);
+  }
+  return out;
+}
+
+// The true visible finger whose tip is nearest `p`, or -1.
+int nearest_true_finger(const GroundTruth& t, cv::Point2f p) {
+  int best = -1;
+  double bd = 1e18;
+  for (int k = 0; k < synth::kFingers; ++k) {
+    if (!t.fingers[k].visible) continue;
+    const double d = cv::norm(cv::Point2d(p) - t.fingers[k].joints2d[3]);
+    if (d < bd) bd = d, best = k;
+  }
+  return best;
+}
+
+struct OcclusionStats {
+  int repetitions = 0, successes = 0;
+  std::vector<double> tip_err, palm_err;
+  int tips_true = 0, tips_found = 0;
+};
+
+// One held state [b, e) of one repetition: true when every judged frame is right.
+bool judge_state(const std::vector<Frame>& fr, size_t b, size_t e, OcclusionStats& s,
+                 std::ostream* log) {
+  const size_t from = b + (e - b) / 2;
+  const unsigned shown = fr[b].truth->scripted_visible;
+  std::array<int, synth::kFingers> right{};
+  bool ok = true;
+  for (size_t i = from; i < e; ++i) {
+    const GroundTruth& t = *fr[i].truth;
+    const NumberedFingers* nf = fr[i].fingers;
+    if (nf) s.palm_err.push_back(cv::norm(cv::Point2d(nf->palm.center) - t.palm_center2d));
+    for (int k = 0; k < synth::kFingers; ++k) {
+      if (t.fingers[k].visible) ++s.tips_true;
+      if (!nf || !nf->finger[k].visible) continue;
+      const int j = nearest_true_finger(t, nf->finger[k].tip);
+      if (j != k) {
+        if (ok && log)
+          *log << "  repetition " << t.repetition << " frame " << i << ": finger " << k
+               << " is true finger " << j << " (tip " << nf->finger[k].tip << ", true "
+               << t.fingers[j].joints2d[3] << ", own " << t.fingers[k].joints2d[3] << ")\n";
+        ok = false;
+        continue;
+      }
+      ++right[k];
+      ++s.tips_found;
+      s.tip_err.push_back(cv::norm(cv::Point2d(nf->finger[k].tip) - t.fingers[k].joints2d[3]));
+    }
+  }
+  for (int k = 0; k < synth::kFingers; ++k)
+    if ((shown >> k & 1u) && 2 * right[k] < static_cast<int>(e - from)) {
+      if (log)
+        *log << "  repetition " << fr[b].truth->repetition << " frames " << from << "-" << e
+             << ": finger " << k << " numbered in " << right[k] << " frames\n";
+      ok = false;
+    }
+  return ok;
+}
+
+void judge_occlusion(const std::vector<Frame>& fr, OcclusionStats& s, std::ostream* log) {
+  std::map<int, bool> rep_ok;
+  size_t i = 0;
+  while (i < fr.size()) {
+    if (!fr[i].truth || !fr[i].truth->holding || !fr[i].truth->hand_present) {
+      ++i;
+      continue;
+    }
+    size_t e = i;
+    while (e < fr.size() && fr[e].truth && fr[e].truth->holding &&
+           fr[e].truth->repetition == fr[i].truth->repetition &&
+           fr[e].truth->scripted_visible == fr[i].truth->scripted_visible)
+      ++e;
+    const bool ok = judge_state(fr, i, e, s, log);
+    auto [it, fresh] = rep_ok.try_emplace(fr[i].truth->repetition, true);
+    it->second = it->second && ok;
+    i = e;
+  }
+  s.repetitions = static_cast<int>(rep_ok.size());
+  for (const auto& [r, ok] : rep_ok) s.successes += ok;
+}
+
+Metrics lack2014_evaluate(const EvalOptions& opts) {
+  std::ostream* log = opts.log;
+  Metrics m;
+  const int reps = opts.quick ? 2 : 30;
+  const char* thesis[4] = {"0.70", "0.70", "0.48", "0.62"};
+  OcclusionStats all;
+  for (int k = 1; k <= 4; ++k) {
+    const std::string seq = "occlusion_" + std::to_string(k);
+    if (log) *log << "lack2014: " << seq << " x" << reps << "\n";
+    const Collected c = run_collect(
+        opts, {"camera.sequence=" + seq, "camera.repeat=" + std::to_string(reps),
+               "camera.seed=" + std::to_string(100 + k)},
+        {"camera.truth", "kalman.fingers"});
+    OcclusionStats s;
+    judge_occlusion(frames_of(c), s, log);
+    m["finger_id_success." + seq] = {
+        s.repetitions ? static_cast<double>(s.successes) / s.repetitions : 0.0, ">= 0.95",
+        std::to_string(s.successes) + "/" + std::to_string(s.repetitions) +
+            " repetitions; thesis: " + thesis[k - 1]};
+    all.tip_err.insert(all.tip_err.end(), s.tip_err.begin(), s.tip_err.end());
+    all.palm_err.insert(all.palm_err.end(), s.palm_err.begin(), s.palm_err.end());
+    all.tips_true += s.tips_true;
+    all.tips_found += s.tips_found;
+  }
+  m["fingertip_error_px.median"] = {median(all.tip_err), "<= 3",
+                                    std::to_string(all.tip_err.size()) + " tips"};
+  m["fingertip_detection_rate"] = {
+      all.tips_true ? static_cast<double>(all.tips_found) / all.tips_true : 0.0, "",
+      "true visible tips reported with their number, judged frames"};
+  m["palm_error_px.median"] = {median(all.palm_err), "<= 4",
+                               std::to_string(all.palm_err.size()) + " frames"};
+
+  if (log) *log << "lack2014: lateral_bend\n";
+  {
+    const Collected c = run_collect(opts, {"camera.sequence=lateral_bend"},
+                                    {"camera.truth", "angles.estimate"}, opts.quick ? 200 : -1);
+    std::array<std::vector<double>, 3> err;
+    int frames = 0, estimated = 0;
+    for (const Frame& f : frames_of(c)) {
+      if (!f.truth || !f.truth->holding || !f.truth->hand_present) continue;
+      ++frames;
+      estimated += f.estimate != nullptr;
+      for (int k = 1; k < synth::kFingers; ++k) {
+        const synth::FingerAngles& t = f.truth->angles.finger[k];
+        const synth::FingerAngles e =
+            f.estimate ? f.estimate->angles.finger[k] : synth::FingerAngles{0, 85, 75, 75};
+        err[0].push_back(std::abs(e.base - t.base));
+        err[1].push_back(std::abs(e.middle - t.middle));
+        err[2].push_back(std::abs(e.top - t.top));
+      }
+    }
+    const auto mean = [](const std::vector<double>& v) {
+      double s = 0;
+      for (double x : v) s += x;
+      return v.empty() ? std::nan("") : s / v.size();
+    };
+    const std::string note = std::to_string(frames) + " held frames, " +
+                             std::to_string(estimated) + " estimated";
+    m["angle_mae_deg.base"] = {mean(err[0]), "<= 4", note + "; thesis: 2-20"};
+    m["angle_mae_deg.middle"] = {mean(err[1]), "<= 4", "thesis: 0-25"};
+    m["angle_mae_deg.top"] = {mean(err[2]), "<= 8", "thesis: 1-50"};
+  }
+
+  if (log) *log << "lack2014: no_hand\n";
+  {
+    const Collected c = run_collect(opts, {"camera.sequence=no_hand"}, {"kalman.fingers"},
+                                    opts.quick ? 60 : -1);
+    int hands = 0;
+    for (const Frame& f : frames_of(c)) hands += f.fingers != nullptr;
+    m["false_hand_rate.no_hand"] = {c.empty() ? 0.0 : static_cast<double>(hands) / c.size(),
+                                    "== 0", std::to_string(c.size()) + " frames"};
+  }
+  return m;
+}
+
+}  // namespace
+
+HF_REGISTER_EVALUATOR("lack2014_hand_pose",
+                      "Lack 2014 hand pose: finger numbering after occlusion (Sec. 5.2), lateral "
+                      "bend angles (Sec. 5.1), fingertip and palm error, false hands on no_hand",
+                      lack2014_evaluate)
+
+}  // namespace hf::eval

@@ -1,0 +1,199 @@
+#include "nodes/joints/lack_finger_numbering.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "core/registry.hpp"
+
+namespace hf::lack {
+namespace {
+
+double angle_of(cv::Point2f p, const PalmCircle& palm) {
+  return std::atan2(p.y - palm.center.y, p.x - palm.center.x);
+}
+
+// Signed difference a - b wrapped to (-pi, pi].
+double wrap(double a) {
+  while (a > CV_PI) a -= 2 * CV_PI;
+  while (a <= -CV_PI) a += 2 * CV_PI;
+  return a;
+}
+
+NumberedFinger from_obs(const FingerObservation& o) {
+  return {true, o.tip, o.joint, o.centroid, o.tip_depth_mm};
+}
+
+}  // namespace
+
+NodeSpec FingerNumbering::spec() {
+  return SpecBuilder<FingerNumbering>("lack_finger_numbering", "joints")
+      .summary("Finger numbering: five-finger initialisation, centroid tracking, polygon test, "
+               "joint-map reassignment of reappearing fingers, order check.")
+      .reference("Lack 2014, Sec. 3.4.4, Algorithms 5-7, Fig. 3.18")
+      .input<BaseJoints>("joints", "this frame's fingers")
+      .input<PalmCircle>("palm", "the palm")
+      .output<NumberedFingers>("fingers", "fingers 0 thumb .. 4 little")
+      .param(&Params::track_px, "track_px", "a centroid moving less than this is the same finger",
+             1, 500)
+      .choice(&Params::thumb_side, "thumb_side",
+              "where the thumb is at initialisation (auto: the end with the wider gap)",
+              {"auto", "left", "right"})
+      .param(&Params::lost_frames, "lost_frames", "frames without a palm before forgetting", 0,
+             1000)
+      .example("- id: numbering\n  type: lack_finger_numbering\n"
+               "  inputs: { joints: joints.joints, palm: palm.palm }")
+      .build();
+}
+
+void FingerNumbering::reset() {
+  initialised_ = false;
+  direction_ = 0;
+  missing_ = 0;
+  finger_ = {};
+  map_angle_ = {};
+}
+
+void FingerNumbering::initialise(const std::vector<FingerObservation>& obs,
+                                 const PalmCircle& palm) {
+  std::vector<int> idx(obs.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::vector<double> a(obs.size());
+  for (size_t i = 0; i < obs.size(); ++i) a[i] = angle_of(obs[i].joint, palm);
+  std::sort(idx.begin(), idx.end(), [&](int x, int y) { return a[x] < a[y]; });
+  // Start after the widest circular gap: the wrist lies there, not between two fingers.
+  const int n = static_cast<int>(idx.size());
+  int start = 0;
+  double widest = -1;
+  for (int i = 0; i < n; ++i) {
+    const double gap = wrap(a[idx[i]] - a[idx[(i + n - 1) % n]]);
+    const double g = gap <= 0 ? gap + 2 * CV_PI : gap;
+    if (g > widest) widest = g, start = i;
+  }
+  std::rotate(idx.begin(), idx.begin() + start, idx.end());
+  // Along increasing angle: the ends are idx[0] and idx[4].
+  int dir = direction_;
+  if (!initialised_ || dir == 0) {
+    if (p_.thumb_side == "left" || p_.thumb_side == "right") {
+      const bool first_is_left = obs[idx[0]].joint.x < obs[idx[n - 1]].joint.x;
+      dir = (first_is_left == (p_.thumb_side == "left")) ? 1 : -1;
+    } else {
+      const double g_first = std::abs(wrap(a[idx[1]] - a[idx[0]]));
+      const double g_last = std::abs(wrap(a[idx[n - 1]] - a[idx[n - 2]]));
+      dir = g_first >= g_last ? 1 : -1;
+    }
+  }
+  if (dir < 0) std::reverse(idx.begin(), idx.end());
+  for (int k = 0; k < kFingers; ++k) {
+    finger_[k] = from_obs(obs[idx[k]]);
+    map_angle_[k] = a[idx[k]];
+  }
+  direction_ = dir;
+  initialised_ = true;
+}
+
+void FingerNumbering::track(const std::vector<FingerObservation>& obs, const PalmCircle& palm) {
+  const int n = static_cast<int>(obs.size());
+  std::array<int, kFingers> match;
+  match.fill(-1);
+  std::vector<char> used(n, 0);
+  // Algorithm 5, nearest pairs first.
+  struct Pair {
+    double d;
+    int f, o;
+  };
+  std::vector<Pair> pairs;
+  for (int f = 0; f < kFingers; ++f) {
+    if (!finger_[f].visible) continue;
+    for (int o = 0; o < n; ++o) {
+      const double d = cv::norm(obs[o].centroid - finger_[f].centroid);
+      if (d < p_.track_px) pairs.push_back({d, f, o});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.d < y.d; });
+  for (const Pair& pr : pairs)
+    if (match[pr.f] < 0 && !used[pr.o]) match[pr.f] = pr.o, used[pr.o] = 1;
+  // Algorithm 6: a finger whose last centroid is inside a cluster is still that cluster.
+  for (int f = 0; f < kFingers; ++f) {
+    if (!finger_[f].visible || match[f] >= 0) continue;
+    for (int o = 0; o < n; ++o)
+      if (!used[o] && obs[o].outline.size() >= 3 &&
+          cv::pointPolygonTest(obs[o].outline, finger_[f].centroid, false) >= 0) {
+        match[f] = o, used[o] = 1;
+        break;
+      }
+  }
+  // Reappearing fingers: the joint map, turned as the tracked fingers' joints turned.
+  std::vector<int> hidden, fresh;
+  for (int f = 0; f < kFingers; ++f)
+    if (match[f] < 0) hidden.push_back(f);
+  for (int o = 0; o < n; ++o)
+    if (!used[o]) fresh.push_back(o);
+  if (!fresh.empty() && !hidden.empty()) {
+    double sx = 0, sy = 0;
+    for (int f = 0; f < kFingers; ++f)
+      if (match[f] >= 0) {
+        const double d = wrap(angle_of(obs[match[f]].joint, palm) - map_angle_[f]);
+        sx += std::cos(d), sy += std::sin(d);
+      }
+    const double turn = (sx == 0 && sy == 0) ? 0 : std::atan2(sy, sx);
+    // Try every injective map of the fewer onto the more; keep the cheapest.
+    const bool more_fresh = fresh.size() > hidden.size();
+    std::vector<int> big = more_fresh ? fresh : hidden;
+    const std::vector<int>& small = more_fresh ? hidden : fresh;
+    std::sort(big.begin(), big.end());
+    double best = 1e18;
+    std::vector<int> best_big;
+    do {
+      double cost = 0;
+      for (size_t i = 0; i < small.size(); ++i) {
+        const int f = more_fresh ? small[i] : big[i];
+        const int o = more_fresh ? big[i] : small[i];
+        cost += std::abs(wrap(angle_of(obs[o].joint, palm) - (map_angle_[f] + turn)));
+      }
+      if (cost < best) best = cost, best_big.assign(big.begin(), big.begin() + small.size());
+    } while (std::next_permutation(big.begin(), big.end()));
+    for (size_t i = 0; i < small.size(); ++i) {
+      const int f = more_fresh ? small[i] : best_big[i];
+      const int o = more_fresh ? best_big[i] : small[i];
+      match[f] = o;
+    }
+  }
+  // Algorithm 7: numbers must follow the angle around the palm; sort them when they do not.
+  std::vector<int> ids, os;
+  for (int f = 0; f < kFingers; ++f)
+    if (match[f] >= 0) ids.push_back(f), os.push_back(match[f]);
+  std::sort(os.begin(), os.end(), [&](int x, int y) {
+    const double ax = wrap(angle_of(obs[x].joint, palm) - map_angle_[0]);
+    const double ay = wrap(angle_of(obs[y].joint, palm) - map_angle_[0]);
+    return direction_ > 0 ? ax < ay : ax > ay;
+  });
+  for (int f = 0; f < kFingers; ++f) finger_[f].visible = false;
+  for (size_t i = 0; i < ids.size(); ++i) finger_[ids[i]] = from_obs(obs[os[i]]);
+}
+
+void FingerNumbering::process(ProcessContext& ctx) {
+  const BaseJoints* joints = ctx.get<BaseJoints>("joints");
+  const PalmCircle* palm = ctx.get<PalmCircle>("palm");
+  if (!palm) {
+    if (++missing_ > p_.lost_frames) reset();
+    return;
+  }
+  missing_ = 0;
+  const std::vector<FingerObservation> none;
+  const std::vector<FingerObservation>& obs = joints ? joints->fingers : none;
+  if (obs.size() == kFingers)
+    initialise(obs, *palm);
+  else if (initialised_)
+    track(obs, *palm);
+  NumberedFingers out;
+  out.initialised = initialised_;
+  out.palm = *palm;
+  if (initialised_) out.finger = finger_;
+  ctx.emit("fingers", out);
+}
+
+HF_REGISTER_NODE(FingerNumbering)
+
+}  // namespace hf::lack

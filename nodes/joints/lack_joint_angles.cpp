@@ -1,0 +1,164 @@
+#include "nodes/joints/lack_joint_angles.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "core/registry.hpp"
+
+namespace hf::lack {
+namespace {
+
+constexpr double kDeg = CV_PI / 180;
+
+cv::Point3f back_project(cv::Point2f p, double z, const JointAnglesParams& k) {
+  return {static_cast<float>((p.x - k.cx) * z / k.focal_px),
+          static_cast<float>((p.y - k.cy) * z / k.focal_px), static_cast<float>(z)};
+}
+
+// Chord direction of the model finger flexed by `base` (degrees from the palm plane).
+double chord_of(int finger, double base, double m, double t) {
+  const auto& len = hf::synth::default_dimensions().length[finger];
+  const double a[3] = {base, base * m, base * m * t};
+  double y = 0, z = 0, cum = 0;
+  for (int k = 0; k < 3; ++k) {
+    cum += a[k];
+    y += len[k] * std::cos(cum * kDeg);
+    z += len[k] * std::sin(cum * kDeg);
+  }
+  return std::atan2(z, y) / kDeg;
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+double invert_chord(int finger, double chord_deg, double m, double t) {
+  // The chord angle grows with the flexion until the finger curls back on itself; that monotone
+  // range is tabulated at 0.25 degree steps (once per finger and factors) and searched.
+  struct Table {
+    double m = -1, t = -1;
+    std::vector<double> chord;
+  };
+  thread_local std::array<Table, kFingers> tables;
+  Table& tab = tables[finger];
+  if (tab.m != m || tab.t != t) {
+    tab = {m, t, {}};
+    for (double b = -30; b <= 110; b += 0.25) {
+      const double c = chord_of(finger, b, m, t);
+      if (!tab.chord.empty() && c < tab.chord.back()) break;
+      tab.chord.push_back(c);
+    }
+  }
+  const auto it = std::lower_bound(tab.chord.begin(), tab.chord.end(), chord_deg);
+  size_t k = static_cast<size_t>(it - tab.chord.begin());
+  if (k == tab.chord.size() || (k > 0 && chord_deg - tab.chord[k - 1] < tab.chord[k] - chord_deg))
+    k = k == 0 ? 0 : k - 1;
+  return -30 + 0.25 * static_cast<double>(k);
+}
+
+NodeSpec JointAngles::spec() {
+  return SpecBuilder<JointAngles>("lack_joint_angles", "joints")
+      .summary("3D coordinates (joints at the palm depth) and joint angles by Algorithms 8-10, "
+               "with a median filter.")
+      .reference("Lack 2014, Sec. 3.5.1, Sec. 3.5.2, Algorithms 8-10")
+      .input<NumberedFingers>("fingers", "numbered fingers with the palm")
+      .output<hf::synth::HandAngles>("angles",
+                                     "joint angles (degrees) for hand_model_render; the last "
+                                     "estimate (at first the open hand) while there is no hand")
+      .output<HandPoseEstimate>("estimate", "palm, fingers, 3D points and angles of the frame")
+      .param(&Params::focal_px, "focal_px", "focal length (px)", 1, 10000)
+      .param(&Params::cx, "cx", "principal point x (px)", -10000, 10000)
+      .param(&Params::cy, "cy", "principal point y (px)", -10000, 10000)
+      .param(&Params::thumb_offset_deg, "thumb_offset_deg", "added to the thumb's theta1", -180,
+             180)
+      .param(&Params::middle_factor, "middle_factor", "theta3 = this x theta2 (thesis: 0.9)", 0,
+             2)
+      .param(&Params::top_factor, "top_factor", "theta4 = this x theta3", 0, 2)
+      .param(&Params::chord_inversion, "chord_inversion",
+             "theta2 from the finger model's chord (false: the chord angle itself, as the thesis)")
+      .param(&Params::median_window, "median_window", "median over this many frames (1 = off)", 1,
+             99)
+      .example("- id: angles\n  type: lack_joint_angles\n  inputs: { fingers: kalman.fingers }")
+      .build();
+}
+
+HandPoseEstimate estimate_pose(const NumberedFingers& nf, const JointAnglesParams& p) {
+  HandPoseEstimate e;
+  e.palm = nf.palm;
+  e.finger = nf.finger;
+  const double zp = nf.palm.depth_mm;
+  e.palm3d = back_project(nf.palm.center, zp, p);
+  // The thumb side, for the sign of theta1: the visible finger numbers grow away from it.
+  cv::Point2f thumb_dir(0, 0);
+  for (int f = 0; f < kFingers; ++f)
+    if (nf.finger[f].visible) {
+      const cv::Point2f r = nf.finger[f].joint - nf.palm.center;
+      thumb_dir += r * static_cast<float>(2 - f);
+    }
+  for (int f = 0; f < kFingers; ++f) {
+    hf::synth::FingerAngles& a = e.angles.finger[f];
+    const NumberedFinger& g = nf.finger[f];
+    if (!g.visible) {  // Alg. 8-10, hidden finger
+      a.abduction = 0;
+      a.base = f == 0 ? 45 : 85;
+      a.middle = 75;
+      a.top = f == 0 ? 0 : 75 * p.top_factor;
+      continue;
+    }
+    e.joint3d[f] = back_project(g.joint, zp, p);
+    e.tip3d[f] = back_project(g.tip, g.tip_depth_mm > 0 ? g.tip_depth_mm : zp, p);
+    const cv::Point3f d = e.tip3d[f] - e.joint3d[f];
+    // In the palm plane: along the radial direction of the joint, and across it.
+    cv::Point2f radial = g.joint - nf.palm.center;
+    const float rn = std::hypot(radial.x, radial.y);
+    radial = rn > 0 ? radial / rn : cv::Point2f(0, -1);
+    const double along = d.x * radial.x + d.y * radial.y;
+    const double across = -d.x * radial.y + d.y * radial.x;
+    const double toward_thumb = -thumb_dir.x * radial.y + thumb_dir.y * radial.x;
+    double theta1 = std::atan2(across, along) / kDeg * (toward_thumb >= 0 ? 1 : -1);
+    if (f == 0) theta1 += p.thumb_offset_deg;
+    a.abduction = theta1;
+    const double chord = std::atan2(std::abs(d.z), along) / kDeg;
+    a.base = p.chord_inversion ? invert_chord(f, chord, p.middle_factor, p.top_factor) : chord;
+    a.middle = a.base * p.middle_factor;
+    a.top = f == 0 ? 0 : a.middle * p.top_factor;
+  }
+  return e;
+}
+
+void JointAngles::process(ProcessContext& ctx) {
+  const NumberedFingers* nf = ctx.get<NumberedFingers>("fingers");
+  if (!nf || !nf->initialised) {
+    history_.clear();
+    ctx.emit("angles", held_);  // the simulation keeps its last pose while there is no hand
+    return;
+  }
+  HandPoseEstimate e = estimate_pose(*nf, p_);
+  history_.push_back(e.angles);
+  while (static_cast<int>(history_.size()) > p_.median_window) history_.pop_front();
+  if (history_.size() > 1) {
+    std::vector<double> v;
+    for (int f = 0; f < kFingers; ++f) {
+      double hf::synth::FingerAngles::*fields[4] = {
+          &hf::synth::FingerAngles::abduction, &hf::synth::FingerAngles::base,
+          &hf::synth::FingerAngles::middle, &hf::synth::FingerAngles::top};
+      for (auto field : fields) {
+        v.clear();
+        for (const auto& h : history_) v.push_back(h.finger[f].*field);
+        e.angles.finger[f].*field = median(v);
+      }
+    }
+  }
+  held_ = e.angles;
+  ctx.emit("angles", e.angles);
+  ctx.emit("estimate", std::move(e));
+}
+
+HF_REGISTER_NODE(JointAngles)
+
+}  // namespace hf::lack

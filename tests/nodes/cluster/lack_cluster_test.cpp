@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <map>
+#include <opencv2/core.hpp>
+#include <set>
+
+#include "core/node_runner.hpp"
+#include "nodes/cluster/dbscan.hpp"
+#include "nodes/hand/lack_fingertips.hpp"
+#include "tests/nodes/hand/drawn_hand.hpp"
+
+namespace hf::lack {
+namespace {
+
+// Algorithms 1-3 exactly as printed, with the O(n^2) region query of the thesis.
+std::vector<int> brute_dbscan(const std::vector<cv::Point2f>& pts, double eps, int min_pts) {
+  const int n = static_cast<int>(pts.size());
+  std::vector<int> label(n, kNoise);
+  std::vector<char> visited(n, 0);
+  const auto query = [&](int i) {
+    std::vector<int> out;
+    for (int j = 0; j < n; ++j)
+      if (cv::norm(pts[j] - pts[i]) <= eps) out.push_back(j);
+    return out;
+  };
+  int c = 0;
+  for (int p = 0; p < n; ++p) {
+    if (visited[p]) continue;
+    visited[p] = 1;
+    std::vector<int> nb = query(p);
+    if (static_cast<int>(nb.size()) < min_pts) continue;
+    label[p] = c;
+    for (size_t k = 0; k < nb.size(); ++k) {
+      const int q = nb[k];
+      if (!visited[q]) {
+        visited[q] = 1;
+        const std::vector<int> nb2 = query(q);
+        if (static_cast<int>(nb2.size()) >= min_pts) nb.insert(nb.end(), nb2.begin(), nb2.end());
+      }
+      if (label[q] == kNoise) label[q] = c;
+    }
+    ++c;
+  }
+  return label;
+}
+
+std::vector<cv::Point2f> blobs(int per_blob, int noise, uint64_t seed) {
+  cv::RNG rng(seed);
+  std::vector<cv::Point2f> pts;
+  const cv::Point2f centre[3] = {{20, 20}, {80, 30}, {50, 90}};
+  for (const auto& c : centre)
+    for (int i = 0; i < per_blob; ++i)
+      pts.emplace_back(c.x + static_cast<float>(rng.gaussian(3)),
+                       c.y + static_cast<float>(rng.gaussian(3)));
+  for (int i = 0; i < noise; ++i)
+    pts.emplace_back(rng.uniform(-200.f, 300.f), rng.uniform(150.f, 400.f));
+  return pts;
+}
+
+TEST(Dbscan, MatchesTheBruteForceReference) {
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    const auto pts = blobs(150, 40, seed);
+    for (double eps : {1.0, 2.0, 4.0})
+      for (int min_pts : {3, 6})
+        EXPECT_EQ(dbscan(pts, eps, min_pts), brute_dbscan(pts, eps, min_pts))
+            << "seed " << seed << " eps " << eps << " min_pts " << min_pts;
+  }
+}
+
+TEST(Dbscan, FindsTheKnownClustersAndNoise) {
+  const auto pts = blobs(200, 30, 7);
+  const std::vector<int> l = dbscan(pts, 3.0, 5);
+  for (int b = 0; b < 3; ++b) {
+    std::map<int, int> count;
+    for (int i = b * 200; i < (b + 1) * 200; ++i) ++count[l[i]];
+    const auto best = std::max_element(count.begin(), count.end(),
+                                       [](auto& x, auto& y) { return x.second < y.second; });
+    EXPECT_NE(best->first, kNoise);
+    EXPECT_GE(best->second, 190) << "blob " << b;
+  }
+  std::set<int> blob_labels(l.begin(), l.begin() + 600);
+  blob_labels.erase(kNoise);
+  EXPECT_EQ(blob_labels.size(), 3u);
+  int noise = 0;
+  for (int i = 600; i < 630; ++i) noise += l[i] == kNoise;
+  EXPECT_EQ(noise, 30) << "the sparse points are noise";
+  EXPECT_TRUE(dbscan({}, 2.0, 3).empty());
+}
+
+TEST(Dbscan, GridIndexIsNotQuadratic) {
+  // 40000 pixels of a dense 200x200 square: the brute force would need 1.6e9 distance checks.
+  std::vector<cv::Point2f> pts;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) pts.emplace_back(static_cast<float>(x), static_cast<float>(y));
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<int> l = dbscan(pts, 1.5, 4);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(std::set<int>(l.begin(), l.end()).size(), 1u);
+  EXPECT_LT(ms, 500.0);
+}
+
+TEST(LackFingerClusters, OneClusterPerFingerWithItsTip) {
+  const test::DrawnHand h = test::draw_hand();
+  const HandSegment seg = test::segment_of(h);
+  const PalmCircle palm = test::palm_of(h);
+  FingertipSet tips;
+  tips.tips = find_fingertips(seg, palm, FingertipsParams{});
+  tips.depth_mm.assign(tips.tips.size(), 700);
+  ASSERT_EQ(tips.tips.size(), 5u);
+  NodeRunner r("type: lack_finger_clusters\nparams: { eps: 2.5, min_pts: 4 }");
+  r.set("segment", seg);
+  r.set("palm", palm);
+  r.set("tips", tips);
+  r.step();
+  const FingerClusters* c = r.get<FingerClusters>("clusters");
+  ASSERT_NE(c, nullptr);
+  ASSERT_EQ(c->clusters.size(), 5u) << "the forearm has no tip and is dropped";
+  for (size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(c->clusters[i].tip, tips.tips[i]);
+    // Every member is outside the cut disc and on the mask.
+    for (const cv::Point& q : c->clusters[i].points) {
+      EXPECT_GT(cv::norm(cv::Point2f(q) - h.palm), h.palm_radius * 1.15 - 0.5);
+      ASSERT_EQ(h.mask.at<uint8_t>(q), 255);
+    }
+    EXPECT_GT(c->clusters[i].points.size(), 100u);
+  }
+  // Without tips there are no fingers; without inputs, nothing.
+  r.set("segment", seg);
+  r.set("palm", palm);
+  r.set("tips", FingertipSet{});
+  r.step();
+  EXPECT_TRUE(r.get<FingerClusters>("clusters")->clusters.empty());
+  r.step();
+  EXPECT_TRUE(r.output("clusters").empty());
+}
+
+}  // namespace
+}  // namespace hf::lack
