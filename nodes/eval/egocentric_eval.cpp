@@ -1,0 +1,261 @@
+#include "nodes/eval/egocentric_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+#include "core/data.hpp"
+#include "core/error.hpp"
+#include "core/mat.hpp"
+#include "nodes/eval/evaluator.hpp"
+#include "nodes/gesture/gesture_types.hpp"
+#include "nodes/screen/screen_types.hpp"
+#include "nodes/synth/ground_truth.hpp"
+#include "nodes/types/hand_types.hpp"
+
+namespace hf::eval {
+
+std::string real_graph_path(const std::string& graph) {
+  std::filesystem::path p(graph);
+  return (p.parent_path() / (p.stem().string() + "_real" + p.extension().string())).string();
+}
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+template <class T>
+const T* get(const std::map<std::string, Packet>& f, const std::string& key) {
+  auto it = f.find(key);
+  return it == f.end() ? nullptr : it->second.get_if<T>();
+}
+
+struct SwipeScore {
+  int swipes = 0, correct = 0, stray_events = 0;
+  double minutes = 0;
+};
+
+// Scripted swipes are the frames sharing a gesture_index; an event belongs to the swipe whose
+// span (extended by kLate for the recognition delay) holds its time.
+void score_swipes(const Collected& c, SwipeScore& s) {
+  constexpr double kLate = 0.3;
+  struct Span {
+    double t0 = 1e18, t1 = -1e18;
+    std::string dir;
+    std::vector<std::string> events;
+  };
+  std::map<int, Span> spans;
+  std::vector<const SwipeEvent*> events;
+  for (const auto& f : c) {
+    const auto* t = get<synth::GroundTruth>(f, "camera.truth");
+    if (t && t->gesture_index >= 0 && t->gesture.rfind("swipe_", 0) == 0) {
+      Span& sp = spans[t->gesture_index];
+      sp.t0 = std::min(sp.t0, t->time_s);
+      sp.t1 = std::max(sp.t1, t->time_s);
+      sp.dir = t->gesture.substr(6);
+    }
+    if (const auto* e = get<SwipeEvent>(f, "swipe.event")) events.push_back(e);
+    if (t) s.minutes = std::max(s.minutes, t->time_s / 60.0);
+  }
+  for (const auto* e : events) {
+    bool matched = false;
+    for (auto& [i, sp] : spans)
+      if (e->time_s >= sp.t0 && e->time_s <= sp.t1 + kLate)
+        sp.events.push_back(e->direction), matched = true;
+    s.stray_events += !matched;
+  }
+  for (const auto& [i, sp] : spans) {
+    ++s.swipes;
+    s.correct += sp.events.size() == 1 && sp.events[0] == sp.dir;
+  }
+}
+
+void add_errors(const Collected& c, std::vector<double>& corner_err, std::vector<double>& tip_err,
+                int& region_frames, int& tip_frames, int& tip_truth_frames) {
+  for (const auto& f : c) {
+    const auto* t = get<synth::GroundTruth>(f, "camera.truth");
+    if (!t) continue;
+    const auto* r = get<ScreenQuad>(f, "roi.region");
+    if (r) {
+      ++region_frames;
+      for (int i = 0; i < 4; ++i)
+        corner_err.push_back(cv::norm(cv::Point2d(r->corners[i]) - t->screen_corners[i]));
+    }
+    const cv::Point2d truth_tip = t->fingers[1].joints2d[3];
+    ScreenQuad truth_quad;
+    for (int i = 0; i < 4; ++i) truth_quad.corners[i] = cv::Point2f(t->screen_corners[i]);
+    const bool tip_expected =
+        t->hand_present && t->fingers[1].visible && truth_quad.contains(cv::Point2f(truth_tip));
+    tip_truth_frames += tip_expected;
+    const auto* tip = get<Fingertip>(f, "tip.tip");
+    if (tip && tip_expected) {
+      ++tip_frames;
+      tip_err.push_back(cv::norm(cv::Point2d(tip->point) - truth_tip));
+    }
+  }
+}
+
+EvalOptions real_options(const EvalOptions& opts) {
+  EvalOptions r = opts;
+  r.graph.graph = real_graph_path(opts.graph.graph);
+  r.graph.sets.clear();  // the user's --set values name the synthetic graph's nodes
+  r.graph.swaps.clear();
+  if (!std::filesystem::exists(r.graph.graph))
+    throw RuntimeError("egocentric eval: real-data graph '" + r.graph.graph + "' not found");
+  return r;
+}
+
+void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
+  const auto dir = data_dir() / "hands" / "ti1k";
+  std::ifstream in(dir / "labels.txt");
+  if (!in) {
+    if (log) *log << "egocentric: no TI1K data at " << dir << ", skipped\n";
+    return;
+  }
+  std::map<std::string, cv::Point2d> labels;  // normalised index tip, by file name
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string name;
+    double v[8];
+    if (!(ls >> name)) continue;
+    for (double& x : v) ls >> x;
+    if (ls) labels[name] = {v[6], v[7]};
+  }
+  const std::string uri = (dir / "images" / "*.jpg").string();
+  if (log) *log << "egocentric: TI1K, " << labels.size() << " images\n";
+  const EvalOptions r = real_options(opts);
+  std::vector<std::string> files;
+  cv::glob(uri, files, false);
+  std::sort(files.begin(), files.end());
+  const Collected c = run_collect(r, {"camera.uri=" + uri}, {"camera.image", "tip_raw.tip"});
+  std::vector<double> err;
+  int found = 0, judged = 0;
+  for (size_t i = 0; i < c.size() && i < files.size(); ++i) {
+    auto it = labels.find(std::filesystem::path(files[i]).filename().string());
+    const auto* img = get<cv::Mat>(c[i], "camera.image");
+    if (it == labels.end() || !img) continue;
+    ++judged;
+    const cv::Point2d truth(it->second.x * img->cols, it->second.y * img->rows);
+    const auto* tip = get<Fingertip>(c[i], "tip_raw.tip");
+    // A missed tip counts as wrong by the image diagonal, so misses cannot improve the median.
+    const double e =
+        tip ? cv::norm(cv::Point2d(tip->point) - truth) : std::hypot(img->cols, img->rows);
+    found += tip != nullptr;
+    err.push_back(e);
+  }
+  const double within = err.empty()
+                            ? 0.0
+                            : static_cast<double>(std::count_if(err.begin(), err.end(),
+                                                                [](double e) { return e <= 20; })) /
+                                  err.size();
+  const std::string note = std::to_string(judged) + " of " + std::to_string(labels.size()) +
+                           " labelled images, " + std::to_string(found) + " with a tip";
+  m["fingertip_error_px.ti1k_median"] = {median(err), "<= 12", note + "; misses = diagonal"};
+  m["fingertip_error_px.ti1k_within_20px"] = {within, "", "fraction of the images"};
+}
+
+void evaluate_egogestar(const EvalOptions& opts, Metrics& m, std::ostream* log) {
+  const auto dir = data_dir() / "hands" / "egogestar";
+  if (!std::filesystem::exists(dir)) {
+    if (log) *log << "egocentric: no EgoGestAR data at " << dir << ", skipped\n";
+    return;
+  }
+  std::vector<std::filesystem::path> videos;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".mp4") videos.push_back(e.path());
+  std::sort(videos.begin(), videos.end());
+  const EvalOptions r = real_options(opts);
+  int swipes = 0, correct = 0, others = 0, alarms = 0;
+  for (const auto& v : videos) {
+    const std::string stem = v.stem().string();  // testvideo_<label>_<n>
+    const auto a = stem.find('_'), b = stem.rfind('_');
+    const std::string label = a == std::string::npos || b <= a ? "" : stem.substr(a + 1, b - a - 1);
+    const bool is_swipe = label == "left" || label == "right" || label == "up" || label == "down";
+    const Collected c = run_collect(r, {"camera.uri=" + v.string()}, {"swipe.event"});
+    std::vector<std::string> dirs;
+    for (const auto& f : c)
+      if (const auto* e = get<SwipeEvent>(f, "swipe.event")) dirs.push_back(e->direction);
+    if (log) {
+      *log << "egocentric: " << v.filename().string() << ":";
+      for (const auto& d : dirs) *log << ' ' << d;
+      *log << '\n';
+    }
+    if (is_swipe) {
+      ++swipes;
+      correct += dirs.size() == 1 && dirs[0] == label;
+    } else {
+      ++others;
+      alarms += !dirs.empty();
+    }
+  }
+  m["swipe_accuracy.egogestar"] = {swipes ? static_cast<double>(correct) / swipes : std::nan(""),
+                                   ">= 0.9", std::to_string(swipes) + " swipe videos"};
+  m["swipe_false_alarm_rate.egogestar"] = {
+      others ? static_cast<double>(alarms) / others : std::nan(""), "<= 0.15",
+      std::to_string(others) + " non-swipe videos"};
+}
+
+Metrics egocentric_evaluate(const EvalOptions& opts) {
+  Metrics m;
+  std::ostream* log = opts.log;
+  const std::string reps = "camera.repeat=" + std::string(opts.quick ? "2" : "6");
+  const std::vector<std::string> ports = {"camera.truth", "swipe.event", "tip.tip", "roi.region"};
+  SwipeScore sw;
+  std::vector<double> corner_err, tip_err;
+  int region_frames = 0, tip_frames = 0, tip_truth = 0;
+  size_t frames = 0;
+  for (const char* seq : {"swipe_left", "swipe_right", "swipe_up", "swipe_down"}) {
+    if (log) *log << "egocentric: " << seq << '\n';
+    const Collected c = run_collect(opts, {std::string("camera.sequence=") + seq, reps}, ports);
+    score_swipes(c, sw);
+    add_errors(c, corner_err, tip_err, region_frames, tip_frames, tip_truth);
+    frames += c.size();
+  }
+  m["swipe_accuracy"] = {sw.swipes ? static_cast<double>(sw.correct) / sw.swipes : 0.0, ">= 0.97",
+                         std::to_string(sw.correct) + " of " + std::to_string(sw.swipes) +
+                             " swipes detected once, right direction"};
+  m["swipe_false_alarms.swipes"] = {static_cast<double>(sw.stray_events), "",
+                                    "events outside every scripted swipe"};
+  for (const char* seq : {"hover", "wander"}) {
+    if (log) *log << "egocentric: " << seq << '\n';
+    const Collected c = run_collect(opts, {std::string("camera.sequence=") + seq, reps}, ports);
+    SwipeScore s;
+    score_swipes(c, s);
+    add_errors(c, corner_err, tip_err, region_frames, tip_frames, tip_truth);
+    frames += c.size();
+    const double minutes = std::max(s.minutes, 1e-9);
+    m[std::string("swipe_false_alarms.") + seq] = {
+        s.stray_events / minutes, "<= 0.5",
+        std::to_string(s.stray_events) + " events in " + std::to_string(s.minutes * 60) + " s"};
+  }
+  m["screen_corner_error_px.median"] = {
+      median(corner_err), "<= 3",
+      std::to_string(region_frames) + " of " + std::to_string(frames) + " frames with a region"};
+  m["fingertip_error_px.median"] = {median(tip_err), "<= 4",
+                                    std::to_string(tip_frames) + " of " +
+                                        std::to_string(tip_truth) +
+                                        " frames with the true tip inside the screen"};
+  m["fingertip_detection_rate"] = {tip_truth ? static_cast<double>(tip_frames) / tip_truth : 0.0,
+                                   "", "frames with the true tip inside the screen"};
+  evaluate_ti1k(opts, m, log);
+  if (!opts.quick) evaluate_egogestar(opts, m, log);
+  return m;
+}
+
+}  // namespace
+
+HF_REGISTER_EVALUATOR("egocentric_swipe",
+                      "ESP32 first-person system: swipe accuracy and false alarms, screen corner "
+                      "and fingertip error (synthetic); TI1K fingertips, EgoGestAR swipes (real)",
+                      egocentric_evaluate)
+
+}  // namespace hf::eval

@@ -1,0 +1,29 @@
+// The evaluation of graphs/egocentric_swipe.yaml (002_..., the ESP32 first-person system):
+// `handflow eval graphs/egocentric_swipe.yaml [--quick] [--json FILE]`.
+//
+// Synthetic (the graph as given, sequence set per run):
+//   swipe_accuracy: over swipe_left/right/up/down, the scripted swipes (frames sharing one
+//     gesture_index) with exactly one event between their start and 0.3 s after their end, in
+//     the right direction; swipe_false_alarms.swipes counts events outside every swipe;
+//   swipe_false_alarms.hover / .wander: events per minute on those sequences;
+//   screen_corner_error_px.median: the region (roi.region) against the display corners, every
+//     corner of every frame with a region; fingertip_error_px.median: tip.tip against the true
+//     index fingertip on frames where both exist.
+// Real (graphs/<name>_real.yaml next to the graph: video_source, no screen chain, the whole image
+// is the region; ../shared/data/hands/ README):
+//   fingertip_error_px.ti1k_median and .ti1k_within_20px over every image in ti1k/labels.txt
+//   (tip_raw.tip: still images are not a track); swipe_accuracy.egogestar (videos
+//   testvideo_{left,right,up,down}_*: exactly one event, the labelled one) and
+//   swipe_false_alarm_rate.egogestar (the other videos with any event).
+// Node ids used: camera, roi, tip, tip_raw, swipe.
+#pragma once
+
+#include <string>
+
+namespace hf::eval {
+
+// The real-data variant of a graph file: "x/egocentric_swipe.yaml" ->
+// "x/egocentric_swipe_real.yaml".
+std::string real_graph_path(const std::string& graph);
+
+}  // namespace hf::eval

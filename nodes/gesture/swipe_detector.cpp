@@ -1,0 +1,98 @@
+#include "nodes/gesture/swipe_detector.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "core/registry.hpp"
+#include "nodes/gesture/gesture_types.hpp"
+#include "nodes/screen/screen_types.hpp"
+#include "nodes/types/hand_types.hpp"
+
+namespace hf::nodes {
+
+NodeSpec SwipeDetector::spec() {
+  return SpecBuilder<SwipeDetector>("swipe_detector", "gesture")
+      .summary(
+          "Swipe left/right/up/down: a continuous, dominant-axis fingertip displacement "
+          "relative to the region size within a time window; one event per swipe.")
+      .reference("002_... (ESP32 first-person system), Sec. III-D")
+      .input<Fingertip>("tip", "the (smoothed) fingertip")
+      .optional_input<ScreenQuad>("region", "the region of interest (sets the scale)")
+      .output<SwipeEvent>("event", "a swipe, on the frame it is recognised")
+      .param(&Params::window_s, "window_s", "the track considered (s)", 0.01, 10)
+      .param(&Params::min_displacement, "min_displacement",
+             "net displacement as a fraction of the region side", 0, 10)
+      .param(&Params::dominance, "dominance", "along / across the axis at least", 1, 100)
+      .param(&Params::straightness, "straightness", "net / path length along the axis at least", 0,
+             1)
+      .param(&Params::refractory_s, "refractory_s", "no event for this long after one (s)", 0, 10)
+      .param(&Params::return_suppress_s, "return_suppress_s",
+             "ignore a swipe opposite to the last one for this long: the hand's return (s)", 0, 10)
+      .param(&Params::max_gap_s, "max_gap_s", "a gap without fingertip this long breaks the track",
+             0, 10)
+      .param(&Params::ref_width, "ref_width", "scale without a region: width (px)", 1, 1e5)
+      .param(&Params::ref_height, "ref_height", "scale without a region: height (px)", 1, 1e5)
+      .example(
+          "- id: swipe\n  type: swipe_detector\n  inputs: { tip: tip.tip, region: roi.region }\n"
+          "  params: { window_s: 0.3, min_displacement: 0.25, refractory_s: 0.4 }")
+      .build();
+}
+
+void SwipeDetector::reset() {
+  track_.clear();
+  last_direction_.clear();
+  last_event_t_ = -1e9;
+}
+
+void SwipeDetector::process(ProcessContext& ctx) {
+  const double t = ctx.timestamp().media_time_s;
+  const auto* tip = ctx.get<Fingertip>("tip");
+  const auto* region = ctx.get<ScreenQuad>("region");
+  if (!tip || (region && !region->contains(tip->point))) {
+    if (!track_.empty() && t - track_.back().t > p_.max_gap_s) track_.clear();
+    return;
+  }
+  if (!track_.empty() && t - track_.back().t > p_.max_gap_s) track_.clear();
+  track_.push_back({t, tip->point});
+  while (track_.size() > 1 && t - track_.front().t > p_.window_s) track_.pop_front();
+  if (track_.size() < 2 || t - last_event_t_ < p_.refractory_s) return;
+
+  const double w = region ? region->width() : p_.ref_width;
+  const double h = region ? region->height() : p_.ref_height;
+  // Normalised so that 1 = the region's side: a swipe's size, not its pixels, decides.
+  const cv::Point2f net = track_.back().p - track_.front().p;
+  const double nx = net.x / w, ny = net.y / h;
+  const bool horizontal = std::abs(nx) >= std::abs(ny);
+  const double along = horizontal ? nx : ny, across = horizontal ? ny : nx;
+  if (std::abs(along) < p_.min_displacement || std::abs(along) < p_.dominance * std::abs(across))
+    return;
+  double path = 0;
+  for (size_t i = 1; i < track_.size(); ++i) {
+    const cv::Point2f d = track_[i].p - track_[i - 1].p;
+    path += horizontal ? std::abs(d.x) / w : std::abs(d.y) / h;
+  }
+  if (std::abs(along) < p_.straightness * path) return;
+
+  SwipeEvent e;
+  e.direction = horizontal ? (along < 0 ? "left" : "right") : (along < 0 ? "up" : "down");
+  static const std::map<std::string, std::string> kOpposite = {
+      {"left", "right"}, {"right", "left"}, {"up", "down"}, {"down", "up"}};
+  if (!last_direction_.empty() && kOpposite.at(last_direction_) == e.direction &&
+      t - last_event_t_ < p_.return_suppress_s) {
+    track_.clear();  // the stroke back to where the swipe began
+    return;
+  }
+  last_direction_ = e.direction;
+  e.time_s = t;
+  e.duration_s = track_.back().t - track_.front().t;
+  e.start = track_.front().p;
+  e.end = track_.back().p;
+  e.displacement = std::abs(along);
+  last_event_t_ = t;
+  track_.clear();
+  ctx.emit("event", std::move(e));
+}
+
+HF_REGISTER_NODE(SwipeDetector)
+
+}  // namespace hf::nodes

@@ -1,0 +1,68 @@
+// swipe_detector: swipe commands from the fingertip track (002_..., Sec. III-D: "a leftward swipe
+// gesture, detected as a continuous horizontal displacement of the index fingertip across
+// successive frames"; public code: a cooldown of 0.4 s, the dominant axis gives the direction,
+// the tip must lie inside the screen box). A serial node keeping the track of the last window_s
+// seconds (media time). A swipe is recognised when, within that window,
+//   - the net displacement along one axis is at least min_displacement x the region's side along
+//     that axis (its width for left/right, its height for up/down; without a region, the
+//     reference frame size), so the rule does not depend on the distance to the screen;
+//   - that axis dominates: |along| >= dominance x |across|;
+//   - the motion is continuous: |net along| >= straightness x the path length along the axis
+//     (a finger going back and forth is no swipe).
+// One event per swipe: the track is cleared on an event and no event follows for refractory_s.
+// The hand's return to where it began is a motion as fast as a slow swipe; a swipe opposite to
+// the last event within return_suppress_s is taken for that return stroke and dropped (off by
+// default: on the synthetic swipes, 1.2 s cut stray events from 7 to 4 but lost 2 of 24 swipes,
+// suppressed after an unsuppressed stray).
+// A gap without fingertip longer than max_gap_s, or a tip outside the region, clears the track.
+//
+// Inputs: tip (Fingertip), region (optional ScreenQuad)   Outputs: event (SwipeEvent)
+// Parameters: window_s, min_displacement, dominance, straightness, refractory_s,
+//   return_suppress_s, max_gap_s,
+//   ref_width, ref_height
+//
+//   - id: swipe
+//     type: swipe_detector
+//     inputs: { tip: tip.tip, region: roi.region }
+//     params: { window_s: 0.3, min_displacement: 0.25, refractory_s: 0.4 }
+#pragma once
+
+#include <deque>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "core/node.hpp"
+
+namespace hf::nodes {
+
+struct SwipeDetectorParams {
+  double window_s = 0.3;
+  double min_displacement = 0.25;
+  double dominance = 2.0;
+  double straightness = 0.8;
+  double refractory_s = 0.4;
+  double return_suppress_s = 0;
+  double max_gap_s = 0.15;
+  double ref_width = 640, ref_height = 480;
+};
+
+class SwipeDetector final : public Node {
+ public:
+  using Params = SwipeDetectorParams;
+  static NodeSpec spec();
+  explicit SwipeDetector(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+  void reset() override;
+
+ private:
+  struct Sample {
+    double t;
+    cv::Point2f p;
+  };
+  Params p_;
+  std::deque<Sample> track_;
+  double last_event_t_ = -1e9;
+  std::string last_direction_;
+};
+
+}  // namespace hf::nodes
