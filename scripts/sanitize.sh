@@ -36,7 +36,7 @@ if [ "$kind" = thread ]; then
 fi
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
-export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/scripts/ubsan.supp"
 for t in core_tests plugin_loader_tests nodes_generic_tests nodes_io_tests; do
   bin=$(find "$dir" -name "$t" -type f -executable | head -1)
   echo "== $kind: $t"

@@ -136,7 +136,9 @@ TEST_F(Cli, InterruptDrainsClosesAndLeavesAPlayableVideo) {
     execl(kBin.c_str(), kBin.c_str(), "run", g.c_str(), "--out", (dir_ / "o").c_str(), static_cast<char*>(nullptr));
     _exit(99);
   }
-  usleep(700 * 1000);
+  // Interrupt once frames are being written (start-up time varies with machine load).
+  for (int i = 0; i < 3000 && !std::filesystem::exists(dir_ / "o/demo.partial.avi"); ++i) usleep(10 * 1000);
+  usleep(200 * 1000);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
