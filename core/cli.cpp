@@ -285,32 +285,36 @@ RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress, 
       std::fprintf(stderr, "\n");
     });
   }
-  RunReport r;
-  std::string error;
-  try {
-    r = sched.run();
-  } catch (...) {
-    error = "open";
-    {
-      std::lock_guard lock(mu);
-      finished = true;
+  // Stops the progress line and restores Ctrl-C however run() ends (it throws when a node
+  // cannot open).
+  struct Restore {
+    std::mutex& mu;
+    std::condition_variable& cv;
+    bool& finished;
+    std::thread& reporter;
+    struct sigaction old_sa;
+    ~Restore() {
+      {
+        std::lock_guard lock(mu);
+        finished = true;
+      }
+      cv.notify_all();
+      if (reporter.joinable()) reporter.join();
+      g_active = nullptr;
+      sigaction(SIGINT, &old_sa, nullptr);
     }
-    cv.notify_all();
-    if (reporter.joinable()) reporter.join();
-    g_active = nullptr;
-    sigaction(SIGINT, &old_sa, nullptr);
-    sched.close();
-    throw;
-  }
+  };
+  RunReport r;
   {
-    std::lock_guard lock(mu);
-    finished = true;
+    Restore restore{mu, cv, finished, reporter, old_sa};
+    try {
+      r = sched.run();
+    } catch (...) {
+      sched.close();
+      throw;
+    }
   }
-  cv.notify_all();
-  if (reporter.joinable()) reporter.join();
   const std::string close_errors = sched.close();
-  g_active = nullptr;
-  sigaction(SIGINT, &old_sa, nullptr);
   if (!close_errors.empty()) r.error += (r.error.empty() ? "" : "\n") + close_errors;
   if (!trace_path.empty()) sched.write_trace(trace_path);
   return r;
