@@ -10,8 +10,8 @@
 #include <opencv2/core.hpp>
 
 #include "core/graph_config.hpp"
-#include "core/packet.hpp"
 #include "core/mat.hpp"
+#include "core/packet.hpp"
 #include "core/registry.hpp"
 #include "core/scheduler.hpp"
 #include "nodes/generic/identity.hpp"
@@ -23,17 +23,21 @@ constexpr int kFrames = 20000;
 constexpr int kInFlight = 4;
 
 // A 1x1 frame per iteration, as test_source emits, so every variant allocates the same payload.
-cv::Mat tiny_frame(int64_t i) { return cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(static_cast<double>(i % 255))); }
+cv::Mat tiny_frame(int64_t i) {
+  return cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(static_cast<double>(i % 255)));
+}
 
 std::string chain_yaml(const char* type, int work_us, int64_t frames, int width) {
-  std::string y = "graph: chain\nscheduler: { max_in_flight: " + std::to_string(kInFlight) +
-                  " }\nnodes:\n  - { id: src, type: test_source, params: { frames: " + std::to_string(frames) +
-                  ", width: " + std::to_string(width) + ", height: " + std::to_string(width) + ", pattern: black } }\n";
+  std::string y =
+      "graph: chain\nscheduler: { max_in_flight: " + std::to_string(kInFlight) +
+      " }\nnodes:\n  - { id: src, type: test_source, params: { frames: " + std::to_string(frames) +
+      ", width: " + std::to_string(width) + ", height: " + std::to_string(width) +
+      ", pattern: black } }\n";
   std::string prev = "src.image";
   for (int i = 0; i < (work_us ? 4 : kChain); ++i) {
     const std::string id = "n" + std::to_string(i);
-    y += "  - { id: " + id + ", type: " + type + ", inputs: { in: " + prev + " }, params: { work_us: " +
-         std::to_string(work_us) + " } }\n";
+    y += "  - { id: " + id + ", type: " + type + ", inputs: { in: " + prev +
+         " }, params: { work_us: " + std::to_string(work_us) + " } }\n";
     prev = id + ".out";
   }
   y += "  - { id: sink, type: null_sink, inputs: { in: " + prev + " } }\n";
@@ -42,15 +46,17 @@ std::string chain_yaml(const char* type, int work_us, int64_t frames, int width)
 
 // ns per frame per node, from the wall time of all iterations.
 void set_counters(benchmark::State& state, int64_t frames, int nodes) {
-  state.counters["ns_per_node_frame"] = benchmark::Counter(
-      static_cast<double>(frames * nodes) * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_node_frame"] =
+      benchmark::Counter(static_cast<double>(frames * nodes) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // handflow: test_source -> 10 x identity -> null_sink.
 void BM_Handflow_IdentityChain(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const char* type = state.range(1) ? "identity" : "serial_identity";
-  const hf::ValidGraph g = hf::validate(hf::parse_graph(chain_yaml(type, 0, kFrames, 1), "chain"), hf::Registry::global());
+  const hf::ValidGraph g = hf::validate(hf::parse_graph(chain_yaml(type, 0, kFrames, 1), "chain"),
+                                        hf::Registry::global());
   hf::RunOptions o;
   o.threads = threads;
   hf::Scheduler s(g, o);
@@ -127,7 +133,8 @@ void BM_Handflow_Pipeline4x1ms(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   constexpr int64_t kPipeFrames = 200;
   const hf::ValidGraph g =
-      hf::validate(hf::parse_graph(chain_yaml("serial_identity", 1000, kPipeFrames, 1), "pipe"), hf::Registry::global());
+      hf::validate(hf::parse_graph(chain_yaml("serial_identity", 1000, kPipeFrames, 1), "pipe"),
+                   hf::Registry::global());
   hf::RunOptions o;
   o.threads = threads;
   hf::Scheduler s(g, o);
@@ -139,10 +146,21 @@ void BM_Handflow_Pipeline4x1ms(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Sequential_IdentityChain)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RawTbbFlow_IdentityChain)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "parallel"})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Handflow_IdentityChain)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "parallel"})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Handflow_Pipeline4x1ms)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RawTbbFlow_IdentityChain)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "parallel"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Handflow_IdentityChain)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "parallel"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Handflow_Pipeline4x1ms)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -29,20 +29,27 @@ struct Stage {
 
 const std::vector<Stage>& stages() {
   static const std::vector<Stage> s = {
-      {"locate", "type: lack_hand_locate",
+      {"locate",
+       "type: lack_hand_locate",
        {{"depth", "camera.depth"}, {"palm", "prev:kalman.palm"}}},
-      {"segment", "type: lack_depth_segment\nparams: { radius_px: 100 }",
+      {"segment",
+       "type: lack_depth_segment\nparams: { radius_px: 100 }",
        {{"depth", "camera.depth"}, {"seed", "locate.seed"}}},
-      {"morph", "type: lack_morphology",
+      {"morph",
+       "type: lack_morphology",
        {{"segment", "segment.segment"}, {"palm", "prev:kalman.palm"}, {"tips", "prev:tips.tips"}}},
       {"palm", "type: lack_palm_center", {{"segment", "morph.segment"}, {"depth", "camera.depth"}}},
-      {"tips", "type: lack_fingertips",
+      {"tips",
+       "type: lack_fingertips",
        {{"segment", "morph.segment"}, {"palm", "palm.palm"}, {"depth", "camera.depth"}}},
-      {"clusters", "type: lack_finger_clusters",
+      {"clusters",
+       "type: lack_finger_clusters",
        {{"segment", "morph.segment"}, {"palm", "palm.palm"}, {"tips", "tips.tips"}}},
-      {"joints", "type: lack_base_joints",
+      {"joints",
+       "type: lack_base_joints",
        {{"clusters", "clusters.clusters"}, {"palm", "palm.palm"}}},
-      {"numbering", "type: lack_finger_numbering",
+      {"numbering",
+       "type: lack_finger_numbering",
        {{"joints", "joints.joints"}, {"palm", "palm.palm"}}},
       {"kalman", "type: lack_kalman", {{"fingers", "numbering.fingers"}}},
       {"angles", "type: lack_joint_angles", {{"fingers", "kalman.fingers"}}},
@@ -50,8 +57,8 @@ const std::vector<Stage>& stages() {
   return s;
 }
 
-const char* kOutputs[] = {"seed", "segment", "segment", "palm", "tips", "clusters",
-                          "joints", "fingers", "fingers", "estimate"};
+const char* kOutputs[] = {"seed",     "segment", "segment", "palm",    "tips",
+                          "clusters", "joints",  "fingers", "fingers", "estimate"};
 
 // Every frame's inputs per stage, recorded from one pass of the chain.
 struct Recording {

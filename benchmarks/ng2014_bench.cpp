@@ -73,8 +73,9 @@ struct ViewChain {
 
 struct PairChain {
   ViewChain l{"left"}, r{"right"};
-  NodeRunner points{"type: stereo_triangulate\nparams: { calibration: stereo_rig.yml, "
-                    "refine_px: 6 }"};
+  NodeRunner points{
+      "type: stereo_triangulate\nparams: { calibration: stereo_rig.yml, "
+      "refine_px: 6 }"};
   NodeRunner pose{"type: hand_pose\nparams: { calibration: stereo_rig.yml }"};
   NodeRunner render{"type: ar_render"};
   PairChain() {
@@ -111,17 +112,27 @@ void BM_Node(benchmark::State& state, Stage stage) {
     c.join();
     ViewChain& v = c.l;
     switch (stage) {  // the node's inputs again (a step consumes them)
-      case Stage::rectify: v.rect.set("image", f.left[k]); break;
-      case Stage::skin: v.skin.set("image", v.rect.output("image")); break;
-      case Stage::contour: v.contour.set("mask", v.skin.output("mask")); break;
-      case Stage::features: v.features.set("contour", v.contour.output("contour")); break;
+      case Stage::rectify:
+        v.rect.set("image", f.left[k]);
+        break;
+      case Stage::skin:
+        v.skin.set("image", v.rect.output("image"));
+        break;
+      case Stage::contour:
+        v.contour.set("mask", v.skin.output("mask"));
+        break;
+      case Stage::features:
+        v.features.set("contour", v.contour.output("contour"));
+        break;
       case Stage::triangulate:
         c.points.set("left", c.l.features.output("features"));
         c.points.set("right", c.r.features.output("features"));
         c.points.set("left_image", c.l.rect.output("image"));
         c.points.set("right_image", c.r.rect.output("image"));
         break;
-      case Stage::pose: c.pose.set("points", c.points.output("points")); break;
+      case Stage::pose:
+        c.pose.set("points", c.points.output("points"));
+        break;
       case Stage::render:
         c.render.set("image", c.l.rect.output("image"));
         c.render.set("pose", c.pose.output("pose"));
@@ -130,13 +141,27 @@ void BM_Node(benchmark::State& state, Stage stage) {
     }
     state.ResumeTiming();
     switch (stage) {
-      case Stage::rectify: v.rect.step(); break;
-      case Stage::skin: v.skin.step(); break;
-      case Stage::contour: v.contour.step(); break;
-      case Stage::features: v.features.step(); break;
-      case Stage::triangulate: c.points.step(); break;
-      case Stage::pose: c.pose.step(); break;
-      case Stage::render: c.render.step(); break;
+      case Stage::rectify:
+        v.rect.step();
+        break;
+      case Stage::skin:
+        v.skin.step();
+        break;
+      case Stage::contour:
+        v.contour.step();
+        break;
+      case Stage::features:
+        v.features.step();
+        break;
+      case Stage::triangulate:
+        c.points.step();
+        break;
+      case Stage::pose:
+        c.pose.step();
+        break;
+      case Stage::render:
+        c.render.step();
+        break;
     }
   }
 }

@@ -31,8 +31,9 @@ void on_sigint(int) {
   if (Scheduler* s = g_active.load()) s->request_stop();
 }
 
-const std::vector<std::string> kValueFlags = {"--set", "--swap", "--plugin", "--frames", "--warmup",
-                                              "--threads", "--out", "--profile", "--json"};
+const std::vector<std::string> kValueFlags = {"--set",    "--swap",    "--plugin",
+                                              "--frames", "--warmup",  "--threads",
+                                              "--out",    "--profile", "--json"};
 
 int64_t to_int(const std::string& flag, const std::string& v, int64_t lo) {
   try {
@@ -88,16 +89,19 @@ void add_displays(GraphConfig& g) {
 
 void print_help() {
   std::cout << "handflow " << HANDFLOW_VERSION
-            << " - dataflow engine for real-time hand tracking\n\nusage: handflow COMMAND [ARGS]\n\ncommands:\n";
-  for (const auto& [name, c] : commands()) std::cout << "  " << c.usage << "\n      " << c.summary << "\n";
-  std::cout << "\ncommon options: --set id.param=value  --swap id=type  --plugin PATH\n"
-               "environment: HANDFLOW_PLUGIN_PATH (plugin folders), HANDFLOW_DATA (real data folder)\n"
-               "exit codes: 0 ok, 1 runtime error, 2 invalid graph or arguments, 130 interrupted\n";
+            << " - dataflow engine for real-time hand tracking\n\nusage: handflow COMMAND "
+               "[ARGS]\n\ncommands:\n";
+  for (const auto& [name, c] : commands())
+    std::cout << "  " << c.usage << "\n      " << c.summary << "\n";
+  std::cout
+      << "\ncommon options: --set id.param=value  --swap id=type  --plugin PATH\n"
+         "environment: HANDFLOW_PLUGIN_PATH (plugin folders), HANDFLOW_DATA (real data folder)\n"
+         "exit codes: 0 ok, 1 runtime error, 2 invalid graph or arguments, 130 interrupted\n";
 }
 
 int cmd_run(const std::vector<std::string>& args) {
-  const GraphArgs a = parse_graph_args(
-      args, {"--set", "--swap", "--plugin", "--frames", "--threads", "--out", "--profile", "--show"});
+  const GraphArgs a = parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames",
+                                              "--threads", "--out", "--profile", "--show"});
   const ValidGraph g = load_graph(a);
   RunOptions o;
   o.threads = a.threads;
@@ -105,13 +109,15 @@ int cmd_run(const std::vector<std::string>& args) {
   o.out_dir = a.out.empty() ? default_out_dir(g) : a.out;
   o.trace = !a.profile.empty();
   const RunReport r = run_graph(g, o, isatty(STDERR_FILENO), a.profile);
-  std::fprintf(stderr, "handflow: graph '%s': %llu frames in %.2f s (%.1f fps, latency p50 %.0f us), outputs in %s\n",
+  std::fprintf(stderr,
+               "handflow: graph '%s': %llu frames in %.2f s (%.1f fps, latency p50 %.0f us), "
+               "outputs in %s\n",
                g.name.c_str(), static_cast<unsigned long long>(r.frames_total), r.seconds, r.fps,
                r.latency_p50_us, o.out_dir.string().c_str());
   for (const auto& s : r.sources)
     if (s.dropped)
-      std::fprintf(stderr, "handflow: source '%s' dropped %llu frames (drop_oldest)\n", s.id.c_str(),
-                   static_cast<unsigned long long>(s.dropped));
+      std::fprintf(stderr, "handflow: source '%s' dropped %llu frames (drop_oldest)\n",
+                   s.id.c_str(), static_cast<unsigned long long>(s.dropped));
   if (!r.error.empty()) {
     std::fprintf(stderr, "handflow: error: %s\n", r.error.c_str());
     return kExitRuntime;
@@ -127,8 +133,8 @@ int cmd_validate(const std::vector<std::string>& args) {
   const ValidGraph g = load_graph(parse_graph_args(args, {"--set", "--swap", "--plugin"}));
   int sources = 0;
   for (const auto& n : g.nodes) sources += n.spec->is_source();
-  std::printf("%s: graph '%s' is valid: %zu nodes (%d sources)\n", g.file.c_str(), g.name.c_str(), g.nodes.size(),
-              sources);
+  std::printf("%s: graph '%s' is valid: %zu nodes (%d sources)\n", g.file.c_str(), g.name.c_str(),
+              g.nodes.size(), sources);
   return kExitOk;
 }
 
@@ -141,12 +147,18 @@ int cmd_nodes(const std::vector<std::string>& args) {
   bool markdown = false, json = false;
   std::string name, out;
   for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--markdown") markdown = true;
-    else if (args[i] == "--json") json = true;
-    else if (args[i] == "--plugin" && i + 1 < args.size()) load_plugin(args[++i]);
-    else if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
-    else if (args[i].rfind("--", 0) == 0) throw ConfigError("nodes: unknown option '" + args[i] + "'");
-    else name = args[i];
+    if (args[i] == "--markdown")
+      markdown = true;
+    else if (args[i] == "--json")
+      json = true;
+    else if (args[i] == "--plugin" && i + 1 < args.size())
+      load_plugin(args[++i]);
+    else if (args[i] == "--out" && i + 1 < args.size())
+      out = args[++i];
+    else if (args[i].rfind("--", 0) == 0)
+      throw ConfigError("nodes: unknown option '" + args[i] + "'");
+    else
+      name = args[i];
   }
   load_plugins_from_env();
   std::vector<const NodeSpec*> specs = Registry::global().all();
@@ -154,14 +166,16 @@ int cmd_nodes(const std::vector<std::string>& args) {
   const std::string text = json       ? catalogue_json(specs).dump(2) + "\n"
                            : markdown ? catalogue_markdown(specs)
                                       : catalogue_text(specs, !name.empty());
-  if (out.empty()) std::cout << text;
-  else write_file_atomic(out, text);
+  if (out.empty())
+    std::cout << text;
+  else
+    write_file_atomic(out, text);
   return kExitOk;
 }
 
 int cmd_bench(const std::vector<std::string>& args) {
-  GraphArgs a = parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames", "--warmup", "--threads", "--out",
-                                        "--json", "--profile"});
+  GraphArgs a = parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames", "--warmup",
+                                        "--threads", "--out", "--json", "--profile"});
   const ValidGraph g = load_graph(a);
   RunOptions o;
   o.threads = a.threads;
@@ -184,16 +198,20 @@ int cmd_bench(const std::vector<std::string>& args) {
 }
 
 const bool kBuiltins = [] {
-  register_command({"run", "run GRAPH [--set id.param=v]... [--swap id=type]... [--frames N] [--threads N] "
-                           "[--out DIR] [--profile trace.json] [--show]",
-                    "run a graph; outputs go under DIR (default out/<graph>/)", cmd_run});
-  register_command({"validate", "validate GRAPH [--set ...] [--swap ...]", "check a graph file without running it",
-                    cmd_validate});
+  register_command(
+      {"run",
+       "run GRAPH [--set id.param=v]... [--swap id=type]... [--frames N] [--threads N] "
+       "[--out DIR] [--profile trace.json] [--show]",
+       "run a graph; outputs go under DIR (default out/<graph>/)", cmd_run});
+  register_command({"validate", "validate GRAPH [--set ...] [--swap ...]",
+                    "check a graph file without running it", cmd_validate});
   register_command({"nodes", "nodes [NAME] [--markdown | --json] [--out FILE]",
                     "the node catalogue: every node with its ports and parameters", cmd_nodes});
   register_command({"dot", "dot GRAPH", "print the graph as Graphviz DOT", cmd_dot});
-  register_command({"bench", "bench GRAPH [--frames N] [--warmup N] [--threads N] [--json FILE]",
-                    "run a graph and print per-node latency (p50/p90/p99/max), throughput and memory", cmd_bench});
+  register_command(
+      {"bench", "bench GRAPH [--frames N] [--warmup N] [--threads N] [--json FILE]",
+       "run a graph and print per-node latency (p50/p90/p99/max), throughput and memory",
+       cmd_bench});
   return true;
 }();
 
@@ -204,13 +222,17 @@ void register_command(Command c) {
   commands()[name] = std::move(c);
 }
 
-GraphArgs parse_graph_args(const std::vector<std::string>& args, const std::vector<std::string>& allowed) {
+GraphArgs parse_graph_args(const std::vector<std::string>& args,
+                           const std::vector<std::string>& allowed) {
   GraphArgs a;
-  auto allowed_flag = [&](const std::string& f) { return std::find(allowed.begin(), allowed.end(), f) != allowed.end(); };
+  auto allowed_flag = [&](const std::string& f) {
+    return std::find(allowed.begin(), allowed.end(), f) != allowed.end();
+  };
   for (size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i], value;
     if (flag.rfind("--", 0) != 0) {
-      if (!a.graph.empty()) throw ConfigError("unexpected argument '" + flag + "' (the graph is '" + a.graph + "')");
+      if (!a.graph.empty())
+        throw ConfigError("unexpected argument '" + flag + "' (the graph is '" + a.graph + "')");
       a.graph = flag;
       continue;
     }
@@ -226,16 +248,26 @@ GraphArgs parse_graph_args(const std::vector<std::string>& args, const std::vect
       for (const auto& f : allowed) list += " " + f;
       throw ConfigError("unknown option '" + flag + "'; this command takes:" + list);
     }
-    if (flag == "--set") a.sets.push_back(value);
-    else if (flag == "--swap") a.swaps.push_back(value);
-    else if (flag == "--plugin") a.plugins.push_back(value);
-    else if (flag == "--frames") a.frames = to_int(flag, value, 0);
-    else if (flag == "--warmup") a.warmup = to_int(flag, value, 0);
-    else if (flag == "--threads") a.threads = static_cast<int>(to_int(flag, value, 0));
-    else if (flag == "--out") a.out = value;
-    else if (flag == "--profile") a.profile = value;
-    else if (flag == "--json") a.json = value;
-    else if (flag == "--show") a.show = true;
+    if (flag == "--set")
+      a.sets.push_back(value);
+    else if (flag == "--swap")
+      a.swaps.push_back(value);
+    else if (flag == "--plugin")
+      a.plugins.push_back(value);
+    else if (flag == "--frames")
+      a.frames = to_int(flag, value, 0);
+    else if (flag == "--warmup")
+      a.warmup = to_int(flag, value, 0);
+    else if (flag == "--threads")
+      a.threads = static_cast<int>(to_int(flag, value, 0));
+    else if (flag == "--out")
+      a.out = value;
+    else if (flag == "--profile")
+      a.profile = value;
+    else if (flag == "--json")
+      a.json = value;
+    else if (flag == "--show")
+      a.show = true;
   }
   if (a.graph.empty()) throw ConfigError("no graph file given");
   return a;
@@ -254,13 +286,17 @@ ValidGraph load_graph(const GraphArgs& a) {
   return validate(g, Registry::global());
 }
 
-std::string default_out_dir(const ValidGraph& g) { return "out/" + g.name; }
+std::string default_out_dir(const ValidGraph& g) {
+  return "out/" + g.name;
+}
 
-RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress, const std::string& trace_path) {
+RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress,
+                    const std::string& trace_path) {
   Scheduler sched(g, opts);
   g_interrupts = 0;
   g_active = &sched;
-  struct sigaction sa {}, old_sa{};
+  struct sigaction sa {
+  }, old_sa{};
   sa.sa_handler = on_sigint;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_sa);
@@ -276,11 +312,12 @@ RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress, 
         const double fps = p.seconds > 0 ? p.frames_done / p.seconds : 0;
         if (p.frames_expected > 0 && fps > 0)
           std::fprintf(stderr, "\r  %s: frame %lld/%lld  %.1f fps  ETA %.1f s   ", g.name.c_str(),
-                       static_cast<long long>(p.frames_done), static_cast<long long>(p.frames_expected), fps,
+                       static_cast<long long>(p.frames_done),
+                       static_cast<long long>(p.frames_expected), fps,
                        (p.frames_expected - p.frames_done) / fps);
         else
-          std::fprintf(stderr, "\r  %s: frame %lld  %.1f fps   ", g.name.c_str(), static_cast<long long>(p.frames_done),
-                       fps);
+          std::fprintf(stderr, "\r  %s: frame %lld  %.1f fps   ", g.name.c_str(),
+                       static_cast<long long>(p.frames_done), fps);
       }
       std::fprintf(stderr, "\n");
     });
@@ -332,7 +369,8 @@ int cli_main(int argc, char** argv) {
   }
   auto it = commands().find(args[0]);
   if (it == commands().end()) {
-    std::fprintf(stderr, "handflow: unknown command '%s'; run 'handflow --help'\n", args[0].c_str());
+    std::fprintf(stderr, "handflow: unknown command '%s'; run 'handflow --help'\n",
+                 args[0].c_str());
     return kExitInvalid;
   }
   try {

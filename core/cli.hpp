@@ -32,7 +32,8 @@ struct GraphArgs {
 
 // Parses `args` (after the command name); `allowed` lists the flags this command takes.
 // Throws ConfigError on an unknown flag or a missing/invalid value.
-GraphArgs parse_graph_args(const std::vector<std::string>& args, const std::vector<std::string>& allowed);
+GraphArgs parse_graph_args(const std::vector<std::string>& args,
+                           const std::vector<std::string>& allowed);
 
 // Loads plugins (HANDFLOW_PLUGIN_PATH, --plugin, the graph's `plugins:`), the graph file, applies
 // --set/--swap (and --show), and validates. Notes (e.g. dropped params) are printed to stderr.
@@ -40,7 +41,8 @@ ValidGraph load_graph(const GraphArgs& a);
 
 // Runs a validated graph with progress on stderr (when it is a terminal) and Ctrl-C handling.
 // Returns the report; throws RuntimeError if a node cannot open.
-RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress, const std::string& trace_path = "");
+RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress,
+                    const std::string& trace_path = "");
 
 // The default output folder of a graph: out/<graph name>/.
 std::string default_out_dir(const ValidGraph& g);
@@ -55,5 +57,6 @@ struct CommandRegistrar {
 
 }  // namespace hf
 
-#define HF_REGISTER_COMMAND(NAME, USAGE, SUMMARY, FN) \
-  static const ::hf::detail::CommandRegistrar HF_CONCAT(hf_command_, __LINE__){{NAME, USAGE, SUMMARY, FN}};
+#define HF_REGISTER_COMMAND(NAME, USAGE, SUMMARY, FN)                \
+  static const ::hf::detail::CommandRegistrar HF_CONCAT(hf_command_, \
+                                                        __LINE__){{NAME, USAGE, SUMMARY, FN}};

@@ -26,14 +26,13 @@ void check_keys(const YAML::Node& map, const std::vector<std::string>& known,
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string key = it->first.as<std::string>();
     if (std::find(known.begin(), known.end(), key) == known.end())
-      throw ConfigError(loc(file, it->first.Mark()),
-                        "unknown key '" + key + "' in " + what + "; expected one of: " + join(known));
+      throw ConfigError(loc(file, it->first.Mark()), "unknown key '" + key + "' in " + what +
+                                                         "; expected one of: " + join(known));
   }
 }
 
 std::string scalar(const YAML::Node& n, const std::string& file, const std::string& what) {
-  if (!n.IsScalar())
-    throw ConfigError(loc(file, n.Mark()), what + " must be a single value");
+  if (!n.IsScalar()) throw ConfigError(loc(file, n.Mark()), what + " must be a single value");
   return n.Scalar();
 }
 
@@ -67,7 +66,9 @@ void parse_ref(const std::string& ref, InputConfig& in) {
   }
   const auto dot = r.rfind('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == r.size())
-    throw ConfigError(in.location, "input '" + in.port + "' must be 'node.port' or 'node.port@prev', got '" + ref + "'");
+    throw ConfigError(
+        in.location,
+        "input '" + in.port + "' must be 'node.port' or 'node.port@prev', got '" + ref + "'");
   in.from_node = r.substr(0, dot);
   in.from_port = r.substr(dot + 1);
 }
@@ -79,8 +80,11 @@ Overflow parse_overflow(const std::string& s, const std::string& where) {
 }
 
 NodeConfig parse_node(const YAML::Node& n, const std::string& file) {
-  if (!n.IsMap()) throw ConfigError(loc(file, n.Mark()), "each entry of 'nodes' must be a map with 'id' and 'type'");
-  check_keys(n, {"id", "type", "params", "inputs", "max_in_flight", "overflow", "queue_capacity"}, file, "a node");
+  if (!n.IsMap())
+    throw ConfigError(loc(file, n.Mark()),
+                      "each entry of 'nodes' must be a map with 'id' and 'type'");
+  check_keys(n, {"id", "type", "params", "inputs", "max_in_flight", "overflow", "queue_capacity"},
+             file, "a node");
   NodeConfig c;
   c.location = loc(file, n.Mark());
   if (!n["id"]) throw ConfigError(c.location, "node has no 'id'");
@@ -90,19 +94,22 @@ NodeConfig parse_node(const YAML::Node& n, const std::string& file) {
   c.type = scalar(n["type"], file, "'type'");
   c.type_location = loc(file, n["type"].Mark());
   if (c.id.empty() || c.id.find_first_of(".@ ") != std::string::npos)
-    throw ConfigError(c.location, "node id '" + c.id + "' must be non-empty, without '.', '@' or spaces");
+    throw ConfigError(c.location,
+                      "node id '" + c.id + "' must be non-empty, without '.', '@' or spaces");
   if (const YAML::Node p = n["params"]) {
     if (!p.IsMap()) throw ConfigError(loc(file, p.Mark()), "'params' must be a map of name: value");
     for (auto it = p.begin(); it != p.end(); ++it) {
       const std::string name = it->first.as<std::string>();
       const std::string where = loc(file, it->second.Mark());
-      if (it->second.IsMap()) throw ConfigError(where, "parameter '" + name + "' must be a value or a list, not a map");
+      if (it->second.IsMap())
+        throw ConfigError(where, "parameter '" + name + "' must be a value or a list, not a map");
       c.params.push_back({name, {value_text(it->second), where}});
       c.param_locations[name] = loc(file, it->first.Mark());
     }
   }
   if (const YAML::Node ins = n["inputs"]) {
-    if (!ins.IsMap()) throw ConfigError(loc(file, ins.Mark()), "'inputs' must be a map of port: node.port");
+    if (!ins.IsMap())
+      throw ConfigError(loc(file, ins.Mark()), "'inputs' must be a map of port: node.port");
     for (auto it = ins.begin(); it != ins.end(); ++it) {
       InputConfig in;
       in.port = it->first.as<std::string>();
@@ -120,23 +127,28 @@ NodeConfig parse_node(const YAML::Node& n, const std::string& file) {
         }
         if (v["capacity"]) in.capacity = integer(v["capacity"], file, "'capacity'", 1, 1 << 20);
       } else {
-        throw ConfigError(in.location, "input '" + in.port + "' must be 'node.port' or a map with 'from'");
+        throw ConfigError(in.location,
+                          "input '" + in.port + "' must be 'node.port' or a map with 'from'");
       }
       c.inputs.push_back(std::move(in));
     }
   }
-  if (n["max_in_flight"]) c.max_in_flight = integer(n["max_in_flight"], file, "'max_in_flight'", 1, 1 << 16);
+  if (n["max_in_flight"])
+    c.max_in_flight = integer(n["max_in_flight"], file, "'max_in_flight'", 1, 1 << 16);
   if (n["overflow"]) {
     c.overflow = scalar(n["overflow"], file, "'overflow'");
     parse_overflow(c.overflow, loc(file, n["overflow"].Mark()));
   }
-  if (n["queue_capacity"]) c.queue_capacity = integer(n["queue_capacity"], file, "'queue_capacity'", 1, 1 << 16);
+  if (n["queue_capacity"])
+    c.queue_capacity = integer(n["queue_capacity"], file, "'queue_capacity'", 1, 1 << 16);
   return c;
 }
 
 }  // namespace
 
-const char* to_string(Overflow o) { return o == Overflow::block ? "block" : "drop_oldest"; }
+const char* to_string(Overflow o) {
+  return o == Overflow::block ? "block" : "drop_oldest";
+}
 
 GraphConfig parse_graph(const std::string& text, const std::string& file) {
   YAML::Node root;
@@ -145,7 +157,8 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(loc(file, e.mark), "invalid YAML: " + e.msg);
   }
-  if (!root.IsMap()) throw ConfigError(file + ":1:1", "a graph file must be a map with 'graph' and 'nodes'");
+  if (!root.IsMap())
+    throw ConfigError(file + ":1:1", "a graph file must be a map with 'graph' and 'nodes'");
   check_keys(root, {"graph", "description", "scheduler", "plugins", "nodes"}, file, "a graph file");
   GraphConfig g;
   g.file = file;
@@ -156,10 +169,12 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
     if (!s.IsMap()) throw ConfigError(loc(file, s.Mark()), "'scheduler' must be a map");
     check_keys(s, {"threads", "max_in_flight"}, file, "'scheduler'");
     if (s["threads"]) g.threads = integer(s["threads"], file, "'threads'", 0, 1024);
-    if (s["max_in_flight"]) g.max_in_flight = integer(s["max_in_flight"], file, "'max_in_flight'", 1, 1 << 16);
+    if (s["max_in_flight"])
+      g.max_in_flight = integer(s["max_in_flight"], file, "'max_in_flight'", 1, 1 << 16);
   }
   if (const YAML::Node p = root["plugins"]) {
-    if (!p.IsSequence()) throw ConfigError(loc(file, p.Mark()), "'plugins' must be a list of paths");
+    if (!p.IsSequence())
+      throw ConfigError(loc(file, p.Mark()), "'plugins' must be a list of paths");
     const auto dir = std::filesystem::path(file).parent_path();
     for (const auto& e : p) {
       std::filesystem::path path = expand_env(scalar(e, file, "a plugin path"));
@@ -169,7 +184,8 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
   }
   const YAML::Node nodes = root["nodes"];
   if (!nodes || !nodes.IsSequence() || nodes.size() == 0)
-    throw ConfigError(loc(file, nodes ? nodes.Mark() : root.Mark()), "'nodes' must be a non-empty list");
+    throw ConfigError(loc(file, nodes ? nodes.Mark() : root.Mark()),
+                      "'nodes' must be a non-empty list");
   for (const auto& n : nodes) g.nodes.push_back(parse_node(n, file));
   return g;
 }
@@ -188,7 +204,8 @@ NodeConfig& node_by_id(GraphConfig& g, const std::string& id, const std::string&
     if (n.id == id) return n;
   std::vector<std::string> ids;
   for (auto& n : g.nodes) ids.push_back(n.id);
-  throw ConfigError(where, "no node '" + id + "' in graph '" + g.name + "'; its nodes are: " + join(ids));
+  throw ConfigError(where,
+                    "no node '" + id + "' in graph '" + g.name + "'; its nodes are: " + join(ids));
 }
 }  // namespace
 
@@ -201,9 +218,12 @@ void apply_set(GraphConfig& g, const std::string& a) {
   NodeConfig& n = node_by_id(g, a.substr(0, dot), where);
   const std::string name = a.substr(dot + 1, eq - dot - 1);
   const std::string text = a.substr(eq + 1);
-  auto it = std::find_if(n.params.begin(), n.params.end(), [&](auto& p) { return p.first == name; });
-  if (it != n.params.end()) it->second = {text, where};
-  else n.params.push_back({name, {text, where}});
+  auto it =
+      std::find_if(n.params.begin(), n.params.end(), [&](auto& p) { return p.first == name; });
+  if (it != n.params.end())
+    it->second = {text, where};
+  else
+    n.params.push_back({name, {text, where}});
   n.param_locations[name] = where;
 }
 
@@ -261,13 +281,14 @@ std::vector<ParamValue> check_params(const NodeSpec& s, const NodeConfig& c) {
     if (!p) {
       std::vector<std::string> known;
       for (auto& q : s.params) known.push_back(q.name);
-      throw ConfigError(src.location, "unknown parameter '" + name + "' for node '" + c.id + "' (" + c.type +
-                                          "); known parameters: " + (known.empty() ? "none" : join(known)));
+      throw ConfigError(src.location,
+                        "unknown parameter '" + name + "' for node '" + c.id + "' (" + c.type +
+                            "); known parameters: " + (known.empty() ? "none" : join(known)));
     }
     ParamValue val = parse_param(*p, src.text, src.location);
     if (std::string why = p->check(val); !why.empty())
-      throw ConfigError(src.location, "parameter '" + name + "' of node '" + c.id + "' " + why + ", got " +
-                                          to_string(val));
+      throw ConfigError(src.location, "parameter '" + name + "' of node '" + c.id + "' " + why +
+                                          ", got " + to_string(val));
     values[p - s.params.data()] = std::move(val);
   }
   return values;
@@ -318,9 +339,10 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
     for (const InputConfig& in : c.inputs) {
       const int port = s.input_index(in.port);
       if (port < 0)
-        throw ConfigError(in.location, "node '" + c.id + "' (" + c.type + ") has no input '" + in.port +
-                                           "'; its inputs are: " +
-                                           (s.inputs.empty() ? "none (it is a source)" : join(port_names(s.inputs))));
+        throw ConfigError(in.location, "node '" + c.id + "' (" + c.type + ") has no input '" +
+                                           in.port + "'; its inputs are: " +
+                                           (s.inputs.empty() ? "none (it is a source)"
+                                                             : join(port_names(s.inputs))));
       auto from = index.find(in.from_node);
       if (from == index.end()) {
         std::vector<std::string> ids;
@@ -329,15 +351,18 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
           return edit_distance(a, in.from_node) < edit_distance(b, in.from_node);
         });
         ids.resize(std::min<size_t>(ids.size(), 3));
-        throw ConfigError(in.location, "input '" + in.port + "' of node '" + c.id + "' reads unknown node '" +
-                                           in.from_node + "'; did you mean: " + join(ids) + "?");
+        throw ConfigError(in.location, "input '" + in.port + "' of node '" + c.id +
+                                           "' reads unknown node '" + in.from_node +
+                                           "'; did you mean: " + join(ids) + "?");
       }
       const NodeSpec& fs = *specs[from->second];
       const int fport = fs.output_index(in.from_port);
       if (fport < 0)
-        throw ConfigError(in.location, "node '" + in.from_node + "' (" + fs.name + ") has no output '" +
-                                           in.from_port + "'; its outputs are: " +
-                                           (fs.outputs.empty() ? "none (it is a sink)" : join(port_names(fs.outputs))));
+        throw ConfigError(
+            in.location,
+            "node '" + in.from_node + "' (" + fs.name + ") has no output '" + in.from_port +
+                "'; its outputs are: " +
+                (fs.outputs.empty() ? "none (it is a sink)" : join(port_names(fs.outputs))));
       ValidInput& vi = v.inputs[port];
       vi.from_node = static_cast<int>(from->second);
       vi.from_output = fport;
@@ -352,10 +377,14 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
     }
     for (size_t p = 0; p < s.inputs.size(); ++p)
       if (!bound[p] && !s.inputs[p].optional)
-        throw ConfigError(c.location, "missing input '" + s.inputs[p].name + "' of node '" + c.id + "' (" +
-                                          c.type + ", expects " + s.inputs[p].type + ": " + s.inputs[p].doc + ")");
+        throw ConfigError(c.location, "missing input '" + s.inputs[p].name + "' of node '" + c.id +
+                                          "' (" + c.type + ", expects " + s.inputs[p].type + ": " +
+                                          s.inputs[p].doc + ")");
     if (!s.inputs.empty() && !has_same_frame_input && !c.inputs.empty())
-      throw ConfigError(c.location, "node '" + c.id + "' reads only @prev inputs; it needs at least one input of the current frame");
+      throw ConfigError(
+          c.location,
+          "node '" + c.id +
+              "' reads only @prev inputs; it needs at least one input of the current frame");
     if (s.is_source()) {
       v.max_in_flight = c.max_in_flight ? c.max_in_flight : g.max_in_flight;
       if (!c.overflow.empty()) {
@@ -364,8 +393,9 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
       }
       if (c.queue_capacity) v.queue_capacity = c.queue_capacity;
     } else if (c.max_in_flight || !c.overflow.empty() || c.queue_capacity) {
-      throw ConfigError(c.location, "max_in_flight, overflow and queue_capacity apply to sources only; "
-                                    "set 'overflow' on an input edge instead");
+      throw ConfigError(c.location,
+                        "max_in_flight, overflow and queue_capacity apply to sources only; "
+                        "set 'overflow' on an input edge instead");
     }
   }
 
@@ -421,7 +451,8 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
     for (size_t o = 0; o < s.outputs.size(); ++o)
       if (!s.outputs[o].like.empty()) {
         const ValidInput& vi = out[i].inputs[s.input_index(s.outputs[o].like)];
-        if (vi.from_node >= 0 && !vi.prev) out[i].output_types[o] = out[vi.from_node].output_types[vi.from_output];
+        if (vi.from_node >= 0 && !vi.prev)
+          out[i].output_types[o] = out[vi.from_node].output_types[vi.from_output];
       }
   }
   for (size_t i = 0; i < n; ++i) {
@@ -434,9 +465,11 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
         std::string where = g.nodes[i].location;
         for (const auto& in : g.nodes[i].inputs)
           if (in.port == s.inputs[p].name) where = in.location;
-        throw ConfigError(where, "type mismatch: input '" + s.inputs[p].name + "' of node '" + g.nodes[i].id +
-                                     "' expects " + s.inputs[p].type + ", but '" + g.nodes[vi.from_node].id +
-                                     "." + specs[vi.from_node]->outputs[vi.from_output].name + "' gives " + given);
+        throw ConfigError(where, "type mismatch: input '" + s.inputs[p].name + "' of node '" +
+                                     g.nodes[i].id + "' expects " + s.inputs[p].type + ", but '" +
+                                     g.nodes[vi.from_node].id + "." +
+                                     specs[vi.from_node]->outputs[vi.from_output].name +
+                                     "' gives " + given);
       }
     }
   }
@@ -459,7 +492,8 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
 
 std::string to_dot(const ValidGraph& g) {
   std::ostringstream o;
-  o << "digraph \"" << g.name << "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  o << "digraph \"" << g.name
+    << "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
   for (const auto& n : g.nodes)
     o << "  \"" << n.id << "\" [label=\"" << n.id << "\\n(" << n.spec->name << ")\""
       << (n.spec->is_source() ? ", style=filled, fillcolor=\"#e0f0ff\"" : "") << "];\n";
@@ -468,9 +502,9 @@ std::string to_dot(const ValidGraph& g) {
       const ValidInput& in = n.inputs[p];
       if (in.from_node < 0) continue;
       const ValidNode& f = g.nodes[in.from_node];
-      o << "  \"" << f.id << "\" -> \"" << n.id << "\" [label=\"" << f.spec->outputs[in.from_output].name
-        << " -> " << n.spec->inputs[p].name << "\"" << (in.prev ? ", style=dashed, constraint=false" : "")
-        << "];\n";
+      o << "  \"" << f.id << "\" -> \"" << n.id << "\" [label=\""
+        << f.spec->outputs[in.from_output].name << " -> " << n.spec->inputs[p].name << "\""
+        << (in.prev ? ", style=dashed, constraint=false" : "") << "];\n";
     }
   o << "}\n";
   return o.str();

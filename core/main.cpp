@@ -1,3 +1,5 @@
 #include "core/cli.hpp"
 
-int main(int argc, char** argv) { return hf::cli_main(argc, argv); }
+int main(int argc, char** argv) {
+  return hf::cli_main(argc, argv);
+}

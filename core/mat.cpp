@@ -15,7 +15,8 @@ std::string describe_mat(const cv::Mat& m) {
 
 void check_mat(const cv::Mat& m, int cv_type, std::string_view what) {
   if (m.empty() || (cv_type >= 0 && m.type() != cv_type)) {
-    const std::string want = cv_type >= 0 ? "a " + cv::typeToString(cv_type) + " image" : "an image";
+    const std::string want =
+        cv_type >= 0 ? "a " + cv::typeToString(cv_type) + " image" : "an image";
     throw RuntimeError(std::string(what) + ": expected " + want + ", got " + describe_mat(m));
   }
 }

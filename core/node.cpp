@@ -9,8 +9,8 @@ bool same_type(const TypeOps* a, const TypeOps* b) {
 }
 
 void Packet::throw_bad_type(const char* wanted) const {
-  throw RuntimeError(std::string("packet of frame ") + std::to_string(ts_.frame) + " holds " + type() +
-                     ", expected " + wanted);
+  throw RuntimeError(std::string("packet of frame ") + std::to_string(ts_.frame) + " holds " +
+                     type() + ", expected " + wanted);
 }
 
 nlohmann::json Packet::to_json() const {
@@ -61,13 +61,17 @@ std::filesystem::path NodeEnv::output_path(const std::string& p) const {
 
 int ProcessContext::input_slot(std::string_view port) const {
   const int i = spec_.input_index(port);
-  if (i < 0) throw std::logic_error("node '" + spec_.name + "' has no input port '" + std::string(port) + "'");
+  if (i < 0)
+    throw std::logic_error("node '" + spec_.name + "' has no input port '" + std::string(port) +
+                           "'");
   return i;
 }
 
 int ProcessContext::output_slot(std::string_view port) const {
   const int i = spec_.output_index(port);
-  if (i < 0) throw std::logic_error("node '" + spec_.name + "' has no output port '" + std::string(port) + "'");
+  if (i < 0)
+    throw std::logic_error("node '" + spec_.name + "' has no output port '" + std::string(port) +
+                           "'");
   return i;
 }
 

@@ -1,7 +1,7 @@
 #include "core/node_runner.hpp"
 
-#include <atomic>
 #include <unistd.h>
+#include <atomic>
 
 #include "core/graph_config.hpp"
 #include "core/profiler.hpp"
@@ -35,7 +35,8 @@ Timestamp NodeRunner::next_ts() const {
 
 void NodeRunner::set(const std::string& port, Packet p) {
   const int i = spec_->input_index(port);
-  if (i < 0) throw ConfigError("NodeRunner: node type '" + spec_->name + "' has no input '" + port + "'");
+  if (i < 0)
+    throw ConfigError("NodeRunner: node type '" + spec_->name + "' has no input '" + port + "'");
   inputs_[i] = p.with_timestamp(next_ts());
 }
 
@@ -64,7 +65,8 @@ bool NodeRunner::step() {
 
 const Packet& NodeRunner::output(const std::string& port) const {
   const int i = spec_->output_index(port);
-  if (i < 0) throw ConfigError("NodeRunner: node type '" + spec_->name + "' has no output '" + port + "'");
+  if (i < 0)
+    throw ConfigError("NodeRunner: node type '" + spec_->name + "' has no output '" + port + "'");
   return outputs_[i];
 }
 

@@ -26,7 +26,8 @@ class NodeRunner {
   NodeRunner(const NodeRunner&) = delete;
   NodeRunner& operator=(const NodeRunner&) = delete;
 
-  // Where output files go (default: a fresh folder under the system temp dir). Before the first step.
+  // Where output files go (default: a fresh folder under the system temp dir). Before the first
+  // step.
   void set_out_dir(const std::filesystem::path& dir) { out_dir_ = dir; }
   const std::filesystem::path& out_dir() const { return out_dir_; }
 

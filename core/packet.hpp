@@ -50,7 +50,9 @@ template <class T>
 void to_json_thunk(const void* value, nlohmann::json& out);
 
 template <class T>
-concept HasJson = requires(const T& v) { nlohmann::json(v); };
+concept HasJson = requires(const T& v) {
+  nlohmann::json(v);
+};
 }  // namespace detail
 
 template <class T>
@@ -137,9 +139,9 @@ class Packet {
 
 }  // namespace hf
 
-#define HF_DECLARE_TYPE(T, NAME)            \
-  template <>                               \
-  struct hf::TypeName<T> {                  \
+#define HF_DECLARE_TYPE(T, NAME)               \
+  template <>                                  \
+  struct hf::TypeName<T> {                     \
     static constexpr const char* value = NAME; \
   };
 

@@ -12,11 +12,16 @@ namespace hf {
 
 const char* to_string(ParamKind k) {
   switch (k) {
-    case ParamKind::boolean: return "bool";
-    case ParamKind::integer: return "int";
-    case ParamKind::number: return "double";
-    case ParamKind::string: return "string";
-    case ParamKind::list: return "list";
+    case ParamKind::boolean:
+      return "bool";
+    case ParamKind::integer:
+      return "int";
+    case ParamKind::number:
+      return "double";
+    case ParamKind::string:
+      return "string";
+    case ParamKind::list:
+      return "list";
   }
   return "?";
 }
@@ -60,7 +65,8 @@ std::string ParamSpec::check(const ParamValue& v) const {
   if (auto* i = std::get_if<int64_t>(&v); i && !in_range(static_cast<double>(*i)))
     return "must be within " + range_text();
   if (auto* d = std::get_if<double>(&v); d && (!std::isfinite(*d) || !in_range(*d)))
-    return "must be a finite number within " + (range_text().empty() ? "(-inf, inf)" : range_text());
+    return "must be a finite number within " +
+           (range_text().empty() ? "(-inf, inf)" : range_text());
   if (auto* l = std::get_if<std::vector<double>>(&v))
     for (double x : *l)
       if (!in_range(x)) return "must have every element within " + range_text();
@@ -74,8 +80,8 @@ std::string ParamSpec::check(const ParamValue& v) const {
 
 namespace {
 [[noreturn]] void bad(const ParamSpec& spec, const std::string& text, const std::string& where) {
-  throw ConfigError(where, "parameter '" + spec.name + "' expects " + to_string(spec.kind) + ", got '" +
-                               text + "'");
+  throw ConfigError(where, "parameter '" + spec.name + "' expects " + to_string(spec.kind) +
+                               ", got '" + text + "'");
 }
 
 bool parse_double(const std::string& t, double& out) {
@@ -89,12 +95,15 @@ bool parse_double(const std::string& t, double& out) {
 ParamValue parse_param(const ParamSpec& spec, const std::string& text, const std::string& where) {
   switch (spec.kind) {
     case ParamKind::boolean:
-      if (text == "true" || text == "True" || text == "yes" || text == "on" || text == "1") return true;
-      if (text == "false" || text == "False" || text == "no" || text == "off" || text == "0") return false;
+      if (text == "true" || text == "True" || text == "yes" || text == "on" || text == "1")
+        return true;
+      if (text == "false" || text == "False" || text == "no" || text == "off" || text == "0")
+        return false;
       bad(spec, text, where);
     case ParamKind::integer: {
       double d = 0;
-      if (!parse_double(text, d) || d != std::floor(d) || std::fabs(d) > 9.0e15) bad(spec, text, where);
+      if (!parse_double(text, d) || d != std::floor(d) || std::fabs(d) > 9.0e15)
+        bad(spec, text, where);
       return static_cast<int64_t>(d);
     }
     case ParamKind::number: {

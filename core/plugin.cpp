@@ -27,7 +27,8 @@ void load_plugin(const std::filesystem::path& path, Registry& reg) {
   auto entry = reinterpret_cast<EntryFn>(dlsym(handle, kEntry));
   if (!entry) {
     dlclose(handle);
-    throw ConfigError(path.string(), std::string("not a handflow plugin: it does not export '") + kEntry + "'");
+    throw ConfigError(path.string(),
+                      std::string("not a handflow plugin: it does not export '") + kEntry + "'");
   }
   PluginHost host{&reg, path.string()};
   int rc = 0;
@@ -38,8 +39,9 @@ void load_plugin(const std::filesystem::path& path, Registry& reg) {
   }
   if (rc != 0) {
     dlclose(handle);
-    throw ConfigError(path.string(), "plugin was built for plugin ABI version " + std::to_string(rc) +
-                                         ", this handflow has version " + std::to_string(kPluginAbiVersion) +
+    throw ConfigError(path.string(), "plugin was built for plugin ABI version " +
+                                         std::to_string(rc) + ", this handflow has version " +
+                                         std::to_string(kPluginAbiVersion) +
                                          "; rebuild the plugin");
   }
   loaded.insert(canon);  // the handle stays open: registered factories live in it

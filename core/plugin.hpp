@@ -34,12 +34,12 @@ std::vector<std::string> load_plugins_from_env(Registry& reg = Registry::global(
 
 }  // namespace hf
 
-#define HF_PLUGIN_ENTRY(host_var)                                                         \
-  static void hf_plugin_register(::hf::PluginHost& host_var);                             \
-  extern "C" __attribute__((visibility("default"))) int handflow_register_plugin(         \
-      ::hf::PluginHost* host, int abi_version) {                                          \
-    if (abi_version != ::hf::kPluginAbiVersion) return ::hf::kPluginAbiVersion;           \
-    hf_plugin_register(*host);                                                            \
-    return 0;                                                                             \
-  }                                                                                       \
+#define HF_PLUGIN_ENTRY(host_var)                                                 \
+  static void hf_plugin_register(::hf::PluginHost& host_var);                     \
+  extern "C" __attribute__((visibility("default"))) int handflow_register_plugin( \
+      ::hf::PluginHost* host, int abi_version) {                                  \
+    if (abi_version != ::hf::kPluginAbiVersion) return ::hf::kPluginAbiVersion;   \
+    hf_plugin_register(*host);                                                    \
+    return 0;                                                                     \
+  }                                                                               \
   static void hf_plugin_register(::hf::PluginHost& host_var)

@@ -107,7 +107,8 @@ int64_t now_ns() {
 #if defined(__x86_64__)
   static const TscClock& c = tsc_clock();
   if (c.usable)
-    return c.ns0 + static_cast<int64_t>(static_cast<double>(__builtin_ia32_rdtsc() - c.tsc0) * c.ns_per_tick);
+    return c.ns0 + static_cast<int64_t>(static_cast<double>(__builtin_ia32_rdtsc() - c.tsc0) *
+                                        c.ns_per_tick);
 #endif
   return steady_ns();
 }
@@ -123,8 +124,12 @@ double status_mb(const char* key) {
 }
 }  // namespace
 
-double peak_rss_mb() { return status_mb("VmHWM"); }
-double current_rss_mb() { return status_mb("VmRSS"); }
+double peak_rss_mb() {
+  return status_mb("VmHWM");
+}
+double current_rss_mb() {
+  return status_mb("VmRSS");
+}
 
 void Tracer::record(int track, const TraceEvent& e) {
   std::lock_guard lock(mu_);
@@ -152,8 +157,9 @@ void Tracer::write(const std::filesystem::path& path, const std::vector<std::str
                       {"ph", "M"},
                       {"pid", 1},
                       {"tid", track},
-                      {"args", {{"name", track < 1000 ? "worker " + std::to_string(track)
-                                                       : "capture " + std::to_string(track - 1000)}}}});
+                      {"args",
+                       {{"name", track < 1000 ? "worker " + std::to_string(track)
+                                              : "capture " + std::to_string(track - 1000)}}}});
   const auto tmp = path.string() + ".partial";
   {
     std::ofstream out(tmp);
@@ -177,7 +183,8 @@ nlohmann::json RunReport::to_json() const {
                        {"drops", n.drops}});
   nlohmann::json sources_j = nlohmann::json::array();
   for (const auto& s : sources)
-    sources_j.push_back({{"id", s.id}, {"frames", s.frames}, {"dropped", s.dropped}, {"overflow", s.overflow}});
+    sources_j.push_back(
+        {{"id", s.id}, {"frames", s.frames}, {"dropped", s.dropped}, {"overflow", s.overflow}});
   return {{"graph", graph},
           {"frames", frames},
           {"frames_total", frames_total},
@@ -195,27 +202,28 @@ nlohmann::json RunReport::to_json() const {
 std::string RunReport::table() const {
   std::ostringstream o;
   char line[256];
-  std::snprintf(line, sizeof line, "%-22s %-22s %8s %9s %9s %9s %9s %9s %7s\n", "node", "type", "calls",
-                "p50 us", "p90 us", "p99 us", "max us", "wait us", "drops");
+  std::snprintf(line, sizeof line, "%-22s %-22s %8s %9s %9s %9s %9s %9s %7s\n", "node", "type",
+                "calls", "p50 us", "p90 us", "p99 us", "max us", "wait us", "drops");
   o << line;
   double sum_p50 = 0;
   for (const auto& n : nodes) {
     std::snprintf(line, sizeof line, "%-22s %-22s %8llu %9.1f %9.1f %9.1f %9.1f %9.1f %7llu\n",
-                  n.id.c_str(), n.type.c_str(), static_cast<unsigned long long>(n.calls), n.p50_us, n.p90_us,
-                  n.p99_us, n.max_us, n.queue_wait_p50_us, static_cast<unsigned long long>(n.drops));
+                  n.id.c_str(), n.type.c_str(), static_cast<unsigned long long>(n.calls), n.p50_us,
+                  n.p90_us, n.p99_us, n.max_us, n.queue_wait_p50_us,
+                  static_cast<unsigned long long>(n.drops));
     o << line;
     sum_p50 += n.p50_us;
   }
   std::snprintf(line, sizeof line,
                 "graph %s: %llu frames, %d threads, %.1f fps, latency p50 %.1f us p99 %.1f us, "
                 "sum of node p50 %.1f us, peak RSS %.1f MB\n",
-                graph.c_str(), static_cast<unsigned long long>(frames), threads, fps, latency_p50_us,
-                latency_p99_us, sum_p50, peak_rss_mb);
+                graph.c_str(), static_cast<unsigned long long>(frames), threads, fps,
+                latency_p50_us, latency_p99_us, sum_p50, peak_rss_mb);
   o << line;
   for (const auto& s : sources)
     if (s.dropped)
-      o << "source " << s.id << ": " << s.frames << " frames admitted, " << s.dropped << " dropped (" << s.overflow
-        << ")\n";
+      o << "source " << s.id << ": " << s.frames << " frames admitted, " << s.dropped
+        << " dropped (" << s.overflow << ")\n";
   return o.str();
 }
 

@@ -39,9 +39,9 @@ class Histogram {
   std::atomic<int64_t> max_{0};
 };
 
-int64_t now_ns();           // steady clock
-double peak_rss_mb();       // VmHWM of this process
-double current_rss_mb();    // VmRSS of this process
+int64_t now_ns();         // steady clock
+double peak_rss_mb();     // VmHWM of this process
+double current_rss_mb();  // VmRSS of this process
 
 struct TraceEvent {
   int node;

@@ -13,9 +13,11 @@ Registry& Registry::global() {
 void Registry::add(NodeSpec spec, const std::string& origin) {
   std::lock_guard lock(mu_);
   if (spec.name.empty()) throw ConfigError(origin + ": a node spec has no name");
-  if (!spec.factory) throw ConfigError(origin + ": node '" + spec.name + "' has no factory (call build())");
+  if (!spec.factory)
+    throw ConfigError(origin + ": node '" + spec.name + "' has no factory (call build())");
   if (auto it = origin_.find(spec.name); it != origin_.end())
-    throw ConfigError(origin + ": node type '" + spec.name + "' is already registered by " + it->second);
+    throw ConfigError(origin + ": node type '" + spec.name + "' is already registered by " +
+                      it->second);
   origin_[spec.name] = origin;
   const std::string name = spec.name;
   specs_.emplace(name, std::move(spec));
@@ -50,7 +52,8 @@ std::vector<std::string> Registry::closest(const std::string& name, size_t n) co
     for (const auto& [k, _] : specs_) {
       size_t d = edit_distance(name, k);
       // A name that contains the query (or the reverse) is a good hint whatever its length.
-      if (k.find(name) != std::string::npos || name.find(k) != std::string::npos) d = std::min<size_t>(d, 1);
+      if (k.find(name) != std::string::npos || name.find(k) != std::string::npos)
+        d = std::min<size_t>(d, 1);
       scored.emplace_back(d, k);
     }
   }

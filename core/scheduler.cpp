@@ -3,11 +3,11 @@
 // A Msg is a shared FrameState: one packet slot per output port of the graph, a per-node count
 // of arrivals still missing, and a count of nodes still to run. A gate forwards a frame once
 // every predecessor (and @prev producer) has delivered it. A serial worker processes frames in
-// index order, holding back early arrivals (tbb::flow itself does not keep arrival order). Sources run as serial pumps fed
-// with credits: a source starts with `max_in_flight` credits, spends one per frame, and gets it
-// back when that frame has passed every node, so no queue can hold more than max_in_flight
-// frames and nothing is ever lost (overflow: block). Live sources capture on their own thread
-// into a ring of `queue_capacity` frames and drop the oldest when the graph is behind.
+// index order, holding back early arrivals (tbb::flow itself does not keep arrival order). Sources
+// run as serial pumps fed with credits: a source starts with `max_in_flight` credits, spends one
+// per frame, and gets it back when that frame has passed every node, so no queue can hold more than
+// max_in_flight frames and nothing is ever lost (overflow: block). Live sources capture on their
+// own thread into a ring of `queue_capacity` frames and drop the oldest when the graph is behind.
 #include "core/scheduler.hpp"
 
 #include <oneapi/tbb/flow_graph.h>
@@ -19,10 +19,10 @@
 #include <climits>
 #include <deque>
 #include <map>
-#include <unordered_map>
 #include <mutex>
 #include <set>
 #include <thread>
+#include <unordered_map>
 
 namespace hf {
 namespace flow = tbb::flow;
@@ -236,13 +236,18 @@ void Scheduler::Impl::build_runtime() {
     if (rt->n_out > kMaxPorts || static_cast<int>(rt->cfg->spec->inputs.size()) > kMaxPorts)
       throw ConfigError(graph.file, "node '" + rt->cfg->id + "' has more than 32 ports");
     n_slots += rt->n_out;
-    if (rt->source) sources.push_back(i);
-    else ++n_workers;
+    if (rt->source)
+      sources.push_back(i);
+    else
+      ++n_workers;
     nodes.push_back(std::move(rt));
   }
-  if (sources.empty()) throw ConfigError(graph.file, "graph '" + graph.name + "' has no source node");
-  if (sources.size() > kMaxSources) throw ConfigError(graph.file, "graph '" + graph.name + "' has more than 64 sources");
-  if (n_workers == 0) throw ConfigError(graph.file, "graph '" + graph.name + "' has only sources; add a sink");
+  if (sources.empty())
+    throw ConfigError(graph.file, "graph '" + graph.name + "' has no source node");
+  if (sources.size() > kMaxSources)
+    throw ConfigError(graph.file, "graph '" + graph.name + "' has more than 64 sources");
+  if (n_workers == 0)
+    throw ConfigError(graph.file, "graph '" + graph.name + "' has only sources; add a sink");
   for (auto& rt : nodes) {
     std::set<int> preds;
     for (const ValidInput& in : rt->cfg->inputs) {
@@ -262,7 +267,8 @@ void Scheduler::Impl::build_runtime() {
         preds.insert(in.from_node);
       }
       if (in.overflow == Overflow::drop_oldest)
-        rt->drop_capacity = rt->drop_capacity ? std::min(rt->drop_capacity, in.capacity) : in.capacity;
+        rt->drop_capacity =
+            rt->drop_capacity ? std::min(rt->drop_capacity, in.capacity) : in.capacity;
     }
     rt->deps += static_cast<int>(preds.size());
     rt->gated = rt->deps > 1 || rt->drop_capacity > 0;
@@ -282,40 +288,44 @@ void Scheduler::Impl::wire(flow::graph& fg) {
   for (auto& up : nodes) {
     RtNode& n = *up;
     if (n.source) {
-      n.pump = std::make_unique<Pump>(fg, flow::serial,
-                                      [this, &n](Credits c, Pump::output_ports_type& ports) { pump_body(n, c, ports); });
+      n.pump = std::make_unique<Pump>(
+          fg, flow::serial,
+          [this, &n](Credits c, Pump::output_ports_type& ports) { pump_body(n, c, ports); });
       continue;
     }
     if (!n.serial) {  // a function_node hands its output on by task bypass: the cheapest hop
-      n.parallel_worker = std::make_unique<ParallelWorker>(fg, flow::unlimited, [this, &n](const Msg& st) {
-        run_node(n, st);
-        return st;
-      });
+      n.parallel_worker =
+          std::make_unique<ParallelWorker>(fg, flow::unlimited, [this, &n](const Msg& st) {
+            run_node(n, st);
+            return st;
+          });
     } else {
-      n.worker = std::make_unique<Worker>(fg, flow::serial, [this, &n](const Msg& st, Worker::output_ports_type& ports) {
-        if (st->ts.frame != n.next_frame) {  // early: wait for the frames before it
-          n.early[static_cast<size_t>(st->ts.frame) & (n.early.size() - 1)] = st;
-          return;
-        }
-        Msg cur = st;
-        for (;;) {
-          run_node(n, cur);
-          std::get<0>(ports).try_put(cur);
-          Msg& next = n.early[static_cast<size_t>(++n.next_frame) & (n.early.size() - 1)];
-          if (!next || next->ts.frame != n.next_frame) break;
-          cur = std::move(next);
-          next = Msg();
-        }
-      });
+      n.worker = std::make_unique<Worker>(
+          fg, flow::serial, [this, &n](const Msg& st, Worker::output_ports_type& ports) {
+            if (st->ts.frame != n.next_frame) {  // early: wait for the frames before it
+              n.early[static_cast<size_t>(st->ts.frame) & (n.early.size() - 1)] = st;
+              return;
+            }
+            Msg cur = st;
+            for (;;) {
+              run_node(n, cur);
+              std::get<0>(ports).try_put(cur);
+              Msg& next = n.early[static_cast<size_t>(++n.next_frame) & (n.early.size() - 1)];
+              if (!next || next->ts.frame != n.next_frame) break;
+              cur = std::move(next);
+              next = Msg();
+            }
+          });
     }
     if (n.gated) {
-      n.gate = std::make_unique<Gate>(fg, flow::unlimited, [&n](Msg st, Gate::output_ports_type& ports) {
-        if (st->pending[n.index].fetch_sub(1, std::memory_order_acq_rel) == 1) {
-          st->ready_ns[n.index] = now_ns();
-          n.waiting.fetch_add(1, std::memory_order_relaxed);
-          std::get<0>(ports).try_put(st);
-        }
-      });
+      n.gate =
+          std::make_unique<Gate>(fg, flow::unlimited, [&n](Msg st, Gate::output_ports_type& ports) {
+            if (st->pending[n.index].fetch_sub(1, std::memory_order_acq_rel) == 1) {
+              st->ready_ns[n.index] = now_ns();
+              n.waiting.fetch_add(1, std::memory_order_relaxed);
+              std::get<0>(ports).try_put(st);
+            }
+          });
       flow::make_edge(*n.gate, n.worker_entry());
     }
   }
@@ -327,21 +337,22 @@ void Scheduler::Impl::wire(flow::graph& fg) {
   }
   for (auto& up : prev_edges) {
     PrevEdge& e = *up;
-    e.adapter = std::make_unique<Gate>(fg, flow::unlimited, [this, &e](Msg st, Gate::output_ports_type& ports) {
-      Msg target;
-      const Packet& value = st->slots[nodes[e.from_node]->out_base + e.from_output];
-      {
-        std::lock_guard lock(frames_mu);
-        if (Msg* next = find_frame(st->ts.frame + 1)) {
-          target = *next;
-          target->slots[e.slot] = value;
-        } else if (st->ts.frame + 1 < end_frame) {
-          e.pending = value;
-          e.pending_frame = st->ts.frame;
-        }
-      }
-      if (target) std::get<0>(ports).try_put(target);
-    });
+    e.adapter = std::make_unique<Gate>(
+        fg, flow::unlimited, [this, &e](Msg st, Gate::output_ports_type& ports) {
+          Msg target;
+          const Packet& value = st->slots[nodes[e.from_node]->out_base + e.from_output];
+          {
+            std::lock_guard lock(frames_mu);
+            if (Msg* next = find_frame(st->ts.frame + 1)) {
+              target = *next;
+              target->slots[e.slot] = value;
+            } else if (st->ts.frame + 1 < end_frame) {
+              e.pending = value;
+              e.pending_frame = st->ts.frame;
+            }
+          }
+          if (target) std::get<0>(ports).try_put(target);
+        });
     flow::make_edge(nodes[e.from_node]->exit(), *e.adapter);
     flow::make_edge(*e.adapter, nodes[e.to_node]->entry());
   }
@@ -363,8 +374,8 @@ void Scheduler::Impl::on_error(const RtNode& n, int64_t frame, const std::string
     std::lock_guard lock(error_mu);
     if (frame < error_frame.load()) {
       error_frame.store(frame);
-      error = "node '" + n.cfg->id + "' (" + n.cfg->spec->name + ") failed on frame " + std::to_string(frame) +
-              ": " + what;
+      error = "node '" + n.cfg->id + "' (" + n.cfg->spec->name + ") failed on frame " +
+              std::to_string(frame) + ": " + what;
     }
   }
   stop.store(true);
@@ -384,7 +395,8 @@ Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& 
       st.pending = std::make_unique<std::atomic<int>[]>(nodes.size());
       st.ready_ns = std::make_unique<int64_t[]>(nodes.size());
     }
-    for (size_t i = 0; i < nodes.size(); ++i) st.pending[i].store(nodes[i]->deps, std::memory_order_relaxed);
+    for (size_t i = 0; i < nodes.size(); ++i)
+      st.pending[i].store(nodes[i]->deps, std::memory_order_relaxed);
     st.admitted.assign(nodes.size(), 0);
     st.remaining.store(n_workers, std::memory_order_relaxed);
     for (auto& e : prev_edges) {  // the producer already ran frame - 1 (or there is none)
@@ -533,8 +545,10 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
   }
   const bool failed = frame >= error_frame.load(std::memory_order_relaxed);
   for (int o = 0; o < n.n_out; ++o) {
-    if (failed || (outs[o].empty() && outs[o].frame() != frame)) outs[o] = Packet::empty(st->ts);
-    else if (outs[o].frame() != frame) outs[o] = outs[o].with_timestamp(st->ts);  // a held value
+    if (failed || (outs[o].empty() && outs[o].frame() != frame))
+      outs[o] = Packet::empty(st->ts);
+    else if (outs[o].frame() != frame)
+      outs[o] = outs[o].with_timestamp(st->ts);  // a held value
   }
   const int64_t t1 = now_ns();
   if (!skip) {
@@ -551,7 +565,8 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
         n.wait.add(t0 - st->ready_ns[n.index]);
       }
     }
-    if (tracer) tracer->record(tbb::this_task_arena::current_thread_index(), {n.index, frame, t0, t1});
+    if (tracer)
+      tracer->record(tbb::this_task_arena::current_thread_index(), {n.index, frame, t0, t1});
   }
   for (int d : n.direct_succ) st->ready_ns[d] = t1;
   if (st->remaining.fetch_sub(1, std::memory_order_acq_rel) == 1) complete(*st);
@@ -609,7 +624,8 @@ RunReport Scheduler::Impl::report() const {
     nr.queue_wait_p50_us = n->wait.percentile(0.5) / 1e3;
     if (n->source) {
       nr.drops = n->live_dropped;
-      r.sources.push_back({n->cfg->id, n->admitted, n->live_dropped, n->live ? "drop_oldest" : "block"});
+      r.sources.push_back(
+          {n->cfg->id, n->admitted, n->live_dropped, n->live ? "drop_oldest" : "block"});
     }
     r.nodes.push_back(nr);
   }
@@ -637,7 +653,8 @@ RunReport Scheduler::run() {
         n->node->open(NodeEnv{n->cfg->id, m.opts.out_dir});
       } catch (const std::exception& e) {
         m.opened = true;  // close what was opened
-        throw RuntimeError("node '" + n->cfg->id + "' (" + n->cfg->spec->name + ") cannot open: " + e.what());
+        throw RuntimeError("node '" + n->cfg->id + "' (" + n->cfg->spec->name +
+                           ") cannot open: " + e.what());
       }
     }
     m.opened = true;
@@ -649,7 +666,8 @@ RunReport Scheduler::run() {
   m.frames.clear();
   m.frames.reserve(2 * credits);
   m.live_frames = 0;
-  for (auto& n : m.nodes) {  // early frames at a serial node are all alive: credits bound their span
+  for (auto& n :
+       m.nodes) {  // early frames at a serial node are all alive: credits bound their span
     n->next_frame = 0;
     n->early.assign(std::bit_ceil(credits), Msg());
   }
@@ -709,13 +727,16 @@ std::string Scheduler::close() {
     try {
       n->node->close();
     } catch (const std::exception& e) {
-      errors += "node '" + n->cfg->id + "' (" + n->cfg->spec->name + ") failed to close: " + e.what() + "\n";
+      errors += "node '" + n->cfg->id + "' (" + n->cfg->spec->name +
+                ") failed to close: " + e.what() + "\n";
     }
   }
   return errors;
 }
 
-void Scheduler::request_stop() { impl_->stop.store(true); }
+void Scheduler::request_stop() {
+  impl_->stop.store(true);
+}
 
 Progress Scheduler::progress() const {
   Progress p;

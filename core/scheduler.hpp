@@ -14,11 +14,11 @@
 namespace hf {
 
 struct RunOptions {
-  int threads = -1;          // -1: the graph's `scheduler.threads`; 0: all cores
-  int64_t max_frames = -1;   // stop after this many frames (-1: until the sources end)
-  int64_t warmup = 0;        // frames run but left out of the statistics
+  int threads = -1;         // -1: the graph's `scheduler.threads`; 0: all cores
+  int64_t max_frames = -1;  // stop after this many frames (-1: until the sources end)
+  int64_t warmup = 0;       // frames run but left out of the statistics
   std::filesystem::path out_dir = ".";
-  bool trace = false;        // record a Chrome trace (write it with write_trace)
+  bool trace = false;  // record a Chrome trace (write it with write_trace)
 };
 
 struct Progress {

@@ -10,8 +10,9 @@ namespace hf::nodes {
 
 NodeSpec ArRender::spec() {
   return SpecBuilder<ArRender>("ar_render", "ar")
-      .summary("Draws the 5 cm cube and 10 cm axes at the hand pose (and the hand features) into "
-               "the rectified left image.")
+      .summary(
+          "Draws the 5 cm cube and 10 cm axes at the hand pose (and the hand features) into "
+          "the rectified left image.")
       .reference("Ng, Tan, Wong, Sec. IV, Fig. 6")
       .input<cv::Mat>("image", "8UC3 rectified left image")
       .optional_input<HandFramePose>("pose", "hand pose with projected cube and axes")
@@ -19,8 +20,9 @@ NodeSpec ArRender::spec() {
       .output<cv::Mat>("image", "8UC3 augmented image")
       .param(&Params::thickness, "thickness", "line thickness (px)", 1, 20)
       .parallel()
-      .example("- id: render\n  type: ar_render\n  inputs: { image: rect_left.image, pose: "
-               "pose.pose, features: features_left.features }")
+      .example(
+          "- id: render\n  type: ar_render\n  inputs: { image: rect_left.image, pose: "
+          "pose.pose, features: features_left.features }")
       .build();
 }
 

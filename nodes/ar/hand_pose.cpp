@@ -9,9 +9,10 @@ namespace hf::nodes {
 
 NodeSpec HandPose::spec() {
   return SpecBuilder<HandPose>("hand_pose", "ar")
-      .summary("Hand coordinate system from palm centre, middle tip and thumb tip; 6DOF pose by "
-               "the paper's steps 1-7 / eq. (3) (checked against the axes); cube and axes "
-               "projected into the rectified left image.")
+      .summary(
+          "Hand coordinate system from palm centre, middle tip and thumb tip; 6DOF pose by "
+          "the paper's steps 1-7 / eq. (3) (checked against the axes); cube and axes "
+          "projected into the rectified left image.")
       .reference("Ng, Tan, Wong, Sec. III-D, eq. (3); Sec. IV (5 cm cube, 10 cm axes)")
       .input<HandFeatures3D>("points", "palm centre, middle fingertip, thumb tip (mm)")
       .output<HandFramePose>("pose", "R, t, eq. (3) angles, projected cube and axes")
@@ -20,8 +21,9 @@ NodeSpec HandPose::spec() {
       .param(&Params::cube_mm, "cube_mm", "cube side (mm)", 0.1, 1e4)
       .param(&Params::axes_mm, "axes_mm", "axis length (mm)", 0.1, 1e4)
       .parallel()
-      .example("- id: pose\n  type: hand_pose\n  inputs: { points: points.points }\n"
-               "  params: { calibration: stereo_rig.yml, cube_mm: 50, axes_mm: 100 }")
+      .example(
+          "- id: pose\n  type: hand_pose\n  inputs: { points: points.points }\n"
+          "  params: { calibration: stereo_rig.yml, cube_mm: 50, axes_mm: 100 }")
       .build();
 }
 
@@ -61,7 +63,7 @@ void eq3_angles(const cv::Matx33d& R, double& phi, double& theta, double& varphi
 
 std::array<cv::Vec3d, 8> cube_corners(double s) {
   const double h = s / 2;
-  return {cv::Vec3d(-h, -h, 0), cv::Vec3d(h, -h, 0), cv::Vec3d(h, h, 0), cv::Vec3d(-h, h, 0),
+  return {cv::Vec3d(-h, -h, 0),  cv::Vec3d(h, -h, 0),  cv::Vec3d(h, h, 0),  cv::Vec3d(-h, h, 0),
           cv::Vec3d(-h, -h, -s), cv::Vec3d(h, -h, -s), cv::Vec3d(h, h, -s), cv::Vec3d(-h, h, -s)};
 }
 

@@ -9,8 +9,9 @@ namespace hf::nodes {
 
 NodeSpec CalibrateCamera::spec() {
   return SpecBuilder<CalibrateCamera>("calibrate_camera", "calib")
-      .summary("Mono or stereo calibration + rectification from chessboard corners at close(), "
-               "written as one OpenCV YAML with RMS, per-view errors and rejected views.")
+      .summary(
+          "Mono or stereo calibration + rectification from chessboard corners at close(), "
+          "written as one OpenCV YAML with RMS, per-view errors and rejected views.")
       .reference("Ng, Tan, Wong, Sec. III-A (stereo calibration and rectification)")
       .input<ChessboardCorners>("corners", "corners of one view or pair")
       .path(&Params::path, "path", "calibration YAML to write", PathRole::output)
@@ -19,8 +20,9 @@ NodeSpec CalibrateCamera::spec() {
       .param(&Params::square_mm, "square_mm", "chessboard square size (mm)", 0.001, 1e4)
       .param(&Params::alpha, "alpha", "stereoRectify alpha: 0 = only valid pixels, 1 = all", -1, 1)
       .param(&Params::min_views, "min_views", "fewest usable views to calibrate", 1, 1000)
-      .example("- id: calibrate\n  type: calibrate_camera\n  inputs: { corners: corners.corners }"
-               "\n  params: { path: stereo_calib.yml, square_mm: 25 }")
+      .example(
+          "- id: calibrate\n  type: calibrate_camera\n  inputs: { corners: corners.corners }"
+          "\n  params: { path: stereo_calib.yml, square_mm: 25 }")
       .build();
 }
 
@@ -39,8 +41,8 @@ void CalibrateCamera::close() {
   std::vector<cv::Point3f> board;
   for (int r = 0; r < p_.rows; ++r)
     for (int c = 0; c < p_.cols; ++c)
-      board.emplace_back(static_cast<float>(c * p_.square_mm),
-                         static_cast<float>(r * p_.square_mm), 0.f);
+      board.emplace_back(static_cast<float>(c * p_.square_mm), static_cast<float>(r * p_.square_mm),
+                         0.f);
   const size_t n_corners = board.size();
 
   CalibrationResult res;
@@ -72,7 +74,8 @@ void CalibrateCamera::close() {
 
   cv::Mat M1, D1, M2, D2, R, T, E, F, R1, R2, P1, P2, Q, per_view;
   std::vector<cv::Mat> rv, tv;
-  const auto criteria = cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-6);
+  const auto criteria =
+      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-6);
   res.rms_left = cv::calibrateCamera(obj, pl, size, M1, D1, rv, tv, cv::noArray(), cv::noArray(),
                                      per_view, 0, criteria);
   if (res.stereo) {
@@ -110,9 +113,15 @@ void CalibrateCamera::close() {
     }
     fs << "rms" << res.rms << "views_used" << res.used;
     fs << (res.stereo ? "per_pair" : "per_view") << "[";
-    for (const auto& [n, e] : res.per_view) fs << "{" << "name" << n << "error_px" << e << "}";
-    fs << "]" << "rejected" << "[";
-    for (const auto& [n, why] : res.rejected) fs << "{" << "name" << n << "reason" << why << "}";
+    for (const auto& [n, e] : res.per_view)
+      fs << "{"
+         << "name" << n << "error_px" << e << "}";
+    fs << "]"
+       << "rejected"
+       << "[";
+    for (const auto& [n, why] : res.rejected)
+      fs << "{"
+         << "name" << n << "reason" << why << "}";
     fs << "]";
   }
   std::error_code ec;

@@ -40,8 +40,8 @@ struct CalibrationResult {
   bool stereo = false;
   double rms = 0, rms_left = 0, rms_right = 0;
   int used = 0;
-  std::map<std::string, double> per_view;          // name -> error (px)
-  std::map<std::string, std::string> rejected;     // name -> reason
+  std::map<std::string, double> per_view;       // name -> error (px)
+  std::map<std::string, std::string> rejected;  // name -> reason
 };
 
 class CalibrateCamera final : public Node {

@@ -21,8 +21,9 @@ NodeSpec ChessboardCornersNode::spec() {
       .param(&Params::rows, "rows", "inner corners per column", 2, 100)
       .param(&Params::subpix_window, "subpix_window", "cornerSubPix half window (px)", 2, 50)
       .parallel()
-      .example("- id: corners\n  type: chessboard_corners\n  inputs: { left: boards.left, right: "
-               "boards.right, name: boards.name }\n  params: { cols: 9, rows: 6 }")
+      .example(
+          "- id: corners\n  type: chessboard_corners\n  inputs: { left: boards.left, right: "
+          "boards.right, name: boards.name }\n  params: { cols: 9, rows: 6 }")
       .build();
 }
 
@@ -30,8 +31,10 @@ namespace {
 
 bool find(const cv::Mat& img, cv::Size pattern, int win, std::vector<cv::Point2f>& out) {
   cv::Mat gray;
-  if (img.channels() == 3) cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
-  else gray = img;
+  if (img.channels() == 3)
+    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
+  else
+    gray = img;
   if (!cv::findChessboardCorners(gray, pattern, out,
                                  cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
     return false;
@@ -63,10 +66,14 @@ void ChessboardCornersNode::process(ProcessContext& ctx) {
   const cv::Size pattern(p_.cols, p_.rows);
   c.found_left = find(*left, pattern, p_.subpix_window, c.left);
   if (right) c.found_right = find(*right, pattern, p_.subpix_window, c.right);
-  if (right && right->size() != left->size()) c.reason = "left and right image sizes differ";
-  else if (!c.found_left && c.stereo && !c.found_right) c.reason = "no chessboard in either view";
-  else if (!c.found_left) c.reason = c.stereo ? "no chessboard in the left view" : "no chessboard";
-  else if (c.stereo && !c.found_right) c.reason = "no chessboard in the right view";
+  if (right && right->size() != left->size())
+    c.reason = "left and right image sizes differ";
+  else if (!c.found_left && c.stereo && !c.found_right)
+    c.reason = "no chessboard in either view";
+  else if (!c.found_left)
+    c.reason = c.stereo ? "no chessboard in the left view" : "no chessboard";
+  else if (c.stereo && !c.found_right)
+    c.reason = "no chessboard in the right view";
   ctx.emit("corners", std::move(c));
 }
 

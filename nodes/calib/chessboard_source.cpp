@@ -12,8 +12,9 @@ namespace hf::nodes {
 
 NodeSpec ChessboardSource::spec() {
   return SpecBuilder<ChessboardSource>("chessboard_source", "calib")
-      .summary("Chessboard views for calibration, mono or stereo pairs, from an OpenCV image list "
-               "(stereo_calib.xml) or two glob patterns.")
+      .summary(
+          "Chessboard views for calibration, mono or stereo pairs, from an OpenCV image list "
+          "(stereo_calib.xml) or two glob patterns.")
       .reference("Ng, Tan, Wong, Sec. III-A (offline stereo calibration)")
       .output<cv::Mat>("left", "8UC3 left (or only) view")
       .output<cv::Mat>("right", "8UC3 right view; empty in mono")
@@ -24,8 +25,9 @@ NodeSpec ChessboardSource::spec() {
       .param(&Params::left_glob, "left_glob", "glob of the left (or mono) images, sorted")
       .param(&Params::right_glob, "right_glob", "glob of the right images (\"\" = mono)")
       .param(&Params::mono, "mono", "one camera: every list entry is a view")
-      .example("- id: boards\n  type: chessboard_source\n  params: { list: "
-               "../shared/data/opencv-samples/stereo_calib.xml }")
+      .example(
+          "- id: boards\n  type: chessboard_source\n  params: { list: "
+          "../shared/data/opencv-samples/stereo_calib.xml }")
       .build();
 }
 

@@ -1,5 +1,5 @@
-#include "core/registry.hpp"
 #include "nodes/capture/video_source.hpp"
+#include "core/registry.hpp"
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -10,22 +10,32 @@ namespace {
 bool is_device_index(const std::string& s) {
   return !s.empty() && s.size() <= 3 && std::all_of(s.begin(), s.end(), ::isdigit);
 }
-bool is_url(const std::string& s) { return s.find("://") != std::string::npos; }
-bool is_glob(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+bool is_url(const std::string& s) {
+  return s.find("://") != std::string::npos;
+}
+bool is_glob(const std::string& s) {
+  return s.find_first_of("*?[") != std::string::npos;
+}
 }  // namespace
 
 NodeSpec VideoSource::spec() {
   return SpecBuilder<VideoSource>("video_source", "capture")
-      .summary("Frames from a video file, an image-sequence glob, a camera index or a URL (cv::VideoCapture); "
-               "cameras and URLs are live sources (drop_oldest).")
+      .summary(
+          "Frames from a video file, an image-sequence glob, a camera index or a URL "
+          "(cv::VideoCapture); "
+          "cameras and URLs are live sources (drop_oldest).")
       .output<cv::Mat>("image", "8UC3 BGR frame")
-      .path(&Params::uri, "uri", "video file, image glob (frames/*.png), device index (0) or URL", PathRole::input)
-      .param(&Params::fps, "fps", "media frame rate for image sequences and files that report none", 0.001, 1e4)
+      .path(&Params::uri, "uri", "video file, image glob (frames/*.png), device index (0) or URL",
+            PathRole::input)
+      .param(&Params::fps, "fps", "media frame rate for image sequences and files that report none",
+             0.001, 1e4)
       .param(&Params::frames, "frames", "stop after this many frames (-1 = all)", -1, 1e12)
       .param(&Params::loop, "loop", "restart a file or sequence at its end (until `frames`)")
       .param(&Params::width, "width", "camera: requested width (0 = default)", 0, 16384)
       .param(&Params::height, "height", "camera: requested height (0 = default)", 0, 16384)
-      .example("- id: camera\n  type: video_source\n  params: { uri: \"${HANDFLOW_DATA:-../shared/data}/opencv-samples/tree.avi\" }")
+      .example(
+          "- id: camera\n  type: video_source\n  params: { uri: "
+          "\"${HANDFLOW_DATA:-../shared/data}/opencv-samples/tree.avi\" }")
       .build();
 }
 
@@ -34,7 +44,8 @@ VideoSource::VideoSource(const Params& p) : p_(p) {
 }
 
 void VideoSource::open(const NodeEnv&) {
-  if (p_.uri.empty()) throw RuntimeError("no 'uri' given (a video file, image glob, device index or URL)");
+  if (p_.uri.empty())
+    throw RuntimeError("no 'uri' given (a video file, image glob, device index or URL)");
   if (is_glob(p_.uri)) {
     std::vector<cv::String> found;
     const auto dir = std::filesystem::path(p_.uri).parent_path();
@@ -52,8 +63,10 @@ void VideoSource::open(const NodeEnv&) {
     if (p_.width) cap_.set(cv::CAP_PROP_FRAME_WIDTH, p_.width);
     if (p_.height) cap_.set(cv::CAP_PROP_FRAME_HEIGHT, p_.height);
   } else {
-    if (!is_url(p_.uri) && !std::filesystem::exists(p_.uri)) throw RuntimeError("no such file: '" + p_.uri + "'");
-    if (!cap_.open(p_.uri)) throw RuntimeError("cannot open video '" + p_.uri + "' (unknown format or codec)");
+    if (!is_url(p_.uri) && !std::filesystem::exists(p_.uri))
+      throw RuntimeError("no such file: '" + p_.uri + "'");
+    if (!cap_.open(p_.uri))
+      throw RuntimeError("cannot open video '" + p_.uri + "' (unknown format or codec)");
   }
   file_fps_ = cap_.get(cv::CAP_PROP_FPS);
   const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);
@@ -83,7 +96,9 @@ void VideoSource::process(ProcessContext& ctx) {
       i %= files_.size();
     }
     frame = cv::imread(files_[i], cv::IMREAD_COLOR);
-    if (frame.empty()) throw RuntimeError("cannot read image '" + files_[i] + "' (missing, corrupt or not an image)");
+    if (frame.empty())
+      throw RuntimeError("cannot read image '" + files_[i] +
+                         "' (missing, corrupt or not an image)");
     t = next_ / p_.fps;
   } else {
     if (!cap_.read(frame) || frame.empty()) {

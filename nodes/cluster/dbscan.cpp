@@ -1,7 +1,7 @@
 #include "nodes/cluster/dbscan.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 
 namespace hf::lack {
 namespace {

@@ -10,8 +10,9 @@ namespace hf::lack {
 
 NodeSpec FingerClustering::spec() {
   return SpecBuilder<FingerClustering>("lack_finger_clusters", "cluster")
-      .summary("Palm disc cut out, DBSCAN on the finger pixels (grid index), one fingertip per "
-               "cluster.")
+      .summary(
+          "Palm disc cut out, DBSCAN on the finger pixels (grid index), one fingertip per "
+          "cluster.")
       .reference("Lack 2014, Sec. 3.4.2, Algorithms 1-3, Fig. 3.11")
       .input<HandSegment>("segment", "the repaired hand mask")
       .input<PalmCircle>("palm", "the palm")
@@ -25,9 +26,10 @@ NodeSpec FingerClustering::spec() {
       .param(&Params::tip_max_px, "tip_max_px", "a tip is on a cluster within this distance", 0,
              100)
       .parallel()
-      .example("- id: clusters\n  type: lack_finger_clusters\n"
-               "  inputs: { segment: morph.segment, palm: palm.palm, tips: tips.tips }\n"
-               "  params: { eps: 2.5, min_pts: 4 }")
+      .example(
+          "- id: clusters\n  type: lack_finger_clusters\n"
+          "  inputs: { segment: morph.segment, palm: palm.palm, tips: tips.tips }\n"
+          "  params: { eps: 2.5, min_pts: 4 }")
       .build();
 }
 
@@ -62,8 +64,8 @@ void FingerClustering::process(ProcessContext& ctx) {
   }
   // Each tip goes to the cluster with the nearest member; a cluster keeps its furthest tip.
   std::vector<int> tip_of(n, -1);
-  const float max2 = static_cast<float>(p_.tip_max_px * p_.tip_max_px) +
-                     static_cast<float>(p_.stride * p_.stride);
+  const float max2 =
+      static_cast<float>(p_.tip_max_px * p_.tip_max_px) + static_cast<float>(p_.stride * p_.stride);
   const auto palm_dist = [&](cv::Point2f t) { return cv::norm(t - palm->center); };
   for (size_t t = 0; t < tips->tips.size(); ++t) {
     const cv::Point2f tip = tips->tips[t];

@@ -20,9 +20,10 @@ NodeSpec DepthPngSource::spec() {
       .param(&Params::frames, "frames", "stop after this many frames (-1 = all)", -1, 1e12)
       .param(&Params::fps, "fps", "frame rate (media time)", 0.001, 1e6)
       .param(&Params::max_mm, "max_mm", "depth shown as black in the colour view", 1, 1e6)
-      .example("- id: camera\n  type: depth_png_source\n"
-               "  params: { dir: ../shared/data/hands/depth-sr305/20210326-230536, "
-               "depth_unit_mm: 0.125 }")
+      .example(
+          "- id: camera\n  type: depth_png_source\n"
+          "  params: { dir: ../shared/data/hands/depth-sr305/20210326-230536, "
+          "depth_unit_mm: 0.125 }")
       .build();
 }
 

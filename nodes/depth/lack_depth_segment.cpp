@@ -10,8 +10,9 @@ namespace hf::lack {
 
 NodeSpec DepthSegment::spec() {
   return SpecBuilder<DepthSegment>("lack_depth_segment", "depth")
-      .summary("Depth segmentation around the palm seed (55 px, 10 cm) with flood-fill hole "
-               "repair.")
+      .summary(
+          "Depth segmentation around the palm seed (55 px, 10 cm) with flood-fill hole "
+          "repair.")
       .reference("Lack 2014, Sec. 3.2, Fig. 3.6; Sec. 3.6.3 (negative flood-fill mask)")
       .input<cv::Mat>("depth", "16UC1 depth in mm, 0 = no reading")
       .input<HandSeed>("seed", "a point inside the hand (previous palm centre)")
@@ -21,9 +22,10 @@ NodeSpec DepthSegment::spec() {
              2000)
       .param(&Params::fill_holes, "fill_holes", "fill the hand's outer contours (hole repair)")
       .parallel()
-      .example("- id: segment\n  type: lack_depth_segment\n"
-               "  inputs: { depth: camera.depth, seed: locate.seed }\n"
-               "  params: { radius_px: 55, depth_band_mm: 100 }")
+      .example(
+          "- id: segment\n  type: lack_depth_segment\n"
+          "  inputs: { depth: camera.depth, seed: locate.seed }\n"
+          "  params: { radius_px: 55, depth_band_mm: 100 }")
       .build();
 }
 

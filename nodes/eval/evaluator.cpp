@@ -1,11 +1,11 @@
 #include "nodes/eval/evaluator.hpp"
 
+#include <unistd.h>
 #include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <mutex>
-#include <unistd.h>
 
 #include "core/plugin.hpp"
 #include "core/registry.hpp"
@@ -59,8 +59,10 @@ int cmd_eval(const std::vector<std::string>& args) {
   std::vector<std::string> rest;
   bool quick = false;
   for (const auto& a : args) {
-    if (a == "--quick") quick = true;
-    else rest.push_back(a);
+    if (a == "--quick")
+      quick = true;
+    else
+      rest.push_back(a);
   }
   EvalOptions opts;
   opts.graph = parse_graph_args(rest, {"--set", "--swap", "--plugin", "--threads", "--json"});
@@ -94,8 +96,9 @@ int cmd_eval(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
-HF_REGISTER_COMMAND("eval", "eval GRAPH [--json FILE] [--quick] [--set ...] [--swap ...]",
-                    "evaluate a documented system's graph against ground truth (synthetic and real data)", cmd_eval)
+HF_REGISTER_COMMAND(
+    "eval", "eval GRAPH [--json FILE] [--quick] [--set ...] [--swap ...]",
+    "evaluate a documented system's graph against ground truth (synthetic and real data)", cmd_eval)
 
 }  // namespace
 
@@ -149,7 +152,8 @@ Collected run_collect(const EvalOptions& opts, const std::vector<std::string>& s
   RunOptions ro;
   ro.threads = opts.graph.threads;
   ro.max_frames = max_frames;
-  ro.out_dir = std::filesystem::temp_directory_path() / ("handflow-eval-" + std::to_string(getpid()));
+  ro.out_dir =
+      std::filesystem::temp_directory_path() / ("handflow-eval-" + std::to_string(getpid()));
   Scheduler s(vg, ro);
   const RunReport r = s.run();
   const std::string close_errors = s.close();

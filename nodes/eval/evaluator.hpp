@@ -27,8 +27,8 @@ struct Metric {
 using Metrics = std::map<std::string, Metric>;
 
 struct EvalOptions {
-  GraphArgs graph;     // the graph file plus the user's --set/--swap/--plugin/--threads
-  bool quick = false;  // fewer repetitions/frames (tests); the full protocol otherwise
+  GraphArgs graph;              // the graph file plus the user's --set/--swap/--plugin/--threads
+  bool quick = false;           // fewer repetitions/frames (tests); the full protocol otherwise
   std::ostream* log = nullptr;  // progress lines (stderr by default)
 };
 
@@ -60,5 +60,6 @@ struct EvaluatorRegistrar {
 
 }  // namespace hf::eval
 
-#define HF_REGISTER_EVALUATOR(GRAPH_NAME, SUMMARY, FN) \
-  static const ::hf::eval::detail::EvaluatorRegistrar HF_CONCAT(hf_evaluator_, __LINE__){{GRAPH_NAME, SUMMARY, FN}};
+#define HF_REGISTER_EVALUATOR(GRAPH_NAME, SUMMARY, FN)           \
+  static const ::hf::eval::detail::EvaluatorRegistrar HF_CONCAT( \
+      hf_evaluator_, __LINE__){{GRAPH_NAME, SUMMARY, FN}};

@@ -146,10 +146,11 @@ Metrics lack2014_evaluate(const EvalOptions& opts) {
   for (int k = 1; k <= 4; ++k) {
     const std::string seq = "occlusion_" + std::to_string(k);
     if (log) *log << "lack2014: " << seq << " x" << reps << "\n";
-    const Collected c = run_collect(
-        opts, {"camera.sequence=" + seq, "camera.repeat=" + std::to_string(reps),
-               "camera.seed=" + std::to_string(100 + k)},
-        {"camera.truth", "kalman.fingers"});
+    const Collected c =
+        run_collect(opts,
+                    {"camera.sequence=" + seq, "camera.repeat=" + std::to_string(reps),
+                     "camera.seed=" + std::to_string(100 + k)},
+                    {"camera.truth", "kalman.fingers"});
     OcclusionStats s;
     judge_occlusion(frames_of(c), s, log);
     m["finger_id_success." + seq] = {
@@ -193,8 +194,8 @@ Metrics lack2014_evaluate(const EvalOptions& opts) {
       for (double x : v) s += x;
       return v.empty() ? std::nan("") : s / v.size();
     };
-    const std::string note = std::to_string(frames) + " held frames, " +
-                             std::to_string(estimated) + " estimated";
+    const std::string note =
+        std::to_string(frames) + " held frames, " + std::to_string(estimated) + " estimated";
     m["angle_mae_deg.base"] = {mean(err[0]), "<= 4", note + "; thesis: 2-20"};
     m["angle_mae_deg.middle"] = {mean(err[1]), "<= 4", "thesis: 0-25"};
     m["angle_mae_deg.top"] = {mean(err[2]), "<= 8", "thesis: 1-50"};
@@ -202,12 +203,12 @@ Metrics lack2014_evaluate(const EvalOptions& opts) {
 
   if (log) *log << "lack2014: no_hand\n";
   {
-    const Collected c = run_collect(opts, {"camera.sequence=no_hand"}, {"kalman.fingers"},
-                                    opts.quick ? 60 : -1);
+    const Collected c =
+        run_collect(opts, {"camera.sequence=no_hand"}, {"kalman.fingers"}, opts.quick ? 60 : -1);
     int hands = 0;
     for (const Frame& f : frames_of(c)) hands += f.fingers != nullptr;
-    m["false_hand_rate.no_hand"] = {c.empty() ? 0.0 : static_cast<double>(hands) / c.size(),
-                                    "== 0", std::to_string(c.size()) + " frames"};
+    m["false_hand_rate.no_hand"] = {c.empty() ? 0.0 : static_cast<double>(hands) / c.size(), "== 0",
+                                    std::to_string(c.size()) + " frames"};
   }
   return m;
 }

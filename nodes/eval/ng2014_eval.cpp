@@ -49,7 +49,9 @@ double camera_param(const EvalOptions& opts, const std::string& param, double de
   return def;
 }
 
-cv::Vec3d to_rect(const cv::Matx33d& R1, const cv::Point3d& p) { return R1 * cv::Vec3d(p); }
+cv::Vec3d to_rect(const cv::Matx33d& R1, const cv::Point3d& p) {
+  return R1 * cv::Vec3d(p);
+}
 
 }  // namespace
 

@@ -12,8 +12,11 @@ PointKalman::Mat4 PointKalman::transition() {
 }
 
 PointKalman::PointKalman(double q, double r, double p0)
-    : A_(transition()), Q_(Mat4::Identity() * q), P_(Mat4::Identity() * p0),
-      P0_(Mat4::Identity() * p0), R_(Eigen::Matrix2d::Identity() * r) {
+    : A_(transition()),
+      Q_(Mat4::Identity() * q),
+      P_(Mat4::Identity() * p0),
+      P0_(Mat4::Identity() * p0),
+      R_(Eigen::Matrix2d::Identity() * r) {
   H_.setZero();
   H_(0, 0) = 1;
   H_(1, 1) = 1;
@@ -30,19 +33,20 @@ Eigen::Vector2d PointKalman::step(const Eigen::Vector2d& z) {
     init(z);
     return z;
   }
-  const Vec4 xp = A_ * x_;                                 // (3.4), no control input
-  const Mat4 Pp = A_ * P_ * A_.transpose() + Q_;           // (3.5)
+  const Vec4 xp = A_ * x_;                        // (3.4), no control input
+  const Mat4 Pp = A_ * P_ * A_.transpose() + Q_;  // (3.5)
   const Eigen::Matrix2d S = H_ * Pp * H_.transpose() + R_;
   const Eigen::Matrix<double, 4, 2> K = Pp * H_.transpose() * S.inverse();  // (3.6)
-  x_ = xp + K * (z - H_ * xp);                             // (3.7)
-  P_ = (Mat4::Identity() - K * H_) * Pp;                   // (3.8)
+  x_ = xp + K * (z - H_ * xp);                                              // (3.7)
+  P_ = (Mat4::Identity() - K * H_) * Pp;                                    // (3.8)
   return H_ * x_;
 }
 
 NodeSpec Kalman::spec() {
   return SpecBuilder<Kalman>("lack_kalman", "filter")
-      .summary("Constant-velocity Kalman filters (Eigen) for the palm centre and each base joint "
-               "with the thesis' A, Q, R; reinitialised on undefined status.")
+      .summary(
+          "Constant-velocity Kalman filters (Eigen) for the palm centre and each base joint "
+          "with the thesis' A, Q, R; reinitialised on undefined status.")
       .reference("Lack 2014, Sec. 3.6.1 (Eqs. 3.1-3.8), Sec. 3.6.3")
       .input<NumberedFingers>("fingers", "numbered fingers with the palm")
       .output<NumberedFingers>("fingers", "the same with smoothed palm centre and joints")
@@ -59,12 +63,15 @@ NodeSpec Kalman::spec() {
 }
 
 Kalman::Kalman(const Params& p)
-    : p_(p), palm_(p.q_palm, p.r_palm, p.p0),
+    : p_(p),
+      palm_(p.q_palm, p.r_palm, p.p0),
       joint_{PointKalman(p.q_joints, p.r_joints, p.p0), PointKalman(p.q_joints, p.r_joints, p.p0),
              PointKalman(p.q_joints, p.r_joints, p.p0), PointKalman(p.q_joints, p.r_joints, p.p0),
              PointKalman(p.q_joints, p.r_joints, p.p0)} {}
 
-void Kalman::reset() { *this = Kalman(p_); }
+void Kalman::reset() {
+  *this = Kalman(p_);
+}
 
 void Kalman::process(ProcessContext& ctx) {
   const NumberedFingers* in = ctx.get<NumberedFingers>("fingers");

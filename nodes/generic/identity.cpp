@@ -1,5 +1,5 @@
-#include "core/registry.hpp"
 #include "nodes/generic/identity.hpp"
+#include "core/registry.hpp"
 
 #include "core/profiler.hpp"
 
@@ -19,15 +19,18 @@ NodeSpec identity_spec(const char* name, const char* summary) {
       .summary(summary)
       .template input<AnyType>("in", "any packet")
       .output_like("out", "in", "the input packet, unchanged")
-      .param(&IdentityParams::work_us, "work_us", "busy-spin this many microseconds per frame (0 = none)", 0, 1e8)
-      .example(std::string("- id: work\n  type: ") + name + "\n  inputs: { in: src.image }\n  params: { work_us: 1000 }")
+      .param(&IdentityParams::work_us, "work_us",
+             "busy-spin this many microseconds per frame (0 = none)", 0, 1e8)
+      .example(std::string("- id: work\n  type: ") + name +
+               "\n  inputs: { in: src.image }\n  params: { work_us: 1000 }")
       .build();
 }
 }  // namespace
 
 NodeSpec Identity::spec() {
   NodeSpec s = identity_spec<Identity>(
-      "identity", "Passes its input through (no copy), optionally after busy work; frames run in parallel.");
+      "identity",
+      "Passes its input through (no copy), optionally after busy work; frames run in parallel.");
   s.concurrency = Concurrency::parallel;
   return s;
 }
@@ -39,7 +42,8 @@ void Identity::process(ProcessContext& ctx) {
 
 NodeSpec SerialIdentity::spec() {
   return identity_spec<SerialIdentity>(
-      "serial_identity", "Passes its input through (no copy), optionally after busy work; one frame at a time.");
+      "serial_identity",
+      "Passes its input through (no copy), optionally after busy work; one frame at a time.");
 }
 
 void SerialIdentity::process(ProcessContext& ctx) {

@@ -1,5 +1,5 @@
-#include "core/registry.hpp"
 #include "nodes/generic/null_sink.hpp"
+#include "core/registry.hpp"
 
 #include "nodes/generic/identity.hpp"
 

@@ -1,5 +1,5 @@
-#include "core/registry.hpp"
 #include "nodes/generic/test_source.hpp"
+#include "core/registry.hpp"
 
 #include <chrono>
 #include <opencv2/core.hpp>
@@ -11,17 +11,23 @@ namespace hf::nodes {
 
 NodeSpec TestSource::spec() {
   return SpecBuilder<TestSource>("test_source", "generic")
-      .summary("A synthetic image stream for tests and benchmarks: a moving gradient, a checkerboard, "
-               "seeded noise or black frames.")
+      .summary(
+          "A synthetic image stream for tests and benchmarks: a moving gradient, a checkerboard, "
+          "seeded noise or black frames.")
       .output<cv::Mat>("image", "8UC3 frame of width x height")
       .param(&Params::frames, "frames", "number of frames before the stream ends", 0, 1e12)
       .param(&Params::width, "width", "frame width in pixels", 1, 16384)
       .param(&Params::height, "height", "frame height in pixels", 1, 16384)
-      .param(&Params::fps, "fps", "frame rate (media time; with live, the capture pace)", 0.001, 1e6)
-      .choice(&Params::pattern, "pattern", "what the frames show", {"gradient", "checker", "noise", "black"})
+      .param(&Params::fps, "fps", "frame rate (media time; with live, the capture pace)", 0.001,
+             1e6)
+      .choice(&Params::pattern, "pattern", "what the frames show",
+              {"gradient", "checker", "noise", "black"})
       .param(&Params::seed, "seed", "seed of the noise pattern", 0, 1e12)
-      .param(&Params::live, "live", "behave as a live camera: pace at fps; overflow defaults to drop_oldest")
-      .example("- id: src\n  type: test_source\n  params: { frames: 100, width: 320, height: 240, pattern: checker }")
+      .param(&Params::live, "live",
+             "behave as a live camera: pace at fps; overflow defaults to drop_oldest")
+      .example(
+          "- id: src\n  type: test_source\n  params: { frames: 100, width: 320, height: 240, "
+          "pattern: checker }")
       .build();
 }
 
@@ -53,7 +59,8 @@ void TestSource::process(ProcessContext& ctx) {
     for (int y = 0; y < img.rows; ++y) {
       auto* row = img.ptr<cv::Vec3b>(y);
       for (int x = 0; x < img.cols; ++x)
-        row[x] = cv::Vec3b(static_cast<uchar>(x + k), static_cast<uchar>(y + k), static_cast<uchar>(k));
+        row[x] =
+            cv::Vec3b(static_cast<uchar>(x + k), static_cast<uchar>(y + k), static_cast<uchar>(k));
     }
   }
   ctx.set_media_time(next_ / p_.fps);

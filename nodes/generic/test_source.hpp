@@ -34,7 +34,10 @@ class TestSource final : public Node {
   static NodeSpec spec();
   explicit TestSource(const Params& p) : p_(p) {}
   void process(ProcessContext& ctx) override;
-  void reset() override { next_ = 0; start_ns_ = 0; }
+  void reset() override {
+    next_ = 0;
+    start_ns_ = 0;
+  }
   bool live() const override { return p_.live; }
   int64_t expected_frames() const override { return p_.frames; }
 

@@ -10,8 +10,9 @@ namespace hf::lack {
 
 NodeSpec Fingertips::spec() {
   return SpecBuilder<Fingertips>("lack_fingertips", "hand")
-      .summary("Fingertips: convex hull points filtered by the palm radius, the 20 px neighbour "
-               "rule and the 10 degree rule; depth lookup with a neighbourhood search.")
+      .summary(
+          "Fingertips: convex hull points filtered by the palm radius, the 20 px neighbour "
+          "rule and the 10 degree rule; depth lookup with a neighbourhood search.")
       .reference("Lack 2014, Sec. 3.4.1, Fig. 3.10")
       .input<HandSegment>("segment", "the repaired hand mask")
       .input<PalmCircle>("palm", "the palm")
@@ -30,8 +31,9 @@ NodeSpec Fingertips::spec() {
       .param(&Params::max_tips, "max_tips", "keep at most this many (furthest from the palm)", 1,
              20)
       .parallel()
-      .example("- id: tips\n  type: lack_fingertips\n"
-               "  inputs: { segment: morph.segment, palm: palm.palm, depth: camera.depth }")
+      .example(
+          "- id: tips\n  type: lack_fingertips\n"
+          "  inputs: { segment: morph.segment, palm: palm.palm, depth: camera.depth }")
       .build();
 }
 
@@ -117,8 +119,7 @@ void Fingertips::process(ProcessContext& ctx) {
             const cv::Point q = c + cv::Point(dx, dy);
             if (q.x < 0 || q.y < 0 || q.x >= depth->cols || q.y >= depth->rows) continue;
             const uint16_t d = depth->at<uint16_t>(q);
-            if (!d || !seg->mask.at<uint8_t>(q) ||
-                std::abs(d - palm->depth_mm) > p_.depth_band_mm)
+            if (!d || !seg->mask.at<uint8_t>(q) || std::abs(d - palm->depth_mm) > p_.depth_band_mm)
               continue;
             z = d;
             found = true;

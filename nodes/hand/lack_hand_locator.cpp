@@ -9,16 +9,17 @@ namespace hf::lack {
 
 NodeSpec HandLocate::spec() {
   return SpecBuilder<HandLocate>("lack_hand_locate", "hand")
-      .summary("Hand locating: the previous palm centre when tracking holds, else the nearest "
-               "hand-sized connected depth region in the working volume.")
+      .summary(
+          "Hand locating: the previous palm centre when tracking holds, else the nearest "
+          "hand-sized connected depth region in the working volume.")
       .reference("Lack 2014, Sec. 3.2 (replaces the OpenNI hand tracker), Sec. 3.6.3")
       .input<cv::Mat>("depth", "16UC1 depth in mm, 0 = no reading")
       .optional_input<PalmCircle>("palm", "the previous frame's palm (connect with @prev)")
       .output<HandSeed>("seed", "a point inside the hand and its depth; empty = no hand")
       .param(&Params::min_depth_mm, "min_depth_mm", "near end of the working volume", 0, 10000)
       .param(&Params::max_depth_mm, "max_depth_mm", "far end of the working volume", 0, 10000)
-      .param(&Params::band_mm, "band_mm", "depth extent of one region behind its nearest point",
-             10, 1000)
+      .param(&Params::band_mm, "band_mm", "depth extent of one region behind its nearest point", 10,
+             1000)
       .param(&Params::focal_px, "focal_px", "focal length (for sizes in mm)", 1, 10000)
       .param(&Params::min_area_mm2, "min_area_mm2", "smallest hand region", 0, 1e7)
       .param(&Params::max_area_mm2, "max_area_mm2", "largest hand region (hand + forearm)", 0, 1e7)
@@ -26,16 +27,16 @@ NodeSpec HandLocate::spec() {
       .param(&Params::max_palm_mm, "max_palm_mm", "largest inscribed palm radius", 0, 500)
       .param(&Params::min_area_ratio, "min_area_ratio",
              "region area over the palm disc area, at least (fingers and wrist)", 0, 100)
-      .param(&Params::jump_mm, "jump_mm", "depth step that separates the hand from behind it",
-             1, 5000)
+      .param(&Params::jump_mm, "jump_mm", "depth step that separates the hand from behind it", 1,
+             5000)
       .param(&Params::min_detached, "min_detached",
              "fraction of the region's outline with such a step, at least (not a plane)", 0, 1)
-      .param(&Params::whole, "whole",
-             "the region must not touch the left, top or right image edge")
+      .param(&Params::whole, "whole", "the region must not touch the left, top or right image edge")
       .param(&Params::step, "step", "search on every step-th pixel", 1, 16)
       .parallel()
-      .example("- id: locate\n  type: lack_hand_locate\n"
-               "  inputs: { depth: camera.depth, palm: palm.palm@prev }")
+      .example(
+          "- id: locate\n  type: lack_hand_locate\n"
+          "  inputs: { depth: camera.depth, palm: palm.palm@prev }")
       .build();
 }
 

@@ -10,8 +10,9 @@ namespace hf::lack {
 
 NodeSpec Morphology::spec() {
   return SpecBuilder<Morphology>("lack_morphology", "hand")
-      .summary("Dilate then erode the hand mask; cut unwanted dilations between neighbouring "
-               "fingertips.")
+      .summary(
+          "Dilate then erode the hand mask; cut unwanted dilations between neighbouring "
+          "fingertips.")
       .reference("Lack 2014, Sec. 3.3 (Fig. 3.7), Sec. 3.6.2")
       .input<HandSegment>("segment", "the segmented hand")
       .optional_input<PalmCircle>("palm", "the previous frame's palm (@prev)")
@@ -21,10 +22,11 @@ NodeSpec Morphology::spec() {
       .param(&Params::erode_px, "erode_px", "erosion kernel size (0 = none)", 0, 51)
       .param(&Params::cut_px, "cut_px", "thickness of the cut lines (0 = no cutting)", 0, 10)
       .parallel()
-      .example("- id: morph\n  type: lack_morphology\n"
-               "  inputs: { segment: segment.segment, palm: palm.palm@prev,\n"
-               "            tips: tips.tips@prev }\n"
-               "  params: { dilate_px: 5, erode_px: 5, cut_px: 2 }")
+      .example(
+          "- id: morph\n  type: lack_morphology\n"
+          "  inputs: { segment: segment.segment, palm: palm.palm@prev,\n"
+          "            tips: tips.tips@prev }\n"
+          "  params: { dilate_px: 5, erode_px: 5, cut_px: 2 }")
       .build();
 }
 

@@ -10,8 +10,9 @@ namespace hf::lack {
 
 NodeSpec PalmCenter::spec() {
   return SpecBuilder<PalmCenter>("lack_palm_center", "hand")
-      .summary("Palm centre and radius: distance transform, 25x25 Gaussian, the candidate nearest "
-               "the wrist; palm depth.")
+      .summary(
+          "Palm centre and radius: distance transform, 25x25 Gaussian, the candidate nearest "
+          "the wrist; palm depth.")
       .reference("Lack 2014, Sec. 3.3 (Figs. 3.8, 3.9), Sec. 3.5.1, Sec. 3.6.3")
       .input<HandSegment>("segment", "the repaired hand mask")
       .optional_input<cv::Mat>("depth", "16UC1 depth in mm, for the palm depth")
@@ -22,16 +23,15 @@ NodeSpec PalmCenter::spec() {
       .param(&Params::wrist_dir_deg, "wrist_dir_deg",
              "image direction of the wrist (90 = down) for choosing a candidate", -360, 360)
       .param(&Params::refine_px, "refine_px",
-             "move to the raw distance maximum within this many px (0 = the smoothed peak)", 0,
-             100)
-      .param(&Params::radius_scale, "radius_scale", "palm radius over the inscribed radius", 0.5,
-             3)
+             "move to the raw distance maximum within this many px (0 = the smoothed peak)", 0, 100)
+      .param(&Params::radius_scale, "radius_scale", "palm radius over the inscribed radius", 0.5, 3)
       .param(&Params::min_radius_px, "min_radius_px", "smaller palms are no hand", 0, 500)
       .param(&Params::max_fill, "max_fill",
              "mask over disc area above which the mask is negative (undefined status)", 0.1, 1)
       .parallel()
-      .example("- id: palm\n  type: lack_palm_center\n"
-               "  inputs: { segment: morph.segment, depth: camera.depth }")
+      .example(
+          "- id: palm\n  type: lack_palm_center\n"
+          "  inputs: { segment: morph.segment, depth: camera.depth }")
       .build();
 }
 
@@ -80,8 +80,8 @@ void PalmCenter::process(ProcessContext& ctx) {
   const float inscribed = dt.at<float>(pick);
   if (inscribed < p_.min_radius_px) return;
   PalmCircle palm;
-  palm.center = cv::Point2f(static_cast<float>(pick.x + box.x - 1),
-                            static_cast<float>(pick.y + box.y - 1));
+  palm.center =
+      cv::Point2f(static_cast<float>(pick.x + box.x - 1), static_cast<float>(pick.y + box.y - 1));
   palm.radius = static_cast<float>(inscribed * p_.radius_scale);
   const cv::Rect image(0, 0, seg->mask.cols, seg->mask.rows);
   if (!image.contains(cv::Point(cvRound(palm.center.x), cvRound(palm.center.y)))) return;

@@ -3,13 +3,20 @@
 namespace hf::lack {
 namespace {
 
-nlohmann::json pt(cv::Point2f p) { return {p.x, p.y}; }
-nlohmann::json pt(cv::Point3f p) { return {p.x, p.y, p.z}; }
+nlohmann::json pt(cv::Point2f p) {
+  return {p.x, p.y};
+}
+nlohmann::json pt(cv::Point3f p) {
+  return {p.x, p.y, p.z};
+}
 
 nlohmann::json finger_json(const NumberedFinger& f) {
   if (!f.visible) return {{"visible", false}};
-  return {{"visible", true}, {"tip", pt(f.tip)}, {"joint", pt(f.joint)},
-          {"centroid", pt(f.centroid)}, {"tip_depth_mm", f.tip_depth_mm}};
+  return {{"visible", true},
+          {"tip", pt(f.tip)},
+          {"joint", pt(f.joint)},
+          {"centroid", pt(f.centroid)},
+          {"tip_depth_mm", f.tip_depth_mm}};
 }
 
 }  // namespace
@@ -19,7 +26,9 @@ void to_json(nlohmann::json& j, const HandSeed& v) {
 }
 
 void to_json(nlohmann::json& j, const HandSegment& v) {
-  j = {{"seed", pt(v.seed)}, {"radius_px", v.radius_px}, {"depth_mm", v.depth_mm},
+  j = {{"seed", pt(v.seed)},
+       {"radius_px", v.radius_px},
+       {"depth_mm", v.depth_mm},
        {"pixels", v.mask.empty() ? 0 : cv::countNonZero(v.mask)}};
 }
 
@@ -42,8 +51,11 @@ void to_json(nlohmann::json& j, const FingerClusters& v) {
 void to_json(nlohmann::json& j, const BaseJoints& v) {
   j = nlohmann::json::array();
   for (const auto& f : v.fingers)
-    j.push_back({{"tip", pt(f.tip)}, {"centroid", pt(f.centroid)}, {"axis", pt(f.axis)},
-                 {"joint", pt(f.joint)}, {"pixels", f.pixels}});
+    j.push_back({{"tip", pt(f.tip)},
+                 {"centroid", pt(f.centroid)},
+                 {"axis", pt(f.axis)},
+                 {"joint", pt(f.joint)},
+                 {"pixels", f.pixels}});
 }
 
 void to_json(nlohmann::json& j, const NumberedFingers& v) {

@@ -1,5 +1,5 @@
-#include "core/registry.hpp"
 #include "nodes/io/display.hpp"
+#include "core/registry.hpp"
 
 #include <cstdlib>
 #include <opencv2/highgui.hpp>
@@ -12,15 +12,18 @@ NodeSpec Display::spec() {
       .input<cv::Mat>("image", "the image to show; empty packets are skipped")
       .param(&Params::title, "title", "window title")
       .param(&Params::wait_ms, "wait_ms", "cv::waitKey delay per frame in ms", 1, 10000)
-      .example("- id: show\n  type: display\n  inputs: { image: { from: render.overlay, overflow: drop_oldest, "
-               "capacity: 1 } }")
+      .example(
+          "- id: show\n  type: display\n  inputs: { image: { from: render.overlay, overflow: "
+          "drop_oldest, "
+          "capacity: 1 } }")
       .build();
 }
 
 void Display::open(const NodeEnv&) {
   const char* d = std::getenv("DISPLAY");
   const char* w = std::getenv("WAYLAND_DISPLAY");
-  if ((!d || !*d) && (!w || !*w)) throw ConfigError("display: no display (DISPLAY and WAYLAND_DISPLAY are not set)");
+  if ((!d || !*d) && (!w || !*w))
+    throw ConfigError("display: no display (DISPLAY and WAYLAND_DISPLAY are not set)");
   cv::namedWindow(p_.title, cv::WINDOW_AUTOSIZE);
   opened_ = true;
 }

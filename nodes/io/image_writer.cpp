@@ -1,5 +1,5 @@
-#include "core/registry.hpp"
 #include "nodes/io/image_writer.hpp"
+#include "core/registry.hpp"
 
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
@@ -16,12 +16,15 @@ std::string frame_file_name(const std::string& pattern, int64_t frame) {
 
 NodeSpec ImageWriter::spec() {
   return SpecBuilder<ImageWriter>("image_writer", "io")
-      .summary("Writes each image to a file named from the frame index (PNG/JPEG/... by extension).")
+      .summary(
+          "Writes each image to a file named from the frame index (PNG/JPEG/... by extension).")
       .input<cv::Mat>("image", "any image; empty packets are skipped")
-      .path(&Params::path, "path", "printf pattern of the frame index, e.g. frames/%06d.png", PathRole::output)
+      .path(&Params::path, "path", "printf pattern of the frame index, e.g. frames/%06d.png",
+            PathRole::output)
       .param(&Params::every, "every", "write one frame in N", 1, 1e9)
-      .example("- id: frames\n  type: image_writer\n  inputs: { image: render.overlay }\n"
-               "  params: { path: \"overlay/%06d.png\", every: 10 }")
+      .example(
+          "- id: frames\n  type: image_writer\n  inputs: { image: render.overlay }\n"
+          "  params: { path: \"overlay/%06d.png\", every: 10 }")
       .parallel()
       .build();
 }
@@ -30,11 +33,14 @@ void ImageWriter::open(const NodeEnv& env) {
   int conversions = 0;
   for (size_t i = 0; i + 1 < p_.path.size(); ++i)
     if (p_.path[i] == '%') {
-      if (p_.path[i + 1] == '%') ++i;
-      else ++conversions;
+      if (p_.path[i + 1] == '%')
+        ++i;
+      else
+        ++conversions;
     }
   if (conversions != 1)
-    throw RuntimeError("path '" + p_.path + "' must contain exactly one integer conversion such as %06d");
+    throw RuntimeError("path '" + p_.path +
+                       "' must contain exactly one integer conversion such as %06d");
   env_ = env;
 }
 
@@ -48,7 +54,9 @@ void ImageWriter::process(ProcessContext& ctx) {
   } catch (const cv::Exception& e) {
     throw RuntimeError("cannot write '" + f.final_path().string() + "': " + e.what());
   }
-  if (!ok) throw RuntimeError("cannot write '" + f.final_path().string() + "' (" + describe_mat(*img) + ")");
+  if (!ok)
+    throw RuntimeError("cannot write '" + f.final_path().string() + "' (" + describe_mat(*img) +
+                       ")");
   f.commit();
 }
 

@@ -1,5 +1,5 @@
-#include "core/registry.hpp"
 #include "nodes/io/video_writer.hpp"
+#include "core/registry.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -9,15 +9,19 @@ NodeSpec VideoWriter::spec() {
   return SpecBuilder<VideoWriter>("video_writer", "io")
       .summary("Writes images to a video file; it appears under its name when the stream ends.")
       .input<cv::Mat>("image", "8UC3 or 8UC1 frame; empty packets are skipped")
-      .path(&Params::path, "path", "output video (.avi with MJPG; .mp4 with mp4v)", PathRole::output)
+      .path(&Params::path, "path", "output video (.avi with MJPG; .mp4 with mp4v)",
+            PathRole::output)
       .param(&Params::fps, "fps", "frame rate written into the file", 0.1, 1000)
       .param(&Params::codec, "codec", "FOURCC of the codec, e.g. MJPG, mp4v, XVID")
-      .example("- id: video\n  type: video_writer\n  inputs: { image: render.overlay }\n  params: { path: overlay.avi }")
+      .example(
+          "- id: video\n  type: video_writer\n  inputs: { image: render.overlay }\n  params: { "
+          "path: overlay.avi }")
       .build();
 }
 
 void VideoWriter::open(const NodeEnv& env) {
-  if (p_.codec.size() != 4) throw RuntimeError("codec must be a 4-character FOURCC, got '" + p_.codec + "'");
+  if (p_.codec.size() != 4)
+    throw RuntimeError("codec must be a 4-character FOURCC, got '" + p_.codec + "'");
   file_ = StagedFile(env.output_path(p_.path));
 }
 
@@ -29,12 +33,14 @@ void VideoWriter::process(ProcessContext& ctx) {
   if (!writer_.isOpened()) {
     size_ = img->size();
     const auto& c = p_.codec;
-    if (!writer_.open(file_.staging().string(), cv::VideoWriter::fourcc(c[0], c[1], c[2], c[3]), p_.fps, size_, true))
-      throw RuntimeError("cannot open video '" + file_.final_path().string() + "' for writing with codec " + c);
+    if (!writer_.open(file_.staging().string(), cv::VideoWriter::fourcc(c[0], c[1], c[2], c[3]),
+                      p_.fps, size_, true))
+      throw RuntimeError("cannot open video '" + file_.final_path().string() +
+                         "' for writing with codec " + c);
   }
   if (img->size() != size_)
-    throw RuntimeError("input 'image': frame size changed from " + std::to_string(size_.width) + "x" +
-                       std::to_string(size_.height) + " to " + describe_mat(*img));
+    throw RuntimeError("input 'image': frame size changed from " + std::to_string(size_.width) +
+                       "x" + std::to_string(size_.height) + " to " + describe_mat(*img));
   if (img->type() == CV_8UC1) {
     cv::Mat bgr;
     cv::cvtColor(*img, bgr, cv::COLOR_GRAY2BGR);

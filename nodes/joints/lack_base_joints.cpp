@@ -10,18 +10,19 @@ namespace hf::lack {
 
 NodeSpec BaseJointsNode::spec() {
   return SpecBuilder<BaseJointsNode>("lack_base_joints", "joints")
-      .summary("PCA per finger cluster and the Algorithm 4 walk to the palm circle: centroid, "
-               "axis and base joint of each finger.")
+      .summary(
+          "PCA per finger cluster and the Algorithm 4 walk to the palm circle: centroid, "
+          "axis and base joint of each finger.")
       .reference("Lack 2014, Sec. 3.4.3, Algorithm 4, Figs. 3.16-3.17")
       .input<FingerClusters>("clusters", "finger clusters with tips")
       .input<PalmCircle>("palm", "the palm")
       .output<BaseJoints>("joints", "per finger: tip, centroid, axis, base joint, outline")
       .param(&Params::step_px, "step_px", "walk step along the axis (px)", 0.1, 10)
-      .param(&Params::max_steps, "max_steps", "walk at most this many steps (thesis: 40)", 1,
-             10000)
+      .param(&Params::max_steps, "max_steps", "walk at most this many steps (thesis: 40)", 1, 10000)
       .parallel()
-      .example("- id: joints\n  type: lack_base_joints\n"
-               "  inputs: { clusters: clusters.clusters, palm: palm.palm }")
+      .example(
+          "- id: joints\n  type: lack_base_joints\n"
+          "  inputs: { clusters: clusters.clusters, palm: palm.palm }")
       .build();
 }
 

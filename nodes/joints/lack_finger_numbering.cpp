@@ -29,8 +29,9 @@ NumberedFinger from_obs(const FingerObservation& o) {
 
 NodeSpec FingerNumbering::spec() {
   return SpecBuilder<FingerNumbering>("lack_finger_numbering", "joints")
-      .summary("Finger numbering: five-finger initialisation, centroid tracking, polygon test, "
-               "joint-map reassignment of reappearing fingers, order check.")
+      .summary(
+          "Finger numbering: five-finger initialisation, centroid tracking, polygon test, "
+          "joint-map reassignment of reappearing fingers, order check.")
       .reference("Lack 2014, Sec. 3.4.4, Algorithms 5-7, Fig. 3.18")
       .input<BaseJoints>("joints", "this frame's fingers")
       .input<PalmCircle>("palm", "the palm")
@@ -42,8 +43,9 @@ NodeSpec FingerNumbering::spec() {
               {"auto", "left", "right"})
       .param(&Params::lost_frames, "lost_frames", "frames without a palm before forgetting", 0,
              1000)
-      .example("- id: numbering\n  type: lack_finger_numbering\n"
-               "  inputs: { joints: joints.joints, palm: palm.palm }")
+      .example(
+          "- id: numbering\n  type: lack_finger_numbering\n"
+          "  inputs: { joints: joints.joints, palm: palm.palm }")
       .build();
 }
 

@@ -63,8 +63,9 @@ double invert_chord(int finger, double chord_deg, double m, double t) {
 
 NodeSpec JointAngles::spec() {
   return SpecBuilder<JointAngles>("lack_joint_angles", "joints")
-      .summary("3D coordinates (joints at the palm depth) and joint angles by Algorithms 8-10, "
-               "with a median filter.")
+      .summary(
+          "3D coordinates (joints at the palm depth) and joint angles by Algorithms 8-10, "
+          "with a median filter.")
       .reference("Lack 2014, Sec. 3.5.1, Sec. 3.5.2, Algorithms 8-10")
       .input<NumberedFingers>("fingers", "numbered fingers with the palm")
       .output<hf::synth::HandAngles>("angles",
@@ -76,8 +77,7 @@ NodeSpec JointAngles::spec() {
       .param(&Params::cy, "cy", "principal point y (px)", -10000, 10000)
       .param(&Params::thumb_offset_deg, "thumb_offset_deg", "added to the thumb's theta1", -180,
              180)
-      .param(&Params::middle_factor, "middle_factor", "theta3 = this x theta2 (thesis: 0.9)", 0,
-             2)
+      .param(&Params::middle_factor, "middle_factor", "theta3 = this x theta2 (thesis: 0.9)", 0, 2)
       .param(&Params::top_factor, "top_factor", "theta4 = this x theta3", 0, 2)
       .param(&Params::chord_inversion, "chord_inversion",
              "theta2 from the finger model's chord (false: the chord angle itself, as the thesis)")

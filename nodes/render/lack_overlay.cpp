@@ -8,27 +8,29 @@
 namespace hf::lack {
 namespace {
 
-const cv::Scalar kFingerColor[kFingers] = {{255, 80, 80}, {80, 255, 80}, {80, 80, 255},
-                                           {0, 220, 255}, {255, 0, 255}};
+const cv::Scalar kFingerColor[kFingers] = {
+    {255, 80, 80}, {80, 255, 80}, {80, 80, 255}, {0, 220, 255}, {255, 0, 255}};
 
 }  // namespace
 
 NodeSpec Overlay::spec() {
   return SpecBuilder<Overlay>("lack_overlay", "render")
-      .summary("Overlay of palm circle, clusters, base joints and numbered fingertips, beside the "
-               "3D model render.")
+      .summary(
+          "Overlay of palm circle, clusters, base joints and numbered fingertips, beside the "
+          "3D model render.")
       .reference("Lack 2014, Fig. 1.2(b), Fig. 3.17, Sec. 3.1.2")
       .input<cv::Mat>("image", "8UC3 colour image, or 16UC1 depth in mm")
       .optional_input<NumberedFingers>("fingers", "numbered fingers with the palm")
       .optional_input<FingerClusters>("clusters", "finger clusters")
       .optional_input<cv::Mat>("model", "8UC3 render of the 3D model, placed on the right")
       .output<cv::Mat>("image", "8UC3 overlay (with the model on the right when connected)")
-      .param(&Params::depth_max_mm, "depth_max_mm", "depth mapped to the end of the colour map",
-             1, 100000)
+      .param(&Params::depth_max_mm, "depth_max_mm", "depth mapped to the end of the colour map", 1,
+             100000)
       .parallel()
-      .example("- id: overlay\n  type: lack_overlay\n"
-               "  inputs: { image: camera.color, fingers: kalman.fingers, clusters: "
-               "clusters.clusters,\n            model: simulation.image }")
+      .example(
+          "- id: overlay\n  type: lack_overlay\n"
+          "  inputs: { image: camera.color, fingers: kalman.fingers, clusters: "
+          "clusters.clusters,\n            model: simulation.image }")
       .build();
 }
 
@@ -60,8 +62,8 @@ void Overlay::process(ProcessContext& ctx) {
       cv::line(img, g.joint, g.tip, kFingerColor[k], 1, cv::LINE_AA);
       cv::circle(img, g.joint, 3, {0, 255, 0}, cv::FILLED);
       cv::circle(img, g.tip, 4, kFingerColor[k], cv::FILLED);
-      cv::putText(img, std::to_string(k), g.tip + cv::Point2f(5, -5), cv::FONT_HERSHEY_SIMPLEX,
-                  0.5, kFingerColor[k], 1, cv::LINE_AA);
+      cv::putText(img, std::to_string(k), g.tip + cv::Point2f(5, -5), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                  kFingerColor[k], 1, cv::LINE_AA);
     }
   }
   if (const cv::Mat* model = ctx.get<cv::Mat>("model")) {

@@ -11,8 +11,9 @@ namespace hf::nodes {
 
 NodeSpec HandContourNode::spec() {
   return SpecBuilder<HandContourNode>("hand_contour", "skin")
-      .summary("The hand contour of a skin mask: largest perimeter (or most finger-like defects) "
-               "among contours with perimeter > 100 px and area > 300 px^2; else no hand.")
+      .summary(
+          "The hand contour of a skin mask: largest perimeter (or most finger-like defects) "
+          "among contours with perimeter > 100 px and area > 300 px^2; else no hand.")
       .reference("Ng, Tan, Wong, Sec. III-B")
       .input<cv::Mat>("mask", "8UC1 skin mask")
       .output<HandContour>("contour", "the hand candidate; empty = no hand")
@@ -24,8 +25,9 @@ NodeSpec HandContourNode::spec() {
       .param(&Params::min_finger_defects, "min_finger_defects",
              "finger_defects: fewest finger gaps a hand must show", 0, 100)
       .parallel()
-      .example("- id: contour_left\n  type: hand_contour\n  inputs: { mask: skin_left.mask }\n"
-               "  params: { select: largest_perimeter }")
+      .example(
+          "- id: contour_left\n  type: hand_contour\n  inputs: { mask: skin_left.mask }\n"
+          "  params: { select: largest_perimeter }")
       .build();
 }
 
@@ -59,8 +61,9 @@ void HandContourNode::process(ProcessContext& ctx) {
   c.points = std::move(contours[best]);
   c.perimeter = best_perimeter;
   c.area = cv::contourArea(c.points);
-  c.finger_defects = by_defects ? best_defects
-                                : static_cast<int>(convexity(c.points, p_.defect_depth_px).deep.size());
+  c.finger_defects = by_defects
+                         ? best_defects
+                         : static_cast<int>(convexity(c.points, p_.defect_depth_px).deep.size());
   c.image_size = mask.size();
   ctx.emit("contour", std::move(c));
 }

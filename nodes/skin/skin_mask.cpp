@@ -20,8 +20,9 @@ NodeSpec SkinMask::spec() {
       .param(&Params::open_px, "open_px", "opening kernel size (removes specks; 0 = none)", 0, 51)
       .param(&Params::close_px, "close_px", "closing kernel size (fills gaps; 0 = none)", 0, 51)
       .parallel()
-      .example("- id: skin_left\n  type: skin_mask\n  inputs: { image: rect_left.image }\n"
-               "  params: { cb_min: 77, cb_max: 127, cr_min: 133, cr_max: 173 }")
+      .example(
+          "- id: skin_left\n  type: skin_mask\n  inputs: { image: rect_left.image }\n"
+          "  params: { cb_min: 77, cb_max: 127, cr_min: 133, cr_max: 173 }")
       .build();
 }
 

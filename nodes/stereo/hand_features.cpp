@@ -12,8 +12,9 @@ namespace hf::nodes {
 
 NodeSpec HandFeatures::spec() {
   return SpecBuilder<HandFeatures>("hand_features", "stereo")
-      .summary("Fingertips (hull vertices between deep convexity defects), palm centre (distance "
-               "transform inside the defects' box) and thumb/middle labels of one view.")
+      .summary(
+          "Fingertips (hull vertices between deep convexity defects), palm centre (distance "
+          "transform inside the defects' box) and thumb/middle labels of one view.")
       .reference("Ng, Tan, Wong, Sec. III-C (Fig. 4) and III-D (thumb, middle fingertip)")
       .input<HandContour>("contour", "hand contour of one view")
       .output<HandFeatures2D>("features", "tips, defects, palm centre, labels")
@@ -24,8 +25,9 @@ NodeSpec HandFeatures::spec() {
       .param(&Params::tip_distance_ratio, "tip_distance_ratio",
              "a tip lies farther than this many palm radii from the palm centre", 0, 100)
       .parallel()
-      .example("- id: features_left\n  type: hand_features\n  inputs: { contour: "
-               "contour_left.contour }\n  params: { defect_depth_px: 20 }")
+      .example(
+          "- id: features_left\n  type: hand_features\n  inputs: { contour: "
+          "contour_left.contour }\n  params: { defect_depth_px: 20 }")
       .build();
 }
 

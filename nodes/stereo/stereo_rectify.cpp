@@ -15,12 +15,14 @@ NodeSpec StereoRectify::spec() {
       .reference("Ng, Tan, Wong, Sec. III-A (undistortion and rectification, Fig. 2)")
       .input<cv::Mat>("image", "8UC3 raw view of the calibrated size")
       .output<cv::Mat>("image", "8UC3 rectified view")
-      .param(&Params::calibration, "calibration",
-             "stereo calibration YAML; relative: first under the run's output folder, then as given")
+      .param(
+          &Params::calibration, "calibration",
+          "stereo calibration YAML; relative: first under the run's output folder, then as given")
       .choice(&Params::view, "view", "which camera this instance rectifies", {"left", "right"})
       .parallel()
-      .example("- id: rect_left\n  type: stereo_rectify\n  inputs: { image: camera.left }\n"
-               "  params: { calibration: stereo_rig.yml, view: left }")
+      .example(
+          "- id: rect_left\n  type: stereo_rectify\n  inputs: { image: camera.left }\n"
+          "  params: { calibration: stereo_rig.yml, view: left }")
       .build();
 }
 

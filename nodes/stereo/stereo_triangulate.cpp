@@ -11,8 +11,9 @@ namespace hf::nodes {
 
 NodeSpec StereoTriangulate::spec() {
   return SpecBuilder<StereoTriangulate>("stereo_triangulate", "stereo")
-      .summary("Palm centre, middle fingertip and thumb tip in 3D from rectified disparity with Q "
-               "(eq. (2)); rejects pairs that are not a hand.")
+      .summary(
+          "Palm centre, middle fingertip and thumb tip in 3D from rectified disparity with Q "
+          "(eq. (2)); rejects pairs that are not a hand.")
       .reference("Ng, Tan, Wong, Sec. III-D, eq. (2)")
       .input<HandFeatures2D>("left", "features of the rectified left view")
       .input<HandFeatures2D>("right", "features of the rectified right view")
@@ -31,9 +32,10 @@ NodeSpec StereoTriangulate::spec() {
       .param(&Params::inset_ratio, "inset_ratio",
              "fingertip patches move this many palm radii towards the palm", 0, 5)
       .parallel()
-      .example("- id: points\n  type: stereo_triangulate\n  inputs: { left: "
-               "features_left.features, right: features_right.features }\n"
-               "  params: { calibration: stereo_rig.yml }")
+      .example(
+          "- id: points\n  type: stereo_triangulate\n  inputs: { left: "
+          "features_left.features, right: features_right.features }\n"
+          "  params: { calibration: stereo_rig.yml }")
       .build();
 }
 

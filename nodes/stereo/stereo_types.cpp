@@ -3,8 +3,12 @@
 namespace hf {
 
 namespace {
-nlohmann::json pt(const cv::Point2d& p) { return {p.x, p.y}; }
-nlohmann::json pt(const cv::Point3d& p) { return {p.x, p.y, p.z}; }
+nlohmann::json pt(const cv::Point2d& p) {
+  return {p.x, p.y};
+}
+nlohmann::json pt(const cv::Point3d& p) {
+  return {p.x, p.y, p.z};
+}
 }  // namespace
 
 void to_json(nlohmann::json& j, const HandContour& c) {
@@ -18,8 +22,12 @@ void to_json(nlohmann::json& j, const HandFeatures2D& f) {
   nlohmann::json tips = nlohmann::json::array(), defects = nlohmann::json::array();
   for (const auto& t : f.tips) tips.push_back(pt(cv::Point2d(t)));
   for (const auto& d : f.defects) defects.push_back(pt(cv::Point2d(d)));
-  j = {{"tips", tips},     {"defects", defects}, {"palm", pt(cv::Point2d(f.palm))},
-       {"palm_radius", f.palm_radius}, {"thumb", f.thumb}, {"middle", f.middle}};
+  j = {{"tips", tips},
+       {"defects", defects},
+       {"palm", pt(cv::Point2d(f.palm))},
+       {"palm_radius", f.palm_radius},
+       {"thumb", f.thumb},
+       {"middle", f.middle}};
 }
 
 void to_json(nlohmann::json& j, const HandFeatures3D& f) {

@@ -24,11 +24,11 @@ struct HandContour {
 
 // Sec. III-C features of one view. thumb/middle index into `tips` (-1 = not labelled).
 struct HandFeatures2D {
-  std::vector<cv::Point2f> tips;     // fingertips, in hull order
-  std::vector<cv::Point> defects;    // farthest points of the deep convexity defects
-  cv::Point2f palm;                  // palm centre (distance-transform maximum in the box)
-  float palm_radius = 0;             // the distance-transform value there
-  cv::Rect palm_box;                 // the box spanned by the convexity points
+  std::vector<cv::Point2f> tips;   // fingertips, in hull order
+  std::vector<cv::Point> defects;  // farthest points of the deep convexity defects
+  cv::Point2f palm;                // palm centre (distance-transform maximum in the box)
+  float palm_radius = 0;           // the distance-transform value there
+  cv::Rect palm_box;               // the box spanned by the convexity points
   int thumb = -1, middle = -1;
   bool labelled() const { return thumb >= 0 && middle >= 0; }
 };

@@ -8,14 +8,20 @@
 namespace hf::synth {
 namespace {
 
-HF_REGISTER_COMMAND("render-dataset",
-                    "render-dataset SENSOR SEQUENCE DIR [--frames N] [--seed S] [--repeat R] [--clutter C]",
-                    "write a synthetic sequence as PNG frames (16-bit depth) plus one ground-truth JSON line per frame",
-                    render_dataset)
+HF_REGISTER_COMMAND(
+    "render-dataset",
+    "render-dataset SENSOR SEQUENCE DIR [--frames N] [--seed S] [--repeat R] [--clutter C]",
+    "write a synthetic sequence as PNG frames (16-bit depth) plus one ground-truth JSON line per "
+    "frame",
+    render_dataset)
 
-HF_REGISTER_COMMAND("synth-realism", "synth-realism [--data DIR] [--frames N] [--seed S] [--clutter C]",
-                    "how skin-like real and synthetic frames are: hand/background pixels inside the YCbCr skin range",
-                    [](const std::vector<std::string>& args) { return realism_report(args, std::cout); })
+HF_REGISTER_COMMAND("synth-realism",
+                    "synth-realism [--data DIR] [--frames N] [--seed S] [--clutter C]",
+                    "how skin-like real and synthetic frames are: hand/background pixels inside "
+                    "the YCbCr skin range",
+                    [](const std::vector<std::string>& args) {
+                      return realism_report(args, std::cout);
+                    })
 
 }  // namespace
 }  // namespace hf::synth

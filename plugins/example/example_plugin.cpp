@@ -22,14 +22,17 @@ class Invert final : public hf::Node {
         .output<cv::Mat>("image", "the inverted image")
         .param(&Params::skip, "skip", "pass the image through unchanged")
         .parallel()
-        .example("plugins: [../build/plugins/example_plugin.so]\nnodes:\n  - id: inv\n    type: example_invert\n"
-                 "    inputs: { image: src.image }")
+        .example(
+            "plugins: [../build/plugins/example_plugin.so]\nnodes:\n  - id: inv\n    type: "
+            "example_invert\n"
+            "    inputs: { image: src.image }")
         .build();
   }
   explicit Invert(const Params& p) : p_(p) {}
   void process(hf::ProcessContext& ctx) override {
     const cv::Mat& in = hf::require_mat(ctx, "image");
-    if (in.depth() != CV_8U) throw hf::RuntimeError("input 'image': expected 8-bit, got " + hf::describe_mat(in));
+    if (in.depth() != CV_8U)
+      throw hf::RuntimeError("input 'image': expected 8-bit, got " + hf::describe_mat(in));
     if (p_.skip) return ctx.emit("image", ctx.input(0));
     cv::Mat out;
     cv::bitwise_not(in, out);
@@ -42,4 +45,6 @@ class Invert final : public hf::Node {
 
 }  // namespace
 
-HF_PLUGIN_ENTRY(host) { host.add(Invert::spec()); }
+HF_PLUGIN_ENTRY(host) {
+  host.add(Invert::spec());
+}

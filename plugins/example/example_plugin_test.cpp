@@ -35,7 +35,8 @@ nodes:
   - { id: src, type: test_source, params: { frames: 10, width: 8, height: 8 } }
   - { id: inv, type: example_invert, inputs: { image: src.image } }
   - { id: sink, type: null_sink, inputs: { in: inv.image } }
-)", "p.yaml");
+)",
+                                      "p.yaml");
   ASSERT_EQ(g.plugins.size(), 1u);
   for (const auto& p : g.plugins) hf::load_plugin(p);
   hf::Scheduler s(hf::validate(g, hf::Registry::global()), {});

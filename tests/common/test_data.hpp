@@ -7,9 +7,9 @@
 #include "core/data.hpp"
 
 // Puts the path of `sub` (relative to the data folder) in `var`, or skips/fails the test.
-#define HF_REQUIRE_DATA(var, sub)                                                            \
-  const std::filesystem::path var = ::hf::data_dir() / (sub);                               \
-  if (!std::filesystem::exists(var)) {                                                       \
-    if (::hf::in_ci()) FAIL() << "real data missing in CI: " << var;                         \
-    GTEST_SKIP() << "real data not found: " << var << " (set HANDFLOW_DATA)";                \
+#define HF_REQUIRE_DATA(var, sub)                                             \
+  const std::filesystem::path var = ::hf::data_dir() / (sub);                 \
+  if (!std::filesystem::exists(var)) {                                        \
+    if (::hf::in_ci()) FAIL() << "real data missing in CI: " << var;          \
+    GTEST_SKIP() << "real data not found: " << var << " (set HANDFLOW_DATA)"; \
   }

@@ -31,7 +31,9 @@ nodes:
     inputs: { in: src.image }
 )";
 
-TEST(GraphValidation, ValidGraphPasses) { EXPECT_EQ(error_of(kValid), ""); }
+TEST(GraphValidation, ValidGraphPasses) {
+  EXPECT_EQ(error_of(kValid), "");
+}
 
 TEST(GraphValidation, BadYamlNamesLineAndColumn) {
   const std::string e = error_of("graph: x\nnodes:\n  - id: a\n    type: [unclosed\n");
@@ -44,14 +46,17 @@ TEST(GraphValidation, UnknownTypeListsClosestNames) {
   std::string y = kValid;
   y.replace(y.find("null_sink"), 9, "nul_sink");
   const std::string e = error_of(y);
-  EXPECT_NE(e.find("g.yaml:7:11: unknown node type 'nul_sink'; did you mean: null_sink"), std::string::npos) << e;
+  EXPECT_NE(e.find("g.yaml:7:11: unknown node type 'nul_sink'; did you mean: null_sink"),
+            std::string::npos)
+      << e;
 }
 
 TEST(GraphValidation, UnknownInputPortListsThePorts) {
   std::string y = kValid;
   y.replace(y.find("{ in: src.image }"), 17, "{ input: src.image }");
   const std::string e = error_of(y);
-  EXPECT_NE(e.find("g.yaml:8:22: node 'sink' (null_sink) has no input 'input'; its inputs are: in"), std::string::npos)
+  EXPECT_NE(e.find("g.yaml:8:22: node 'sink' (null_sink) has no input 'input'; its inputs are: in"),
+            std::string::npos)
       << e;
 }
 
@@ -59,8 +64,10 @@ TEST(GraphValidation, UnknownOutputPortListsTheOutputs) {
   std::string y = kValid;
   y.replace(y.find("src.image"), 9, "src.picture");
   const std::string e = error_of(y);
-  EXPECT_NE(e.find("g.yaml:8:19: node 'src' (test_source) has no output 'picture'; its outputs are: image"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find(
+          "g.yaml:8:19: node 'src' (test_source) has no output 'picture'; its outputs are: image"),
+      std::string::npos)
       << e;
 }
 
@@ -68,8 +75,9 @@ TEST(GraphValidation, UnknownNodeReferenceSuggestsIds) {
   std::string y = kValid;
   y.replace(y.find("src.image"), 9, "scr.image");
   const std::string e = error_of(y);
-  EXPECT_NE(e.find("g.yaml:8:19: input 'in' of node 'sink' reads unknown node 'scr'; did you mean: src"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find("g.yaml:8:19: input 'in' of node 'sink' reads unknown node 'scr'; did you mean: src"),
+      std::string::npos)
       << e;
 }
 
@@ -77,7 +85,8 @@ TEST(GraphValidation, UnknownParameterListsKnownOnes) {
   std::string y = kValid;
   y.replace(y.find("frames: 10"), 10, "frame: 10");
   const std::string e = error_of(y);
-  EXPECT_NE(e.find("g.yaml:5:22: unknown parameter 'frame' for node 'src' (test_source); known parameters: frames, "
+  EXPECT_NE(e.find("g.yaml:5:22: unknown parameter 'frame' for node 'src' (test_source); known "
+                   "parameters: frames, "
                    "width"),
             std::string::npos)
       << e;
@@ -91,7 +100,8 @@ nodes:
     type: test_counting_sink
     inputs: { in: src.image }
 )");
-  EXPECT_NE(e.find("g.yaml:6:19: type mismatch: input 'in' of node 'sink' expects int, but 'src.image' gives Mat"),
+  EXPECT_NE(e.find("g.yaml:6:19: type mismatch: input 'in' of node 'sink' expects int, but "
+                   "'src.image' gives Mat"),
             std::string::npos)
       << e;
 }
@@ -113,14 +123,17 @@ nodes:
   - { id: src, type: test_source }
   - { id: j, type: test_join2, inputs: { a: src.image } }
 )");
-  EXPECT_NE(e.find("g.yaml:4:11: missing input 'b' of node 'j' (test_join2, expects any"), std::string::npos) << e;
+  EXPECT_NE(e.find("g.yaml:4:11: missing input 'b' of node 'j' (test_join2, expects any"),
+            std::string::npos)
+      << e;
 }
 
 TEST(GraphValidation, OutOfRangeValueNamesTheRange) {
   std::string y = kValid;
   y.replace(y.find("frames: 10"), 10, "frames: 10, width: 0");
   const std::string e = error_of(y);
-  EXPECT_NE(e.find("g.yaml:5:34: parameter 'width' of node 'src' must be within [1, 16384], got 0"), std::string::npos)
+  EXPECT_NE(e.find("g.yaml:5:34: parameter 'width' of node 'src' must be within [1, 16384], got 0"),
+            std::string::npos)
       << e;
 }
 
@@ -128,7 +141,8 @@ TEST(GraphValidation, WrongValueTypeIsReported) {
   std::string y = kValid;
   y.replace(y.find("frames: 10"), 10, "frames: many");
   const std::string e = error_of(y);
-  EXPECT_NE(e.find("g.yaml:5:23: parameter 'frames' expects int, got 'many'"), std::string::npos) << e;
+  EXPECT_NE(e.find("g.yaml:5:23: parameter 'frames' expects int, got 'many'"), std::string::npos)
+      << e;
 }
 
 TEST(GraphValidation, BadChoiceListsTheChoices) {
@@ -155,29 +169,41 @@ nodes:
 }
 
 TEST(GraphValidation, DuplicateIdAndMissingKeys) {
-  EXPECT_NE(error_of("graph: d\nnodes:\n  - { id: a, type: test_source }\n  - { id: a, type: test_source }\n")
-                .find("g.yaml:4:11: duplicate node id 'a' (first defined at g.yaml:3:11)"),
+  EXPECT_NE(
+      error_of(
+          "graph: d\nnodes:\n  - { id: a, type: test_source }\n  - { id: a, type: test_source }\n")
+          .find("g.yaml:4:11: duplicate node id 'a' (first defined at g.yaml:3:11)"),
+      std::string::npos);
+  EXPECT_NE(error_of("graph: d\nnodes:\n  - { id: a }\n").find("node has no 'type'"),
             std::string::npos);
-  EXPECT_NE(error_of("graph: d\nnodes:\n  - { id: a }\n").find("node has no 'type'"), std::string::npos);
-  EXPECT_NE(error_of("nodes:\n  - { id: a, type: test_source }\n").find("missing 'graph: <name>'"), std::string::npos);
-  EXPECT_NE(error_of("graph: x\nnodez: []\n").find("g.yaml:2:1: unknown key 'nodez' in a graph file"),
+  EXPECT_NE(error_of("nodes:\n  - { id: a, type: test_source }\n").find("missing 'graph: <name>'"),
             std::string::npos);
+  EXPECT_NE(
+      error_of("graph: x\nnodez: []\n").find("g.yaml:2:1: unknown key 'nodez' in a graph file"),
+      std::string::npos);
 }
 
 TEST(GraphValidation, SetOverridesAndIsChecked) {
   EXPECT_EQ(error_of(kValid, {"src.frames=20"}), "");
-  EXPECT_NE(error_of(kValid, {"src.width=0"}).find("--set src.width=0: parameter 'width' of node 'src' must be within"),
+  EXPECT_NE(error_of(kValid, {"src.width=0"})
+                .find("--set src.width=0: parameter 'width' of node 'src' must be within"),
             std::string::npos);
   EXPECT_NE(error_of(kValid, {"nope.width=3"}).find("no node 'nope'"), std::string::npos);
-  EXPECT_NE(error_of(kValid, {"src.wdth=3"}).find("--set src.wdth=3: unknown parameter 'wdth'"), std::string::npos);
-  EXPECT_NE(error_of(kValid, {"srcwidth"}).find("expected --set node_id.param=value"), std::string::npos);
+  EXPECT_NE(error_of(kValid, {"src.wdth=3"}).find("--set src.wdth=3: unknown parameter 'wdth'"),
+            std::string::npos);
+  EXPECT_NE(error_of(kValid, {"srcwidth"}).find("expected --set node_id.param=value"),
+            std::string::npos);
 }
 
 TEST(GraphValidation, SwapReplacesTypeAndChecksPorts) {
   EXPECT_EQ(error_of(kValid, {}, {"sink=test_recorder"}), "");
-  EXPECT_NE(error_of(kValid, {}, {"sink=null_snk"}).find("--swap sink=null_snk: unknown node type 'null_snk'; did you mean: null_sink"),
+  EXPECT_NE(
+      error_of(kValid, {}, {"sink=null_snk"})
+          .find("--swap sink=null_snk: unknown node type 'null_snk'; did you mean: null_sink"),
+      std::string::npos);
+  EXPECT_NE(error_of(kValid, {}, {"sink=test_join2"})
+                .find("node 'sink' (test_join2) has no input 'in'; its inputs are: a, b"),
             std::string::npos);
-  EXPECT_NE(error_of(kValid, {}, {"sink=test_join2"}).find("node 'sink' (test_join2) has no input 'in'; its inputs are: a, b"), std::string::npos);
 }
 
 TEST(GraphValidation, DotShowsNodesAndFeedbackEdges) {
@@ -190,7 +216,8 @@ nodes:
                               "g.yaml");
   const std::string dot = to_dot(validate(g, Registry::global()));
   EXPECT_NE(dot.find("\"src\" -> \"acc\" [label=\"image -> tick\"]"), std::string::npos) << dot;
-  EXPECT_NE(dot.find("\"acc\" -> \"acc\" [label=\"sum -> prev\", style=dashed"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("\"acc\" -> \"acc\" [label=\"sum -> prev\", style=dashed"), std::string::npos)
+      << dot;
 }
 
 }  // namespace

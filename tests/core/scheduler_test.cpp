@@ -231,7 +231,8 @@ nodes:
 )");
   Scheduler s(g, {});
   const RunReport r = with_timeout([&] { return s.run(); }, 30);
-  EXPECT_NE(r.error.find("node 'bad' (test_fail_on) failed on frame 17: injected failure"), std::string::npos)
+  EXPECT_NE(r.error.find("node 'bad' (test_fail_on) failed on frame 17: injected failure"),
+            std::string::npos)
       << r.error;
   const auto& frames = node_as<Recorder>(s, "sink").frames;
   ASSERT_GE(frames.size(), 17u);  // everything before the failing frame reached the sink
@@ -308,7 +309,8 @@ nodes:
   const auto j = nlohmann::json::parse(in);
   std::map<std::string, std::set<int64_t>> frames;
   for (const auto& e : j["traceEvents"])
-    if (e["ph"] == "X") frames[e["name"].get<std::string>()].insert(e["args"]["frame"].get<int64_t>());
+    if (e["ph"] == "X")
+      frames[e["name"].get<std::string>()].insert(e["args"]["frame"].get<int64_t>());
   for (const char* id : {"src", "work", "sink"}) EXPECT_EQ(frames[id].size(), 30u) << id;
 }
 

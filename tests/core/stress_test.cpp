@@ -24,11 +24,13 @@ RandomGraph make_random_graph(std::mt19937& rng) {
   RandomGraph g;
   g.frames = pick(20, 80);
   std::ostringstream y;
-  y << "graph: random\nscheduler: { threads: " << pick(1, 2) << ", max_in_flight: " << pick(1, 6) << " }\nnodes:\n";
+  y << "graph: random\nscheduler: { threads: " << pick(1, 2) << ", max_in_flight: " << pick(1, 6)
+    << " }\nnodes:\n";
   std::vector<std::string> producers;
   const int sources = pick(1, 2);
   for (int s = 0; s < sources; ++s) {
-    y << "  - { id: s" << s << ", type: test_source, params: { frames: " << g.frames << ", width: 4, height: 4 }";
+    y << "  - { id: s" << s << ", type: test_source, params: { frames: " << g.frames
+      << ", width: 4, height: 4 }";
     if (pick(0, 3) == 0) y << ", max_in_flight: " << pick(1, 4);
     y << " }\n";
     producers.push_back("s" + std::to_string(s) + ".image");
@@ -44,12 +46,14 @@ RandomGraph make_random_graph(std::mt19937& rng) {
       return producers[k];
     };
     if (pick(0, 3) == 0 && producers.size() >= 2) {
-      y << "  - { id: " << id << ", type: test_join2, inputs: { a: " << input() << ", b: " << input() << " } }\n";
+      y << "  - { id: " << id << ", type: test_join2, inputs: { a: " << input()
+        << ", b: " << input() << " } }\n";
     } else {
       const std::string type = single[pick(0, 3)];
       y << "  - { id: " << id << ", type: " << type << ", inputs: { in: " << input() << " }";
       if (type.find("delay") != std::string::npos)
-        y << ", params: { max_us: " << pick(0, 200) << ", seed: " << pick(0, 1000) << ", spin: " << (pick(0, 1) ? "true" : "false") << " }";
+        y << ", params: { max_us: " << pick(0, 200) << ", seed: " << pick(0, 1000)
+          << ", spin: " << (pick(0, 1) ? "true" : "false") << " }";
       y << " }\n";
     }
     producers.push_back(id + ".out");
@@ -61,9 +65,13 @@ RandomGraph make_random_graph(std::mt19937& rng) {
     if (consumers[p] > 0 && pick(0, 4) != 0) continue;
     const std::string id = "sink" + std::to_string(k++);
     const bool drop = pick(0, 5) == 0;
-    y << "  - { id: " << id << ", type: test_recorder, params: { work_us: " << pick(0, 100) << " }, inputs: { in: ";
-    if (drop) y << "{ from: " << producers[p] << ", overflow: drop_oldest, capacity: " << pick(1, 3) << " }";
-    else y << producers[p];
+    y << "  - { id: " << id << ", type: test_recorder, params: { work_us: " << pick(0, 100)
+      << " }, inputs: { in: ";
+    if (drop)
+      y << "{ from: " << producers[p] << ", overflow: drop_oldest, capacity: " << pick(1, 3)
+        << " }";
+    else
+      y << producers[p];
     y << " } }\n";
     g.sinks.push_back(id);
   }
@@ -93,8 +101,9 @@ TEST(Stress, TwoHundredRandomGraphsDeliverEveryFrame) {
         if (n.id == id) drops = n.drops;
       ASSERT_EQ(frames.size() + drops, static_cast<uint64_t>(rg.frames)) << id;
       for (size_t i = 1; i < frames.size(); ++i) ASSERT_LT(frames[i - 1], frames[i]) << id;
-      if (drops == 0)
+      if (drops == 0) {
         for (size_t i = 0; i < frames.size(); ++i) ASSERT_EQ(frames[i], static_cast<int64_t>(i)) << id;
+      }
     }
   }
 }

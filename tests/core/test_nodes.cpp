@@ -35,8 +35,10 @@ int64_t delay_for(const DelayParams& p, int64_t frame) {
 }
 void delay(const DelayParams& p, int64_t frame) {
   const int64_t us = delay_for(p, frame);
-  if (p.spin) nodes::busy_wait_us(us);
-  else std::this_thread::sleep_for(std::chrono::microseconds(us));
+  if (p.spin)
+    nodes::busy_wait_us(us);
+  else
+    std::this_thread::sleep_for(std::chrono::microseconds(us));
 }
 template <class N>
 NodeSpec delay_spec(const char* name) {
@@ -60,7 +62,9 @@ void RandomDelay::process(ProcessContext& ctx) {
   delay(p_, ctx.frame());
   ctx.emit("out", ctx.input(0));
 }
-NodeSpec SerialDelay::spec() { return delay_spec<SerialDelay>("test_serial_delay"); }
+NodeSpec SerialDelay::spec() {
+  return delay_spec<SerialDelay>("test_serial_delay");
+}
 void SerialDelay::process(ProcessContext& ctx) {
   delay(p_, ctx.frame());
   ctx.emit("out", ctx.input(0));
@@ -170,7 +174,9 @@ void ParallelProbe::process(ProcessContext& ctx) {
   probe(ConcurrencyProbe::active_parallel, ConcurrencyProbe::peak_parallel);
   ctx.emit("out", ctx.input(0));
 }
-NodeSpec SerialProbe::spec() { return probe_spec<SerialProbe>("test_serial_concurrency_probe"); }
+NodeSpec SerialProbe::spec() {
+  return probe_spec<SerialProbe>("test_serial_concurrency_probe");
+}
 void SerialProbe::process(ProcessContext& ctx) {
   probe(ConcurrencyProbe::active_serial, ConcurrencyProbe::peak_serial);
   ctx.emit("out", ctx.input(0));

@@ -79,8 +79,9 @@ TEST_F(Cli, RunWritesOutputsUnderOutGraphName) {
 
 TEST_F(Cli, SetSwapFramesAndOutOverrideTheFile) {
   const std::string g = write("g.yaml", kGraph);
-  const Result r = run("run " + g + " --set src.width=32 --swap work=serial_identity --frames 10 --out " +
-                       (dir_ / "o").string());
+  const Result r =
+      run("run " + g + " --set src.width=32 --swap work=serial_identity --frames 10 --out " +
+          (dir_ / "o").string());
   EXPECT_EQ(r.code, 0) << r.out;
   cv::VideoCapture cap((dir_ / "o/demo.avi").string());
   EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_COUNT), 10);
@@ -92,7 +93,8 @@ TEST_F(Cli, InvalidGraphExitsTwoWithLocation) {
   text.replace(text.find("identity"), 8, "identiti");
   const Result r = run("validate " + write("bad.yaml", text));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("bad.yaml:7:11: unknown node type 'identiti'; did you mean: identity"), std::string::npos)
+  EXPECT_NE(r.out.find("bad.yaml:7:11: unknown node type 'identiti'; did you mean: identity"),
+            std::string::npos)
       << r.out;
   EXPECT_EQ(run("run " + write("bad2.yaml", "graph: [")).code, 2);
   EXPECT_EQ(run("run /nonexistent.yaml").code, 2);
@@ -105,9 +107,12 @@ TEST_F(Cli, NodeFailureExitsOneNamingNodeAndFrameWithSinksFlushed) {
   std::string text = kGraph;
   text.replace(text.find("type: identity"), 14, "type: fail_at_frame");
   text.replace(text.find("frames: 40"), 10, "frames: 100000");
-  const Result r = run("run " + write("fail.yaml", text) + " --plugin " + kFailPlugin + " --out " + (dir_ / "o").string());
+  const Result r = run("run " + write("fail.yaml", text) + " --plugin " + kFailPlugin + " --out " +
+                       (dir_ / "o").string());
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("node 'work' (fail_at_frame) failed on frame 17: injected failure"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("node 'work' (fail_at_frame) failed on frame 17: injected failure"),
+            std::string::npos)
+      << r.out;
   cv::VideoCapture cap((dir_ / "o/demo.avi").string());
   ASSERT_TRUE(cap.isOpened()) << "the video of the frames before the failure must be complete";
   EXPECT_GE(cap.get(cv::CAP_PROP_FRAME_COUNT), 17);
@@ -121,8 +126,9 @@ nodes:
 )";
   const Result r = run("run " + write("m.yaml", text) + " --out " + (dir_ / "o").string());
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.out.find("node 'cam' (video_source) cannot open: no such file: '/nonexistent/clip.avi'"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("node 'cam' (video_source) cannot open: no such file: '/nonexistent/clip.avi'"),
+      std::string::npos)
       << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "o/x.avi"));
 }
@@ -133,11 +139,13 @@ TEST_F(Cli, InterruptDrainsClosesAndLeavesAPlayableVideo) {
   const std::string g = write("long.yaml", text);
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(kBin.c_str(), kBin.c_str(), "run", g.c_str(), "--out", (dir_ / "o").c_str(), static_cast<char*>(nullptr));
+    execl(kBin.c_str(), kBin.c_str(), "run", g.c_str(), "--out", (dir_ / "o").c_str(),
+          static_cast<char*>(nullptr));
     _exit(99);
   }
   // Interrupt once frames are being written (start-up time varies with machine load).
-  for (int i = 0; i < 3000 && !std::filesystem::exists(dir_ / "o/demo.partial.avi"); ++i) usleep(10 * 1000);
+  for (int i = 0; i < 3000 && !std::filesystem::exists(dir_ / "o/demo.partial.avi"); ++i)
+    usleep(10 * 1000);
   usleep(200 * 1000);
   kill(pid, SIGINT);
   int status = 0;
@@ -152,7 +160,8 @@ TEST_F(Cli, InterruptDrainsClosesAndLeavesAPlayableVideo) {
 }
 
 TEST_F(Cli, ShowWithoutDisplayExitsTwo) {
-  const Result r = sh("env -u DISPLAY -u WAYLAND_DISPLAY " + kBin + " run " + write("g.yaml", kGraph) + " --show");
+  const Result r = sh("env -u DISPLAY -u WAYLAND_DISPLAY " + kBin + " run " +
+                      write("g.yaml", kGraph) + " --show");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--show needs a display"), std::string::npos) << r.out;
 }
@@ -185,16 +194,18 @@ TEST_F(Cli, DotAndBenchJson) {
   Result r = run("dot " + g);
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("\"src\" -> \"work\""), std::string::npos) << r.out;
-  r = run("bench " + g + " --frames 20 --warmup 5 --threads 1 --json " + (dir_ / "b.json").string() + " --out " +
-          (dir_ / "o").string());
+  r = run("bench " + g + " --frames 20 --warmup 5 --threads 1 --json " +
+          (dir_ / "b.json").string() + " --out " + (dir_ / "o").string());
   EXPECT_EQ(r.code, 0) << r.out;
   std::ifstream in(dir_ / "b.json");
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["graph"], "cli_demo");
   EXPECT_EQ(j["threads"], 1);
   EXPECT_EQ(j["nodes"].size(), 3u);
-  for (const char* k : {"frames", "fps", "latency_us", "peak_rss_mb", "nodes"}) EXPECT_TRUE(j.contains(k)) << k;
-  for (const char* k : {"id", "type", "calls", "p50_us", "p90_us", "p99_us", "max_us", "queue_wait_p50_us", "drops"})
+  for (const char* k : {"frames", "fps", "latency_us", "peak_rss_mb", "nodes"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"id", "type", "calls", "p50_us", "p90_us", "p99_us", "max_us",
+                        "queue_wait_p50_us", "drops"})
     EXPECT_TRUE(j["nodes"][0].contains(k)) << k;
 }
 

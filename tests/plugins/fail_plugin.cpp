@@ -31,4 +31,6 @@ class FailAtFrame final : public hf::Node {
 
 }  // namespace
 
-HF_PLUGIN_ENTRY(host) { host.add(FailAtFrame::spec()); }
+HF_PLUGIN_ENTRY(host) {
+  host.add(FailAtFrame::spec());
+}

@@ -18,18 +18,22 @@ std::string load_error(const std::string& path) {
 
 TEST(PluginLoader, WrongAbiVersionIsRefused) {
   const std::string e = load_error(std::string(TEST_PLUGIN_DIR) + "/bad_abi_plugin.so");
-  EXPECT_NE(e.find("plugin was built for plugin ABI version 42, this handflow has version 1; rebuild the plugin"),
+  EXPECT_NE(e.find("plugin was built for plugin ABI version 42, this handflow has version 1; "
+                   "rebuild the plugin"),
             std::string::npos)
       << e;
 }
 
 TEST(PluginLoader, MissingEntryPointIsRefused) {
   const std::string e = load_error(std::string(TEST_PLUGIN_DIR) + "/no_entry_plugin.so");
-  EXPECT_NE(e.find("not a handflow plugin: it does not export 'handflow_register_plugin'"), std::string::npos) << e;
+  EXPECT_NE(e.find("not a handflow plugin: it does not export 'handflow_register_plugin'"),
+            std::string::npos)
+      << e;
 }
 
 TEST(PluginLoader, MissingFileAndNonLibraryAreRefused) {
-  EXPECT_NE(load_error("/nonexistent/x.so").find("/nonexistent/x.so: plugin file not found"), std::string::npos);
+  EXPECT_NE(load_error("/nonexistent/x.so").find("/nonexistent/x.so: plugin file not found"),
+            std::string::npos);
   const std::string e = load_error(std::string(HANDFLOW_SOURCE_DIR_FOR_TEST));
   EXPECT_NE(e.find("cannot load plugin"), std::string::npos) << e;
 }

@@ -28,7 +28,7 @@ TEST(HandPose, KnownFrameGivesKnownPoseAndEq3EqualsTheAxes) {
   const synth::StereoRig rig = synth::make_stereo_rig(60);
   const fs::path d = rig_dir(rig);
   for (const cv::Vec3d& rv : {cv::Vec3d(0.2, -0.4, 2.9), cv::Vec3d(2.5, 0.3, -0.2),
-                             cv::Vec3d(0.0, 0.0, 0.0), cv::Vec3d(-0.5, 1.2, 0.4)}) {
+                              cv::Vec3d(0.0, 0.0, 0.0), cv::Vec3d(-0.5, 1.2, 0.4)}) {
     cv::Matx33d R_true;
     cv::Rodrigues(rv, R_true);
     const cv::Vec3d t(12, -30, 380);

@@ -15,10 +15,10 @@ TEST(Ng2014Eval, QuickRunOnSyntheticStereo) {
   o.graph.graph = "graphs/ng2014_stereo_ar.yaml";
   o.quick = true;
   const Metrics m = ng2014_evaluate(o);
-  for (const char* k : {"pose_translation_error_mm.median", "pose_rotation_error_deg.median",
-                        "palm_middle_distance_error_mm.median",
-                        "cube_reprojection_error_px.median", "detection_rate.palm_pose",
-                        "false_hand_rate.no_hand", "false_hand_rate.distractors"})
+  for (const char* k :
+       {"pose_translation_error_mm.median", "pose_rotation_error_deg.median",
+        "palm_middle_distance_error_mm.median", "cube_reprojection_error_px.median",
+        "detection_rate.palm_pose", "false_hand_rate.no_hand", "false_hand_rate.distractors"})
     ASSERT_TRUE(m.count(k)) << k;
   EXPECT_GE(m.at("detection_rate.palm_pose").value, 0.4);
   EXPECT_LE(m.at("pose_translation_error_mm.median").value, 15);

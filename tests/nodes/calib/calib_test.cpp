@@ -30,7 +30,9 @@ struct Chain {
   Chain(const std::string& src_yaml, const fs::path& out)
       : src(src_yaml),
         corners("type: chessboard_corners\nparams: { cols: 9, rows: 6 }"),
-        calib("type: calibrate_camera\nparams: { path: calib.yml, cols: 9, rows: 6, square_mm: 25 }") {
+        calib(
+            "type: calibrate_camera\nparams: { path: calib.yml, cols: 9, rows: 6, square_mm: 25 "
+            "}") {
     calib.set_out_dir(out);
   }
   int run() {

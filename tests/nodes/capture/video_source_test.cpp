@@ -28,7 +28,8 @@ TEST(VideoSource, ReadsEveryFrameOfARealVideo) {
 
 TEST(VideoSource, ReadsAnImageSequenceGlobInOrder) {
   HF_REQUIRE_DATA(dir, "opencv-samples");
-  hf::NodeRunner r("type: video_source\nparams: { uri: '" + (dir / "left0*.jpg").string() + "', fps: 5 }");
+  hf::NodeRunner r("type: video_source\nparams: { uri: '" + (dir / "left0*.jpg").string() +
+                   "', fps: 5 }");
   std::vector<cv::String> files;
   cv::glob((dir / "left0*.jpg").string(), files);
   std::sort(files.begin(), files.end());
@@ -51,7 +52,8 @@ TEST(VideoSource, MissingInputsAreClearErrors) {
     }
     return std::string();
   };
-  EXPECT_NE(open_error("/nonexistent/video.avi").find("no such file: '/nonexistent/video.avi'"), std::string::npos);
+  EXPECT_NE(open_error("/nonexistent/video.avi").find("no such file: '/nonexistent/video.avi'"),
+            std::string::npos);
   EXPECT_NE(open_error("/nonexistent/*.png").find("no files match"), std::string::npos);
   EXPECT_NE(open_error("99").find("cannot open camera 99"), std::string::npos);
   EXPECT_NE(open_error("").find("no 'uri' given"), std::string::npos);

@@ -17,8 +17,8 @@ namespace {
 cv::Mat scene() {
   cv::Mat d(200, 300, CV_16UC1, cv::Scalar(1500));
   cv::circle(d, cv::Point(100, 100), 30, cv::Scalar(700), cv::FILLED);
-  cv::circle(d, cv::Point(100, 100), 4, cv::Scalar(0), cv::FILLED);        // the hole
-  cv::circle(d, cv::Point(150, 100), 8, cv::Scalar(700), cv::FILLED);       // disconnected
+  cv::circle(d, cv::Point(100, 100), 4, cv::Scalar(0), cv::FILLED);          // the hole
+  cv::circle(d, cv::Point(150, 100), 8, cv::Scalar(700), cv::FILLED);        // disconnected
   cv::rectangle(d, cv::Rect(95, 125, 10, 40), cv::Scalar(820), cv::FILLED);  // 12 cm behind
   cv::rectangle(d, cv::Rect(250, 90, 20, 20), cv::Scalar(700), cv::FILLED);  // outside 55 px
   return d;

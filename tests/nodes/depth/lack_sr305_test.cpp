@@ -90,8 +90,8 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
       five += r.palm_on_hand && r.five_tips;
       on_hand += r.palm_on_hand;
     }
-    std::cout << name << " (gesture " << (labels.count(name) ? labels.at(name) : -1) << "): "
-              << c.size() << " frames, palm on the hand in " << on_hand
+    std::cout << name << " (gesture " << (labels.count(name) ? labels.at(name) : -1)
+              << "): " << c.size() << " frames, palm on the hand in " << on_hand
               << ", five fingertips in " << five << "\n";
     if (name == "20210326-230536") {
       ASSERT_EQ(labels.at(name), 1) << "the annotation calls it the open spread palm";

@@ -10,7 +10,8 @@
 namespace {
 
 TEST(TestSource, EmitsTheRequestedFramesThenEnds) {
-  hf::NodeRunner r("type: test_source\nparams: { frames: 3, width: 7, height: 5, pattern: gradient, fps: 10 }");
+  hf::NodeRunner r(
+      "type: test_source\nparams: { frames: 3, width: 7, height: 5, pattern: gradient, fps: 10 }");
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(r.step());
     const cv::Mat& m = r.output("image").get<cv::Mat>();

@@ -50,6 +50,8 @@ inline HandSegment segment_of(const DrawnHand& h) {
   return s;
 }
 
-inline PalmCircle palm_of(const DrawnHand& h) { return {h.palm, h.palm_radius, 700}; }
+inline PalmCircle palm_of(const DrawnHand& h) {
+  return {h.palm, h.palm_radius, 700};
+}
 
 }  // namespace hf::lack::test

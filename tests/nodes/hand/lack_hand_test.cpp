@@ -57,7 +57,7 @@ TEST(LackMorphology, ClosesGapsAndCutsMergedFingers) {
   cv::line(m, cv::Point(92, 120), cv::Point(92, 50), cv::Scalar(255), 8);
   cv::line(m, cv::Point(108, 120), cv::Point(108, 50), cv::Scalar(255), 8);
   m(cv::Rect(96, 60, 8, 40)).setTo(255);  // the dilation merged the two fingers
-  m.row(80).colRange(88, 97).setTo(0);   // a one-pixel break in the left finger
+  m.row(80).colRange(88, 97).setTo(0);    // a one-pixel break in the left finger
   HandSegment seg{m, {100, 130}, 100, 700};
   NodeRunner r("type: lack_morphology\nparams: { dilate_px: 5, erode_px: 5, cut_px: 2 }");
   r.set("segment", seg);

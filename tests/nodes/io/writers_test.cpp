@@ -10,7 +10,9 @@
 
 namespace {
 
-cv::Mat frame(int k) { return cv::Mat(48, 64, CV_8UC3, cv::Scalar(k * 20, 100, 200 - k * 10)); }
+cv::Mat frame(int k) {
+  return cv::Mat(48, 64, CV_8UC3, cv::Scalar(k * 20, 100, 200 - k * 10));
+}
 
 TEST(VideoWriter, WritesEveryFrameAndAppearsOnlyAtClose) {
   hf::NodeRunner r("type: video_writer\nparams: { path: clip.avi, fps: 10 }");
@@ -28,7 +30,8 @@ TEST(VideoWriter, WritesEveryFrameAndAppearsOnlyAtClose) {
   int n = 0;
   cv::Mat f;
   while (cap.read(f)) {
-    EXPECT_LT(cv::norm(f, frame(n), cv::NORM_L1) / f.total(), 6.0) << "frame " << n;  // MJPG is lossy
+    EXPECT_LT(cv::norm(f, frame(n), cv::NORM_L1) / f.total(), 6.0)
+        << "frame " << n;  // MJPG is lossy
     ++n;
   }
   EXPECT_EQ(n, 8);

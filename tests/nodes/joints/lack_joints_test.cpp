@@ -116,8 +116,8 @@ TEST(LackFingerNumbering, InitialisesTracksHidesAndReassignsByTheJointMap) {
   EXPECT_FALSE(r.output("fingers").get<NumberedFingers>().initialised) << "needs five fingers";
   // Given in scrambled order: numbered by angle, the thumb at the wider gap.
   EXPECT_EQ(step(fingers({3, 0, 4, 1, 2})), "01234");
-  EXPECT_EQ(step(fingers({0, 1, 4})), "014");           // Alg. 5 keeps, Alg. 6 hides 2 and 3
-  EXPECT_EQ(step(fingers({0, 1, 3, 4})), "0134");       // two hidden: the joint map decides
+  EXPECT_EQ(step(fingers({0, 1, 4})), "014");      // Alg. 5 keeps, Alg. 6 hides 2 and 3
+  EXPECT_EQ(step(fingers({0, 1, 3, 4})), "0134");  // two hidden: the joint map decides
   EXPECT_EQ(step(fingers({1})), "1");
   EXPECT_EQ(step(fingers({1, 2})), "12");
   EXPECT_EQ(step(fingers({0, 1, 2, 3, 4})), "01234");
@@ -186,10 +186,10 @@ TEST(LackJointAngles, ChordAngleAndInversionRecoverTheFlexion) {
     EXPECT_NEAR(e.angles.finger[1].base, b, 0.6) << b;
   }
   const HandPoseEstimate e = estimate_pose(bent_finger(10, 50, false), p);
-  EXPECT_EQ(e.angles.finger[2].base, 85);  // hidden (Alg. 9)
+  EXPECT_EQ(e.angles.finger[2].base, 85);    // hidden (Alg. 9)
   EXPECT_EQ(e.angles.finger[2].middle, 75);  // hidden (Alg. 10)
-  EXPECT_EQ(e.angles.finger[0].base, 45);  // hidden thumb
-  EXPECT_NEAR(e.joint3d[1].z, 700, 1e-3);   // joints at the palm depth (Sec. 3.5.1)
+  EXPECT_EQ(e.angles.finger[0].base, 45);    // hidden thumb
+  EXPECT_NEAR(e.joint3d[1].z, 700, 1e-3);    // joints at the palm depth (Sec. 3.5.1)
 }
 
 TEST(LackJointAngles, MedianSuppressesASpikeAndNoHandHoldsThePose) {

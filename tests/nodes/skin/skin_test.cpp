@@ -35,7 +35,7 @@ TEST(SkinMask, EqualsEquationOneWithoutCleanUp) {
 TEST(SkinMask, ParametersMoveTheThresholdAndCleanUpRemovesSpecks) {
   cv::Mat img(100, 100, CV_8UC3, cv::Scalar(200, 120, 60));  // blue-ish background: not skin
   cv::rectangle(img, {30, 30, 40, 40}, cv::Scalar(120, 150, 210), cv::FILLED);  // a skin tone
-  img.at<cv::Vec3b>(5, 5) = cv::Vec3b(120, 150, 210);  // a one-pixel speck
+  img.at<cv::Vec3b>(5, 5) = cv::Vec3b(120, 150, 210);                           // a one-pixel speck
   NodeRunner r("type: skin_mask\nparams: { open_px: 3, close_px: 3 }");
   r.set("image", img);
   r.step();
@@ -69,8 +69,8 @@ cv::Mat hand_and_disk(bool with_disk) {
   cv::circle(m, palm, 50, 255, cv::FILLED);
   for (int i = 0; i < 4; ++i) {
     const double a = (-125 + 23 * i) * CV_PI / 180;
-    const cv::Point tip = palm + cv::Point(static_cast<int>(105 * std::cos(a)),
-                                           static_cast<int>(105 * std::sin(a)));
+    const cv::Point tip =
+        palm + cv::Point(static_cast<int>(105 * std::cos(a)), static_cast<int>(105 * std::sin(a)));
     cv::line(m, palm, tip, 255, 20);
   }
   if (with_disk) cv::circle(m, {480, 250}, 140, 255, cv::FILLED);

@@ -88,7 +88,8 @@ TEST(HandFeatures, PalmCentreIgnoresAThickArm) {
   cv::Point global;
   cv::minMaxLoc(dist, nullptr, nullptr, nullptr, &global);
   ASSERT_GT(global.y, 380);  // the construction does what the test needs
-  const HandFeatures2D f = nodes::extract_hand_features(contour_of(h.mask).points, {}, h.mask.size());
+  const HandFeatures2D f =
+      nodes::extract_hand_features(contour_of(h.mask).points, {}, h.mask.size());
   EXPECT_LT(f.palm.y, 370);
   EXPECT_TRUE(f.palm_box.contains(cv::Point(f.palm)));
 }
@@ -132,8 +133,8 @@ TEST(StereoRectify, EqualsDirectRemapAndChecksItsInput) {
     const bool left = view == "left";
     cv::Mat m1, m2, want;
     cv::initUndistortRectifyMap(left ? rig.M1 : rig.M2, left ? rig.D1 : rig.D2,
-                                left ? rig.R1 : rig.R2, left ? rig.P1 : rig.P2, rig.size,
-                                CV_16SC2, m1, m2);
+                                left ? rig.R1 : rig.R2, left ? rig.P1 : rig.P2, rig.size, CV_16SC2,
+                                m1, m2);
     cv::remap(img, want, m1, m2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
     EXPECT_EQ(cv::norm(r.output("image").get<cv::Mat>(), want, cv::NORM_INF), 0) << view;
     r.set("image", cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(0)));
