@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <future>
 #include <set>
 
 #include "core/profiler.hpp"
@@ -12,24 +11,6 @@
 
 namespace hf::test {
 namespace {
-
-template <class N>
-N& node_as(Scheduler& s, const std::string& id) {
-  auto* n = dynamic_cast<N*>(s.node(id));
-  if (!n) throw std::runtime_error("no node " + id);
-  return *n;
-}
-
-// Runs `fn` with a deadline, so a deadlock fails the test instead of hanging it.
-template <class F>
-auto with_timeout(F fn, int seconds = 60) {
-  auto fut = std::async(std::launch::async, fn);
-  if (fut.wait_for(std::chrono::seconds(seconds)) != std::future_status::ready) {
-    ADD_FAILURE() << "timed out after " << seconds << " s";
-    std::abort();  // a hung scheduler cannot be unwound
-  }
-  return fut.get();
-}
 
 TEST(Scheduler, ParallelStageWithRandomDelaysFeedsSerialSinkInOrder) {
   const ValidGraph g = graph_from_yaml(R"(
@@ -212,9 +193,7 @@ nodes:
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_EQ(node_as<Recorder>(s, "fast").frames.size(), 300u);
   const auto& slow = node_as<Recorder>(s, "slow").frames;
-  uint64_t drops = 0;
-  for (const auto& n : r.nodes)
-    if (n.id == "slow") drops = n.drops;
+  const uint64_t drops = drops_of(r, "slow");
   EXPECT_GT(drops, 0u);
   EXPECT_EQ(slow.size() + drops, 300u);
   for (size_t i = 1; i < slow.size(); ++i) EXPECT_LT(slow[i - 1], slow[i]);

@@ -3,7 +3,6 @@
 // (less the frames counted as dropped on its edge), and no graph may hang.
 #include <gtest/gtest.h>
 
-#include <future>
 #include <random>
 #include <sstream>
 
@@ -86,23 +85,17 @@ TEST(Stress, TwoHundredRandomGraphsDeliverEveryFrame) {
     SCOPED_TRACE("trial " + std::to_string(trial) + "\n" + rg.yaml);
     const ValidGraph g = graph_from_yaml(rg.yaml);
     Scheduler s(g, {});
-    auto fut = std::async(std::launch::async, [&] { return s.run(); });
-    if (fut.wait_for(std::chrono::seconds(30)) != std::future_status::ready) {
-      ADD_FAILURE() << "graph hung";
-      std::abort();
-    }
-    const RunReport r = fut.get();
+    const RunReport r = with_timeout([&] { return s.run(); }, 30);
     ASSERT_TRUE(r.error.empty()) << r.error;
     ASSERT_EQ(r.frames_total, static_cast<uint64_t>(rg.frames));
     for (const auto& id : rg.sinks) {
-      const auto& frames = dynamic_cast<Recorder*>(s.node(id))->frames;
-      uint64_t drops = 0;
-      for (const auto& n : r.nodes)
-        if (n.id == id) drops = n.drops;
+      const auto& frames = node_as<Recorder>(s, id).frames;
+      const uint64_t drops = drops_of(r, id);
       ASSERT_EQ(frames.size() + drops, static_cast<uint64_t>(rg.frames)) << id;
       for (size_t i = 1; i < frames.size(); ++i) ASSERT_LT(frames[i - 1], frames[i]) << id;
       if (drops == 0) {
-        for (size_t i = 0; i < frames.size(); ++i) ASSERT_EQ(frames[i], static_cast<int64_t>(i)) << id;
+        for (size_t i = 0; i < frames.size(); ++i)
+          ASSERT_EQ(frames[i], static_cast<int64_t>(i)) << id;
       }
     }
   }

@@ -12,6 +12,12 @@ ValidGraph graph_from_yaml(const std::string& yaml) {
   return validate(parse_graph(yaml, "test.yaml"), Registry::global());
 }
 
+uint64_t drops_of(const RunReport& r, const std::string& id) {
+  for (const auto& n : r.nodes)
+    if (n.id == id) return n.drops;
+  return 0;
+}
+
 NodeSpec Recorder::spec() {
   return SpecBuilder<Recorder>("test_recorder", "test")
       .summary("test: records frame indices")

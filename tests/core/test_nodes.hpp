@@ -1,8 +1,14 @@
 // Nodes that exist only in the engine tests: recorders, random delays, failure injection.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <future>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,6 +20,28 @@ namespace hf::test {
 
 // Validates a graph given as YAML text (file name "test.yaml" in messages).
 ValidGraph graph_from_yaml(const std::string& yaml);
+
+// The node instance `id` of a scheduler, as its class; throws when it is not one.
+template <class N>
+N& node_as(Scheduler& s, const std::string& id) {
+  auto* n = dynamic_cast<N*>(s.node(id));
+  if (!n) throw std::runtime_error("no node " + id);
+  return *n;
+}
+
+// The frames node `id` dropped in a run (0 when it is not in the report).
+uint64_t drops_of(const RunReport& r, const std::string& id);
+
+// Runs `fn` with a deadline, so a deadlock fails the test instead of hanging it.
+template <class F>
+auto with_timeout(F fn, int seconds = 60) {
+  auto fut = std::async(std::launch::async, fn);
+  if (fut.wait_for(std::chrono::seconds(seconds)) != std::future_status::ready) {
+    ADD_FAILURE() << "timed out after " << seconds << " s";
+    std::abort();  // a hung scheduler cannot be unwound
+  }
+  return fut.get();
+}
 
 // Sink recording the frame index (and emptiness) of every packet it sees, in arrival order.
 struct RecorderParams {
