@@ -1,5 +1,6 @@
-# MediaPipe hand models on XNNPACK. For now only the runtime helper library `mp_runtime`
-# (TFLite reader + XNNPACK graph builder); the plugin node target comes later.
+# MediaPipe hand models on XNNPACK: `mp_runtime` (TFLite reader + XNNPACK graph builder),
+# `mp_hands` (model file checks by sha256, palm/landmark geometry) and the plugin
+# `mediapipe_hands.so` (nodes mp_palm_detector, mp_hand_landmarks, mp_index_fingertip).
 # Needs Debian's libxnnpack-dev and libpthreadpool-dev; without them the plugin is skipped so
 # the rest of the project still builds.
 
@@ -31,3 +32,34 @@ if(HANDFLOW_XNNPACK_LIBRARY MATCHES "\\.a$")
   find_library(HANDFLOW_CPUINFO_LIBRARY NAMES cpuinfo REQUIRED)
   target_link_libraries(mp_runtime PRIVATE ${HANDFLOW_CPUINFO_LIBRARY})
 endif()
+
+# The expected model digests, compiled in from models.sha256 (re-generated when it changes).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/models.sha256)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/models.sha256 mp_digest_lines)
+set(mp_digest_entries "")
+foreach(line IN LISTS mp_digest_lines)
+  if(line MATCHES "^([0-9a-f]+) [ *]?([A-Za-z0-9_.-]+)$")
+    string(LENGTH "${CMAKE_MATCH_1}" mp_digest_len)
+    if(NOT mp_digest_len EQUAL 64)
+      message(FATAL_ERROR "models.sha256: bad digest for ${CMAKE_MATCH_2}")
+    endif()
+    string(APPEND mp_digest_entries "    {\"${CMAKE_MATCH_2}\", \"${CMAKE_MATCH_1}\"},\n")
+  elseif(NOT line STREQUAL "")
+    message(FATAL_ERROR "models.sha256: cannot read line '${line}'")
+  endif()
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/mp_model_digests.inc
+     CONTENT "${mp_digest_entries}" @ONLY)
+
+add_library(mp_hands STATIC sha256.cpp model_files.cpp hand_geometry.cpp)
+set_target_properties(mp_hands PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(mp_hands PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(mp_hands PUBLIC mp_runtime opencv_core opencv_imgproc)
+
+# The plugin. It compiles the shared port types' sources (hand and screen types) itself: a
+# plugin links the engine only, and these live in the built-in nodes library.
+handflow_add_plugin(mediapipe_hands
+  plugin.cpp palm_detector.cpp hand_landmarks.cpp index_fingertip.cpp
+  ${HANDFLOW_MP_ROOT}/nodes/types/hand_types.cpp ${HANDFLOW_MP_ROOT}/nodes/screen/screen_types.cpp)
+target_link_libraries(mediapipe_hands PRIVATE mp_hands opencv_core opencv_imgproc)

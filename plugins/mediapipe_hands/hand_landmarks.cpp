@@ -1,0 +1,98 @@
+#include "plugins/mediapipe_hands/hand_landmarks.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "core/mat.hpp"
+#include "plugins/mediapipe_hands/model_files.hpp"
+#include "plugins/mediapipe_hands/mp_types.hpp"
+
+namespace handflow::mp {
+
+LandmarkModel::LandmarkModel(const std::string& model, const std::string& dir, int threads)
+    : model_(load_verified_model(dir, "hand_landmark_" + model + ".tflite", threads)),
+      name_("hand_landmark_" + model + ".tflite") {
+  if (model_->input_shape() != std::vector<int32_t>{1, kInputSize, kInputSize, 3} ||
+      model_->num_outputs() != 4 || model_->output(0).size() != 63 ||
+      model_->output(1).size() != 1 || model_->output(2).size() != 1)
+    throw std::runtime_error(name_ +
+                             ": unexpected tensor shapes (expected input 1x224x224x3, outputs "
+                             "63 landmarks, presence, handedness, world landmarks)");
+}
+
+hf::HandLandmarks LandmarkModel::run(const cv::Mat& bgr, const HandRect& rect) {
+  rect_to_tensor(bgr, rect, kInputSize, model_->input().data(), cv::BORDER_REPLICATE);
+  model_->invoke();
+  const auto pts = model_->output(0);  // 21 x (x, y, z) in tensor pixels
+  hf::HandLandmarks h;
+  const float z_scale = rect.width / kInputSize;
+  for (int i = 0; i < 21; ++i) {
+    const cv::Point2f p = rect.to_image(pts[3 * i], pts[3 * i + 1], kInputSize, kInputSize);
+    h.points[i] = {p.x, p.y, pts[3 * i + 2] * z_scale};
+  }
+  h.presence = model_->output(1)[0];
+  h.handedness = model_->output(2)[0];
+  return h;
+}
+
+hf::NodeSpec HandLandmarksNode::spec() {
+  return hf::SpecBuilder<HandLandmarksNode>("mp_hand_landmarks", "mediapipe")
+      .summary(
+          "MediaPipe hand landmark model on XNNPACK: 21 keypoints in image pixels from a "
+          "palm rectangle or the crop tracked from the previous frame; presence, handedness.")
+      .reference("MediaPipe Hands 0.4.1675469240 (hand_landmark_cpu, hand_landmarks_to_rect)")
+      .input<cv::Mat>("image", "8-bit BGR image (8UC3)")
+      .optional_input<PalmDetections>("palms", "palm detections; the best one is cropped")
+      .output<hf::HandLandmarks>("landmarks", "21 keypoints (empty when no hand)")
+      .output<HandRect>("rect", "the crop the model ran on (empty when none)")
+      .choice(&Params::model, "model", "hand_landmark_<model>.tflite", {"lite", "full"})
+      .path(&Params::model_dir, "model_dir",
+            "model folder (\"\" = HANDFLOW_MODEL_DIR or ~/.cache/handflow/mediapipe)",
+            hf::PathRole::input)
+      .param(&Params::threads, "threads", "XNNPACK threads (1 = the calling thread)", 1, 64)
+      .param(&Params::presence_threshold, "presence_threshold",
+             "below this hand presence the hand is lost (re-detection)", 0.0, 1.0)
+      .param(&Params::tracking, "tracking",
+             "crop from the previous frame's landmarks when no palm arrives")
+      .param(&Params::refine, "refine",
+             "extra passes on the crop derived from this frame's own landmarks", 0, 3)
+      .example(
+          "plugins: [../build/plugins/mediapipe_hands.so]\nnodes:\n  - id: hand\n    type: "
+          "mp_hand_landmarks\n    inputs: { image: camera.image, palms: palm.palms }")
+      .build();
+}
+
+void HandLandmarksNode::open(const hf::NodeEnv&) {
+  try {
+    if (!model_) model_ = std::make_unique<LandmarkModel>(p_.model, p_.model_dir, p_.threads);
+  } catch (const std::exception& e) {
+    throw hf::RuntimeError(std::string("mp_hand_landmarks: ") + e.what());
+  }
+}
+
+void HandLandmarksNode::process(hf::ProcessContext& ctx) {
+  const cv::Mat& img = hf::require_mat(ctx, "image", CV_8UC3);
+  std::optional<HandRect> crop;
+  if (const auto* palms = ctx.get<PalmDetections>("palms"); palms && !palms->palms.empty())
+    crop = palms->palms.front().rect;
+  else if (p_.tracking)
+    crop = track_;
+  track_.reset();
+  if (!crop || !(crop->width > 1 && crop->height > 1)) return;
+  hf::HandLandmarks h = model_->run(img, *crop);
+  const auto points2d = [](const hf::HandLandmarks& l) {
+    std::array<cv::Point2f, 21> pts;
+    for (int i = 0; i < 21; ++i) pts[i] = {l.points[i].x, l.points[i].y};
+    return pts;
+  };
+  for (int pass = 0; pass < p_.refine && h.presence >= p_.presence_threshold; ++pass) {
+    crop = landmarks_to_hand_rect(points2d(h));
+    h = model_->run(img, *crop);
+  }
+  ctx.emit("rect", *crop);
+  if (h.presence < p_.presence_threshold) return;  // lost: the detector runs next frame
+  if (p_.tracking) track_ = landmarks_to_hand_rect(points2d(h));
+  ctx.emit("landmarks", std::move(h));
+}
+
+}  // namespace handflow::mp

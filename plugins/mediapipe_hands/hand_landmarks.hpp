@@ -1,0 +1,72 @@
+// mp_hand_landmarks: MediaPipe's hand landmark model (hand_landmark_lite/full.tflite on XNNPACK)
+// for one hand. The crop is a rotated square: the best palm of `palms` when that input holds one,
+// else the rectangle tracked from this node's previous landmarks (hand_landmarks_to_rect:
+// landmarks 0,1,2,3,5,6,9,10,13,14,17,18 in the frame of the wrist -> middle knuckles axis, 2x,
+// shifted 0.1 towards the fingers, square). The crop is warped to 224x224 (RGB 0..1, border
+// replicated); the 21 keypoints are mapped back to image pixels (z scaled like x). Below
+// presence_threshold the hand is lost: no output, tracking stops, and a detector whose `skip` is
+// fed `landmarks@prev` runs again on the next frame. With `tracking: false` only palms are used
+// (still images). `refine` re-runs the model that many times on the crop derived from its own
+// landmarks (what tracking does on the next frame of a video, applied within one frame: for
+// still images, whose palm crop is coarser than a landmark crop). The model file is checked by
+// sha256 at open.
+//
+// Inputs: image (Mat 8UC3 BGR), palms (optional MpPalmDetections)
+// Outputs: landmarks (HandLandmarks), rect (MpHandRect: the crop used)
+// Parameters: model, model_dir, threads, presence_threshold, tracking, refine
+//
+//   - id: hand
+//     type: mp_hand_landmarks
+//     inputs: { image: camera.image, palms: palm.palms }
+//     params: { model: lite, presence_threshold: 0.5 }
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/node.hpp"
+#include "nodes/types/hand_types.hpp"
+#include "plugins/mediapipe_hands/hand_geometry.hpp"
+#include "plugins/mediapipe_hands/xnn_model.hpp"
+
+namespace handflow::mp {
+
+struct HandLandmarksParams {
+  std::string model = "lite";
+  std::string model_dir;
+  int threads = 1;
+  double presence_threshold = 0.5;
+  bool tracking = true;
+  int refine = 0;
+};
+
+// The landmark model without the node.
+class LandmarkModel {
+ public:
+  static constexpr int kInputSize = 224;
+  LandmarkModel(const std::string& model, const std::string& dir, int threads);
+  // Runs on the crop `rect` of bgr; points in image pixels.
+  hf::HandLandmarks run(const cv::Mat& bgr, const HandRect& rect);
+
+ private:
+  std::unique_ptr<XnnModel> model_;
+  std::string name_;
+};
+
+class HandLandmarksNode final : public hf::Node {
+ public:
+  using Params = HandLandmarksParams;
+  static hf::NodeSpec spec();
+  explicit HandLandmarksNode(const Params& p) : p_(p) {}
+  void open(const hf::NodeEnv&) override;
+  void process(hf::ProcessContext& ctx) override;
+  void reset() override { track_.reset(); }
+
+ private:
+  Params p_;
+  std::unique_ptr<LandmarkModel> model_;
+  std::optional<HandRect> track_;
+};
+
+}  // namespace handflow::mp

@@ -1,0 +1,43 @@
+#include "plugins/mediapipe_hands/index_fingertip.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "nodes/screen/screen_types.hpp"
+#include "nodes/types/hand_types.hpp"
+
+namespace handflow::mp {
+
+hf::NodeSpec IndexFingertipNode::spec() {
+  return hf::SpecBuilder<IndexFingertipNode>("mp_index_fingertip", "mediapipe")
+      .summary(
+          "The index fingertip (landmark 8) of MediaPipe hand landmarks as a Fingertip, "
+          "optionally only inside the screen region.")
+      .input<hf::HandLandmarks>("landmarks", "21 hand keypoints (mp_hand_landmarks)")
+      .optional_input<hf::ScreenQuad>("region", "when connected, the tip must lie inside it")
+      .output<hf::Fingertip>("tip", "index fingertip, finger 1 (empty when none)")
+      .param(&Params::min_presence, "min_presence", "no tip below this hand presence", 0.0, 1.0)
+      .param(&Params::require_region, "require_region",
+             "no tip while the region input is empty (no screen found)")
+      .parallel()
+      .example(
+          "- id: tip_raw\n  type: mp_index_fingertip\n  inputs: { landmarks: hand.landmarks, "
+          "region: roi.region }")
+      .build();
+}
+
+void IndexFingertipNode::process(hf::ProcessContext& ctx) {
+  const auto* h = ctx.get<hf::HandLandmarks>("landmarks");
+  if (!h || h->presence < p_.min_presence) return;
+  const cv::Point2f p(h->points[8].x, h->points[8].y);
+  const auto* region = ctx.get<hf::ScreenQuad>("region");
+  if (region) {
+    const std::vector<cv::Point2f> poly(region->corners.begin(), region->corners.end());
+    if (cv::pointPolygonTest(poly, p, false) < 0) return;
+  } else if (p_.require_region) {
+    return;
+  }
+  ctx.emit("tip", hf::Fingertip{p, h->presence, 1});
+}
+
+}  // namespace handflow::mp
