@@ -12,6 +12,10 @@
 # (Cb ~105-110, the hand ~118-126), which join the forearm into one blob, so cb_min is 108 here;
 # the opening (13 px) cuts the thin skin-coloured book spines off the fingers. The paper's exact
 # ranges: --set skin_left.cb_min=77 --set skin_right.cb_min=77.
+# The two views' chains are independent parallel nodes until stereo_triangulate, so they run
+# concurrently (and so do successive frames).
+# Fingertips are the finger ends along their axes (hand_features tip: apex; the paper's hull-vertex
+# mean: --set features_left.tip=hull_mean --set features_right.tip=hull_mean).
 # Disparities are refined by patch correlation (points.refine_px: 6; 0 = the paper's feature
 # disparities only). Scenes where a face is larger than the hand: hand_contour select:
 # finger_defects (see nodes/skin/hand_contour.hpp).

@@ -2,16 +2,26 @@
 // 000_..., Sec. III-D, Sec. IV) on synthetic_stereo.
 //
 // The reference pose is the paper's own hand coordinate system built from the true 3D points:
-// O = the true palm centre (on the palm surface facing the camera), X = the true middle fingertip,
-// A = the true thumb tip, all mapped into the rectified left camera frame by the true rig's R1
-// (the frame eq. (2) reconstructs in). The true rig is rebuilt from the graph's camera parameters
-// (baseline_mm, distortion), so a graph running on an estimated calibration is charged for its
-// calibration error. Metrics (frames where the hand is present and a pose was produced):
+// O = the true palm centre, X = the true middle fingertip, A = the true thumb tip, all mapped into
+// the rectified left camera frame by the true rig's R1 (the frame eq. (2) reconstructs in). The
+// true rig is rebuilt from the graph's camera parameters (baseline_mm, distortion), so a graph
+// running on an estimated calibration is charged for its calibration error.
+//
+// The true palm centre is the paper's construction (Sec. III-C: the maximum of the distance
+// transform, i.e. the centre of the largest circle inscribed in the palm) applied to the true
+// palm: the palm capsules of the hand model (the five metacarpal rays and the thenar) in the
+// palm plane, where their inscribed circle is centred, taken to the palm surface facing the
+// camera along the line of sight (what the disparity of that pixel measures). The synthetic
+// hand-frame origin (`GroundTruth::palm_center3d`) lies 8 mm closer to the fingers than that
+// centre (about 13 px at 300 mm): it is a different anatomical point, not the palm centre of the
+// paper, and is reported separately (palm_to_model_origin_mm.median) for reference.
+// Metrics (frames where the hand is present and a pose was produced):
 //   pose_translation_error_mm.median   |t - O|
 //   pose_rotation_error_deg.median     angle of R_true^T R
 //   palm_middle_distance_error_mm.median  | |X - O|_estimated - |X - O|_true |
 //   cube_reprojection_error_px.median  mean distance of the 8 drawn cube corners to the true cube's
 //                                      projection with P1
+//   palm_to_model_origin_mm.median     |t - palm_center3d| (reported only)
 //   detection_rate.palm_pose           frames with a pose / frames with a hand (reported only)
 //   false_hand_rate.no_hand / .distractors  frames with a pose / frames (no hand in the scene)
 #include "nodes/eval/ng2014_eval.hpp"
@@ -20,8 +30,13 @@
 #include <cmath>
 #include <ostream>
 
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
 #include "nodes/ar/hand_pose.hpp"
 #include "nodes/synth/ground_truth.hpp"
+#include "nodes/synth/hand_model.hpp"
+#include "nodes/synth/raster.hpp"
 #include "nodes/synth/stereo_rig.hpp"
 
 namespace hf::eval {
@@ -53,12 +68,80 @@ cv::Vec3d to_rect(const cv::Matx33d& R1, const cv::Point3d& p) {
   return R1 * cv::Vec3d(p);
 }
 
+double segment_distance(const cv::Point2d& p, const cv::Point2d& a, const cv::Point2d& b) {
+  const cv::Point2d ab = b - a;
+  const double len2 = ab.dot(ab);
+  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return cv::norm(p - (a + s * ab));
+}
+
 }  // namespace
+
+cv::Point3d palm_centre_model(const synth::HandModel& model) {
+  // The palm capsules at the identity pose are in model coordinates; their outline in the palm
+  // plane (z dropped) is the palm's silhouette seen face-on.
+  synth::HandPose identity;
+  identity.t = {0, 0, 0};
+  std::vector<std::pair<cv::Point2d, cv::Point2d>> seg;
+  std::vector<double> rad;
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+  for (const synth::Capsule& c : model.capsules(synth::open_hand(), identity, 1.0, false)) {
+    if (c.label != synth::kLabelPalm) continue;
+    seg.push_back({{c.a[0], c.a[1]}, {c.b[0], c.b[1]}});
+    rad.push_back(c.r);
+    x0 = std::min({x0, c.a[0] - c.r, c.b[0] - c.r});
+    x1 = std::max({x1, c.a[0] + c.r, c.b[0] + c.r});
+    y0 = std::min({y0, c.a[1] - c.r, c.b[1] - c.r});
+    y1 = std::max({y1, c.a[1] + c.r, c.b[1] + c.r});
+  }
+  constexpr double kStep = 0.1;  // mm per grid cell
+  const int w = static_cast<int>(std::ceil((x1 - x0) / kStep)) + 3;
+  const int h = static_cast<int>(std::ceil((y1 - y0) / kStep)) + 3;
+  cv::Mat inside = cv::Mat::zeros(h, w, CV_8UC1);
+  for (int v = 1; v + 1 < h; ++v)
+    for (int u = 1; u + 1 < w; ++u) {
+      const cv::Point2d p(x0 + (u - 1) * kStep, y0 + (v - 1) * kStep);
+      for (size_t k = 0; k < seg.size(); ++k)
+        if (segment_distance(p, seg[k].first, seg[k].second) <= rad[k]) {
+          inside.at<uint8_t>(v, u) = 255;
+          break;
+        }
+    }
+  cv::Mat dist;
+  cv::distanceTransform(inside, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  double max_v = 0;
+  cv::minMaxLoc(dist, nullptr, &max_v);
+  const cv::Moments mo = cv::moments(dist >= static_cast<float>(max_v) - 1.0f, true);
+  return {x0 + (mo.m10 / mo.m00 - 1) * kStep, y0 + (mo.m01 / mo.m00 - 1) * kStep, 0.0};
+}
+
+cv::Point3d true_palm_centre(const synth::GroundTruth& truth) {
+  static const synth::HandModel model;
+  static const cv::Point3d centre = palm_centre_model(model);
+  const cv::Vec3d c =
+      truth.pose.R * (cv::Vec3d(centre.x, centre.y, centre.z) * truth.hand_scale) + truth.pose.t;
+  // Along the line of sight to the palm surface facing the camera (the palm capsules only: a
+  // finger in front of the palm does not move its centre).
+  const cv::Vec3d d(c[0] / c[2], c[1] / c[2], 1);
+  double best = std::numeric_limits<double>::infinity();
+  for (const synth::Capsule& k :
+       model.capsules(truth.angles, truth.pose, truth.hand_scale, false)) {
+    if (k.label != synth::kLabelPalm) continue;
+    double s;
+    cv::Vec3d n;
+    if (synth::intersect(synth::Primitive::capsule(k.a, k.b, k.r, k.label, 0), {0, 0, 0}, d, s, n))
+      best = std::min(best, s);
+  }
+  if (!std::isfinite(best)) return {c[0], c[1], c[2]};
+  return {d[0] * best, d[1] * best, best};
+}
+
+namespace {}  // namespace
 
 Ng2014Errors ng2014_frame_errors(const HandFramePose& pose, const synth::GroundTruth& truth,
                                  const cv::Matx33d& R1, const cv::Matx34d& P1, double cube_mm) {
   Ng2014Errors e;
-  const cv::Vec3d O = to_rect(R1, truth.palm_center3d);
+  const cv::Vec3d O = to_rect(R1, true_palm_centre(truth));
   const cv::Vec3d X = to_rect(R1, truth.fingers[2].joints3d[3]);
   const cv::Vec3d A = to_rect(R1, truth.fingers[0].joints3d[3]);
   cv::Matx33d R_true;
@@ -74,6 +157,7 @@ Ng2014Errors ng2014_frame_errors(const HandFramePose& pose, const synth::GroundT
   for (int i = 0; i < 8; ++i)
     sum += cv::norm(pose.cube2d[i] - nodes::project(P1, R_true * corners[i] + O));
   e.cube_px = sum / 8;
+  e.model_origin_mm = cv::norm(pose.t - to_rect(R1, truth.palm_center3d));
   return e;
 }
 
@@ -90,7 +174,7 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
   const int64_t empty_frames = opts.quick ? 30 : -1;
 
   Metrics m;
-  std::vector<double> et, er, ed, ec;
+  std::vector<double> et, er, ed, ec, eo;
   int present = 0, found = 0;
   {
     if (log) *log << "ng2014: palm_pose\n";
@@ -111,6 +195,7 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
       er.push_back(e.rotation_deg);
       ed.push_back(e.palm_middle_mm);
       ec.push_back(e.cube_px);
+      eo.push_back(e.model_origin_mm);
     }
   }
   const std::string n = std::to_string(et.size()) + " frames with a pose";
@@ -118,6 +203,7 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
   m["pose_rotation_error_deg.median"] = {median(er), "<= 3", n};
   m["palm_middle_distance_error_mm.median"] = {median(ed), "<= 5", "paper: 10 cm checked by eye"};
   m["cube_reprojection_error_px.median"] = {median(ec), "<= 3", n};
+  m["palm_to_model_origin_mm.median"] = {median(eo), "", "|t - palm_center3d|, reported only"};
   m["detection_rate.palm_pose"] = {present ? static_cast<double>(found) / present : 0.0, "",
                                    std::to_string(present) + " frames with a hand"};
   for (const std::string seq : {"no_hand", "distractors"}) {

@@ -13,8 +13,9 @@ namespace hf::nodes {
 NodeSpec HandFeatures::spec() {
   return SpecBuilder<HandFeatures>("hand_features", "stereo")
       .summary(
-          "Fingertips (hull vertices between deep convexity defects), palm centre (distance "
-          "transform inside the defects' box) and thumb/middle labels of one view.")
+          "Fingertips (finger ends between deep convexity defects, or the paper's hull-vertex "
+          "means), palm centre (distance transform inside the defects' box) and thumb/middle "
+          "labels of one view.")
       .reference("Ng, Tan, Wong, Sec. III-C (Fig. 4) and III-D (thumb, middle fingertip)")
       .input<HandContour>("contour", "hand contour of one view")
       .output<HandFeatures2D>("features", "tips, defects, palm centre, labels")
@@ -24,6 +25,13 @@ NodeSpec HandFeatures::spec() {
              "a tip's hull vertices lie within this many palm radii of their mean", 0, 100)
       .param(&Params::tip_distance_ratio, "tip_distance_ratio",
              "a tip lies farther than this many palm radii from the palm centre", 0, 100)
+      .param(&Params::plateau_px, "plateau_px",
+             "palm centre: centroid of the distance values within this of the maximum (px)", 0, 100)
+      .param(&Params::closed_middle, "closed_middle",
+             "fewer than 3 tips (closed fingers): middle = the finger end farthest from the palm")
+      .choice(&Params::tip, "tip",
+              "fingertip: apex (the finger end along its axis) or hull_mean (the paper's)",
+              {"apex", "hull_mean"})
       .parallel()
       .example(
           "- id: features_left\n  type: hand_features\n  inputs: { contour: "
@@ -34,7 +42,8 @@ NodeSpec HandFeatures::spec() {
 namespace {
 
 // Distance-transform maximum of the filled contour inside `box` (image coordinates).
-void palm_centre(const std::vector<cv::Point>& contour, cv::Rect box, HandFeatures2D& f) {
+void palm_centre(const std::vector<cv::Point>& contour, cv::Rect box, double plateau_px,
+                 HandFeatures2D& f) {
   const cv::Rect bounds = cv::boundingRect(contour);
   const cv::Rect roi(bounds.x - 1, bounds.y - 1, bounds.width + 2, bounds.height + 2);
   cv::Mat fill = cv::Mat::zeros(roi.size(), CV_8UC1);
@@ -49,7 +58,7 @@ void palm_centre(const std::vector<cv::Point>& contour, cv::Rect box, HandFeatur
   cv::minMaxLoc(dist(search), nullptr, &max_v, nullptr, &max_p);
   // The maximum is a plateau on a flat palm; its centroid is stable between the two views, where
   // the argmax alone jumps by pixels (= millimetres of depth).
-  cv::Mat plateau = dist(search) >= static_cast<float>(max_v) - 1.0f;
+  cv::Mat plateau = dist(search) >= static_cast<float>(max_v - plateau_px);
   const cv::Moments mo = cv::moments(plateau, true);
   const cv::Point2f centre = mo.m00 > 0 ? cv::Point2f(static_cast<float>(mo.m10 / mo.m00),
                                                       static_cast<float>(mo.m01 / mo.m00))
@@ -60,6 +69,99 @@ void palm_centre(const std::vector<cv::Point>& contour, cv::Rect box, HandFeatur
 }
 
 }  // namespace
+
+cv::Point2f finger_apex(const std::vector<cv::Point>& contour, int from, int to, cv::Point2f palm,
+                        float palm_radius, cv::Point2f initial, bool radial_axis) {
+  const int n = static_cast<int>(contour.size());
+  // The finger's own contour points: those of the segment outside the palm circle.
+  std::vector<cv::Point2f> pts;
+  const int len = ((to - from) % n + n) % n + 1;
+  for (int k = 0; k < len; ++k) {
+    const cv::Point2f q(contour[(from + k) % n]);
+    if (cv::norm(q - palm) > kApexPalmRatio * palm_radius) pts.push_back(q);
+  }
+  if (pts.size() < 5) return initial;
+  // Finger axis: the major axis of those points (or the palm-to-initial direction), oriented
+  // away from the palm.
+  cv::Point2f axis = initial - palm;
+  if (radial_axis) {
+    axis *= 1.0f / std::max(1e-6f, static_cast<float>(cv::norm(axis)));
+  } else {
+    const cv::PCA pca(cv::Mat(pts).reshape(1), cv::noArray(), cv::PCA::DATA_AS_ROW);
+    const cv::Point2f major(pca.eigenvectors.at<float>(0, 0), pca.eigenvectors.at<float>(0, 1));
+    axis = major.dot(axis) < 0 ? -major : major;
+  }
+  const cv::Point2f across(-axis.y, axis.x);
+  float t_max = -1e9f;
+  for (const auto& q : pts) t_max = std::max(t_max, (q - palm).dot(axis));
+  // Sub-pixel: a parabola t(s) through the points near the extreme (the rounded finger end).
+  cv::Mat A(0, 3, CV_64F), b(0, 1, CV_64F);
+  for (const auto& q : pts) {
+    const double t = (q - palm).dot(axis), u = (q - palm).dot(across);
+    if (t < t_max - kApexBandPx) continue;
+    A.push_back(cv::Mat(cv::Matx13d(u * u, u, 1.0)));
+    b.push_back(t);
+  }
+  double s_apex = 0, t_apex = t_max;
+  cv::Mat x;
+  if (A.rows >= 4 && cv::solve(A, b, x, cv::DECOMP_SVD) && x.at<double>(0) < 0) {
+    const double a2 = x.at<double>(0), a1 = x.at<double>(1), a0 = x.at<double>(2);
+    s_apex = -a1 / (2 * a2);
+    t_apex = a0 - a1 * a1 / (4 * a2);
+  } else {
+    double best = -1e9;
+    for (const auto& q : pts)
+      if ((q - palm).dot(axis) > best) {
+        best = (q - palm).dot(axis);
+        s_apex = (q - palm).dot(across);
+      }
+  }
+  if (!(std::abs(t_apex - t_max) < kApexBandPx)) t_apex = t_max;  // a flat fit
+  // Contour pixels lie inside the silhouette edge, half a pixel on average.
+  t_apex += 0.5;
+  return palm + axis * static_cast<float>(t_apex) + across * static_cast<float>(s_apex);
+}
+
+void closed_middle_tip(const std::vector<cv::Point>& contour, cv::Size image,
+                       const HandFeaturesParams& p, HandFeatures2D& f) {
+  const int n = static_cast<int>(contour.size());
+  const auto on_border = [&](cv::Point q) {
+    return image.area() > 0 &&
+           (q.x <= 1 || q.y <= 1 || q.x >= image.width - 2 || q.y >= image.height - 2);
+  };
+  // The arm leaves the image where the contour runs along its border; the fingers point away.
+  cv::Point2f cut(0, 0);
+  int cut_n = 0;
+  for (const cv::Point& q : contour)
+    if (on_border(q)) {
+      cut += cv::Point2f(q);
+      ++cut_n;
+    }
+  const cv::Point2f arm = cut_n ? cut * (1.0f / cut_n) - f.palm : cv::Point2f(0, 0);
+  int far = -1;
+  double far_d = p.tip_distance_ratio * f.palm_radius;
+  for (int i = 0; i < n; ++i) {
+    const cv::Point q = contour[i];
+    if (on_border(q) || (cv::Point2f(q) - f.palm).dot(arm) > 0) continue;
+    const double d = cv::norm(cv::Point2f(q) - f.palm);
+    if (d > far_d) {
+      far_d = d;
+      far = i;
+    }
+  }
+  if (far < 0) return;
+  // The finger end around it: the contiguous contour points within half a palm radius.
+  const double reach = 0.5 * f.palm_radius;
+  const cv::Point2f at(contour[far]);
+  int from = far, to = far;
+  for (int k = 1; k < n / 2 && cv::norm(cv::Point2f(contour[(far - k + n) % n]) - at) < reach; ++k)
+    from = (far - k + n) % n;
+  for (int k = 1; k < n / 2 && cv::norm(cv::Point2f(contour[(far + k) % n]) - at) < reach; ++k)
+    to = (far + k) % n;
+  f.tips.push_back(p.tip == "apex" ? finger_apex(contour, from, to, f.palm, f.palm_radius, at, true)
+                                   : at);
+  f.middle = static_cast<int>(f.tips.size()) - 1;
+}
 
 void label_thumb_middle(HandFeatures2D& f) {
   f.thumb = f.middle = -1;
@@ -95,7 +197,7 @@ HandFeatures2D extract_hand_features(const std::vector<cv::Point>& contour,
   for (const auto& d : c.deep) f.defects.push_back(contour[d.far]);
   const cv::Rect box = f.defects.size() >= 2 ? cv::boundingRect(f.defects) + cv::Size(1, 1)
                                              : cv::boundingRect(contour);
-  palm_centre(contour, box, f);
+  palm_centre(contour, box, p.plateau_px, f);
   const int nd = static_cast<int>(c.deep.size());
   for (int k = 0; k < nd; ++k) {
     const int from = c.deep[k].end, to = c.deep[(k + 1) % nd].start;
@@ -118,9 +220,12 @@ HandFeatures2D extract_hand_features(const std::vector<cv::Point>& contour,
     for (const auto& v : verts) spread = std::max(spread, cv::norm(v - mean));
     if (spread > p.tip_spread_ratio * f.palm_radius) continue;
     if (cv::norm(mean - f.palm) <= p.tip_distance_ratio * f.palm_radius) continue;
-    f.tips.push_back(mean);
+    f.tips.push_back(p.tip == "apex" ? finger_apex(contour, c.deep[k].far, c.deep[(k + 1) % nd].far,
+                                                   f.palm, f.palm_radius, mean)
+                                     : mean);
   }
   label_thumb_middle(f);
+  if (f.middle < 0 && p.closed_middle) closed_middle_tip(contour, image, p, f);
   return f;
 }
 

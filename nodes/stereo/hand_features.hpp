@@ -7,22 +7,43 @@
 //   tip_spread_ratio * r of their mean (a finger end, not the wide wrist/arm cut) and the mean lies
 //   farther than tip_distance_ratio * r from the palm centre (r: palm radius), and none touches
 //   the image border (the forearm cut by the frame edge).
+// - tip: hull_mean is the paper's fingertip, the mean of those hull vertices. It sits inside the
+//   finger end (the hull vertices run down the finger's sides: on the diagonal thumb by ~7 px), so
+//   the default, tip: apex (a deviation from the paper), takes the finger end along the finger's
+//   axis: the finger's contour points between the two defects' farthest points and outside 1.2
+//   palm radii, their major axis (PCA) oriented away from the palm, the extreme point along it
+//   refined by a parabola t(s) through the points within 4 px of the extreme, plus half a pixel
+//   (contour pixels lie inside the silhouette edge). The hull mean still decides what is a tip.
 // - Palm centre: the maximum of the distance transform of the filled contour, searched only inside
 //   the box spanned by the convexity points (the defects' farthest points), so the arm is not
-//   taken for the palm (Fig. 4c/d). Fewer than two defects: the whole contour.
+//   taken for the palm (Fig. 4c/d). Fewer than two defects: the whole contour. The maximum is a
+//   plateau on a flat palm; its centroid (values within plateau_px of the maximum) is stable
+//   between the two views, where the argmax alone jumps by pixels (= millimetres of depth).
 // - Labels (needs >= 3 tips): order the tips by angle around the palm centre, starting after the
 //   widest angular gap (the wrist side); the thumb is the end of that sequence with the larger
 //   angular gap to its neighbour (the thumb stands apart from the index finger); the middle
 //   fingertip is the third tip counted from the thumb's end (thumb, index, middle).
+// - closed_middle (an addition): with the fingers held together the gaps between them are too
+//   shallow to be defects, so the hull between two deep defects spans several fingers and no
+//   finger-like tip (or fewer than three) is found, and nothing is labelled. Then the middle
+//   fingertip alone is labelled (the thumb stays -1, so no pose is built from it): the contour
+//   point farthest from the palm centre (the middle finger is the longest; beyond
+//   tip_distance_ratio palm radii, not on the image border, and on the side of the palm centre
+//   away from where the contour runs along the image border: the arm's cut), refined as `tip` says
+//   on the contour points within half a palm radius of it, along the direction from the palm
+//   centre. It is appended to `tips`.
 //
 // Inputs: contour (HandContour)   Outputs: features (HandFeatures2D; empty when contour is empty)
-// Parameters: defect_depth_px, tip_spread_ratio, tip_distance_ratio
+// Parameters: defect_depth_px, tip_spread_ratio, tip_distance_ratio, tip, plateau_px,
+//   closed_middle
 //
 //   - id: features_left
 //     type: hand_features
 //     inputs: { contour: contour_left.contour }
 //     params: { defect_depth_px: 20 }
 #pragma once
+
+#include <string>
 
 #include "core/node.hpp"
 #include "nodes/stereo/stereo_types.hpp"
@@ -33,8 +54,27 @@ struct HandFeaturesParams {
   double defect_depth_px = 20;
   double tip_spread_ratio = 0.5;
   double tip_distance_ratio = 1.7;
+  std::string tip = "apex";
+  double plateau_px = 1.0;
+  bool closed_middle = true;
 };
 
+// The finger contour points outside kApexPalmRatio palm radii from the palm centre define the
+// finger; the apex fit uses those within kApexBandPx of its extreme.
+inline constexpr double kApexPalmRatio = 1.2;
+inline constexpr double kApexBandPx = 4.0;
+
+// The apex of the finger between contour indices `from` and `to` (the farthest points of the
+// defects on either side, cyclic): see the header block. `initial` (the hull-vertex mean) orients
+// the axis and is returned when the finger has too few contour points. radial_axis: the axis is
+// the direction from the palm centre to `initial` instead of the points' major axis (for a
+// contour piece spanning the ends of several touching fingers, whose major axis runs across).
+cv::Point2f finger_apex(const std::vector<cv::Point>& contour, int from, int to, cv::Point2f palm,
+                        float palm_radius, cv::Point2f initial, bool radial_axis = false);
+
+// closed_middle: the middle fingertip of a hand whose fingers touch (see the header block).
+void closed_middle_tip(const std::vector<cv::Point>& contour, cv::Size image,
+                       const HandFeaturesParams& p, HandFeatures2D& f);
 // The features of a contour (exposed for tests and other graphs).
 // `image`: the image size; hull vertices on its border belong to a cut (the arm leaving the
 // image), never to a fingertip ({} = no such check).

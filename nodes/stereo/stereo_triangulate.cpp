@@ -85,12 +85,30 @@ void StereoTriangulate::process(ProcessContext& ctx) {
   const cv::Point2d pr[3] = {r->palm, r->tips[r->middle], r->tips[r->thumb]};
   const cv::Mat* li = ctx.get<cv::Mat>("left_image");
   const cv::Mat* ri = ctx.get<cv::Mat>("right_image");
+  // Grey only in the band of rows the patches use (the features' rows +- the patch), not the
+  // whole frame: the same pixels as a full conversion, for a fraction of the work.
   cv::Mat lg, rg;
   if (p_.refine_px > 0 && li && ri) {
     check_mat(*li, CV_8UC3, "input 'left_image'");
     check_mat(*ri, CV_8UC3, "input 'right_image'");
-    cv::cvtColor(*li, lg, cv::COLOR_BGR2GRAY);
-    cv::cvtColor(*ri, rg, cv::COLOR_BGR2GRAY);
+    if (li->size() != ri->size())
+      throw RuntimeError("inputs 'left_image' and 'right_image' differ in size: " +
+                         describe_mat(*li) + " vs " + describe_mat(*ri));
+    lg = cv::Mat::zeros(li->size(), CV_8UC1);
+    rg = cv::Mat::zeros(ri->size(), CV_8UC1);
+    double y0 = 1e9, y1 = -1e9;
+    for (const auto& q : pl) {
+      y0 = std::min(y0, q.y);
+      y1 = std::max(y1, q.y);
+    }
+    const int h = p_.patch_px / 2 + 2;
+    const int r0 = std::max(0, static_cast<int>(std::floor(y0)) - h);
+    const int r1 = std::min(li->rows, static_cast<int>(std::ceil(y1)) + h + 1);
+    if (r1 > r0) {
+      const cv::Range rows(r0, r1);
+      cv::cvtColor((*li)(rows, cv::Range::all()), lg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
+      cv::cvtColor((*ri)(rows, cv::Range::all()), rg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
+    }
   }
   cv::Point3d out[3];
   double disp[3];

@@ -2,10 +2,61 @@
 
 #include <filesystem>
 
+#include <opencv2/imgproc.hpp>
+
 #include "nodes/eval/ng2014_eval.hpp"
+#include "nodes/synth/hand_model.hpp"
 
 namespace hf::eval {
 namespace {
+
+// The true palm centre is the centre of the largest circle inscribed in the palm capsules' outline:
+// checked against a brute-force search on a 0.5 mm grid (distance to the nearest outside sample).
+TEST(Ng2014Eval, TruePalmCentreIsTheInscribedCircleCentre) {
+  const synth::HandModel model;
+  const cv::Point3d c = palm_centre_model(model);
+  synth::HandPose identity;
+  identity.t = {0, 0, 0};
+  std::vector<synth::Capsule> palm;
+  for (const auto& k : model.capsules(synth::open_hand(), identity, 1.0, false))
+    if (k.label == synth::kLabelPalm) palm.push_back(k);
+  const auto inside = [&](cv::Point2d p) {
+    for (const auto& k : palm) {
+      const cv::Point2d a(k.a[0], k.a[1]), b(k.b[0], k.b[1]);
+      const double s = std::clamp((p - a).dot(b - a) / (b - a).dot(b - a), 0.0, 1.0);
+      if (cv::norm(p - (a + s * (b - a))) <= k.r) return true;
+    }
+    return false;
+  };
+  std::vector<cv::Point2d> outside;
+  for (double x = -70; x <= 70; x += 0.5)
+    for (double y = -80; y <= 60; y += 0.5)
+      if (!inside({x, y})) outside.emplace_back(x, y);
+  const auto clearance = [&](cv::Point2d p) {
+    double d = 1e9;
+    for (const auto& q : outside) d = std::min(d, cv::norm(p - q));
+    return d;
+  };
+  double best = 0;
+  for (double x = -20; x <= 20; x += 1)
+    for (double y = -30; y <= 10; y += 1) best = std::max(best, clearance({x, y}));
+  EXPECT_NEAR(clearance({c.x, c.y}), best, 1.0);  // as deep inside as the best grid point
+  EXPECT_GT(best, 35);                            // the palm is ~83 mm wide
+  EXPECT_EQ(c.z, 0);
+
+  // Posed: on the palm surface facing the camera, along the line of sight through the centre.
+  synth::GroundTruth t;
+  t.pose.R = cv::Matx33d(1, 0, 0, 0, -1, 0, 0, 0, -1);  // palm towards the camera
+  t.pose.t = {10, 20, 400};
+  t.hand_scale = 1.1;
+  t.angles = synth::open_hand();
+  const cv::Point3d o = true_palm_centre(t);
+  const cv::Vec3d mid = t.pose.R * (cv::Vec3d(c.x, c.y, c.z) * 1.1) + t.pose.t;
+  EXPECT_NEAR(o.x / o.z, mid[0] / mid[2], 1e-9);
+  EXPECT_NEAR(o.y / o.z, mid[1] / mid[2], 1e-9);
+  EXPECT_GT(mid[2] - o.z, 10 * 1.1);  // in front of the mid-plane by about the capsule radius
+  EXPECT_LT(mid[2] - o.z, 13 * 1.1 + 0.5);
+}
 
 // The whole graph on short sequences (quick): conservative bounds, well above the issue's
 // targets, which the full evaluation reports against.

@@ -79,6 +79,30 @@ TEST(HandFeatures, DrawnHandTipsDefectsPalmAndLabels) {
   }
 }
 
+// tip: apex finds the capsule ends (the drawn true tips) to sub-pixel accuracy on every finger,
+// also the slanted thumb, where the paper's hull-vertex mean sits several pixels down the finger.
+TEST(HandFeatures, ApexTipsAreTheFingerEnds) {
+  for (bool mirror : {false, true}) {
+    const DrawnHand h = draw_hand(mirror);
+    const HandContour c = contour_of(h.mask);
+    nodes::HandFeaturesParams apex, mean;
+    mean.tip = "hull_mean";
+    const HandFeatures2D fa = nodes::extract_hand_features(c.points, apex, c.image_size);
+    const HandFeatures2D fm = nodes::extract_hand_features(c.points, mean, c.image_size);
+    ASSERT_EQ(fa.tips.size(), 5u);
+    ASSERT_EQ(fm.tips.size(), 5u);
+    for (int i = 0; i < 5; ++i) {
+      double best_apex = 1e9, best_mean = 1e9;
+      for (const auto& t : fa.tips) best_apex = std::min(best_apex, cv::norm(t - h.tips[i]));
+      for (const auto& t : fm.tips) best_mean = std::min(best_mean, cv::norm(t - h.tips[i]));
+      EXPECT_LT(best_apex, 1.5) << "finger " << i << " mirror " << mirror;
+      EXPECT_LE(best_apex, best_mean + 0.25) << "finger " << i << " mirror " << mirror;
+    }
+    ASSERT_TRUE(fa.labelled());
+    EXPECT_LT(cv::norm(fa.tips[fa.thumb] - h.tips[0]), 1.5);
+  }
+}
+
 TEST(HandFeatures, PalmCentreIgnoresAThickArm) {
   // Fig. 4c/d: an arm wider than the palm would hold the global distance maximum.
   DrawnHand h = draw_hand();
@@ -92,6 +116,31 @@ TEST(HandFeatures, PalmCentreIgnoresAThickArm) {
       nodes::extract_hand_features(contour_of(h.mask).points, {}, h.mask.size());
   EXPECT_LT(f.palm.y, 370);
   EXPECT_TRUE(f.palm_box.contains(cv::Point(f.palm)));
+}
+
+// Fingers held together (the STB frame): four parallel touching fingers over the palm, the middle
+// the longest, the thumb folded away. No gap is a deep defect, so fewer than three tips are found;
+// closed_middle labels the middle fingertip alone (and only with the rule on).
+TEST(HandFeatures, ClosedFingersGiveTheMiddleTipOnly) {
+  cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
+  const cv::Point2f palm(320, 300);
+  cv::circle(mask, palm, 60, 255, cv::FILLED);
+  cv::rectangle(mask, cv::Point(285, 300), cv::Point(355, 479), 255, cv::FILLED);
+  const float x[4] = {284, 308, 332, 356}, len[4] = {150, 175, 165, 135}, w = 12;
+  for (int i = 0; i < 4; ++i) {
+    const cv::Point2f end(x[i], palm.y - len[i] + w);
+    cv::line(mask, cv::Point2f(x[i], palm.y), end, 255, static_cast<int>(2 * w), cv::LINE_8);
+    cv::circle(mask, end, static_cast<int>(w), 255, cv::FILLED);
+  }
+  const cv::Point2f middle_tip(308, palm.y - 175);
+  const HandContour c = contour_of(mask);
+  nodes::HandFeaturesParams p;
+  const HandFeatures2D f = nodes::extract_hand_features(c.points, p, c.image_size);
+  EXPECT_LT(f.thumb, 0);
+  ASSERT_GE(f.middle, 0);
+  EXPECT_LT(cv::norm(f.tips[f.middle] - middle_tip), 2.0) << f.tips[f.middle];
+  p.closed_middle = false;
+  EXPECT_LT(nodes::extract_hand_features(c.points, p, c.image_size).middle, 0);
 }
 
 TEST(HandFeatures, LabelRuleOnConstructedTips) {
