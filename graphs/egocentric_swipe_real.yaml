@@ -8,12 +8,13 @@ nodes:
   - id: camera
     type: video_source
     params: { uri: "${HANDFLOW_DATA:-../shared/data}/hands/egogestar/testvideo_left_1.mp4" }
-  # Cr narrowed from eq. (1)'s 133..173: brick, soil and wood behind real hands fall inside the
-  # wide range. Chosen among 10 settings on TI1K itself, so its TI1K score is optimistic.
+  # Eq. (1)'s box, its brighter Otsu luminance class (soil and wood behind real hands share the
+  # skin's chroma but are darker) and the clipped glare on a sunlit finger. open_px and
+  # tip_raw.cap_arc_px were chosen on the even-numbered TI1K images (odd ones held out).
   - id: skin
-    type: skin_mask
+    type: hand_skin_mask
     inputs: { image: camera.image }
-    params: { cr_min: 140, cr_max: 165 }
+    params: { luma_split: otsu, clip_luma: 250, open_px: 7 }
   - id: hand
     type: hand_contour
     inputs: { mask: skin.mask }
@@ -21,14 +22,18 @@ nodes:
   - id: tip_raw
     type: pointing_fingertip
     inputs: { contour: hand.contour }
+    params: { cap_arc_px: 22 }
   - id: tip
     type: one_euro_filter
     inputs: { tip: tip_raw.tip }
     params: { min_cutoff: 1.5, beta: 0.02 }
+  # max_step: on EgoGestAR's curtain and corridor videos the skin mask often holds the background,
+  # and the tip jumps between blobs; such a jump (0.15 of the frame in one frame) is a lost track.
   - id: swipe
     type: swipe_detector
     inputs: { tip: tip.tip }
-    params: { window_s: 0.6, min_displacement: 0.25, refractory_s: 1.0, ref_width: 640, ref_height: 480 }
+    params: { window_s: 0.6, min_displacement: 0.25, refractory_s: 1.0, max_step: 0.15,
+              ref_width: 640, ref_height: 480 }
   - id: events
     type: jsonl_writer
     inputs: { in: swipe.event }

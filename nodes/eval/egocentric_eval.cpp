@@ -137,7 +137,7 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
   cv::glob(uri, files, false);
   std::sort(files.begin(), files.end());
   const Collected c = run_collect(r, {"camera.uri=" + uri}, {"camera.image", "tip_raw.tip"});
-  std::vector<double> err;
+  std::vector<double> err, err_split[2];  // [0]: even-numbered images, [1]: odd-numbered
   int found = 0, judged = 0;
   for (size_t i = 0; i < c.size() && i < files.size(); ++i) {
     auto it = labels.find(std::filesystem::path(files[i]).filename().string());
@@ -151,6 +151,9 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
         tip ? cv::norm(cv::Point2d(tip->point) - truth) : std::hypot(img->cols, img->rows);
     found += tip != nullptr;
     err.push_back(e);
+    const std::string stem = std::filesystem::path(files[i]).stem().string();
+    const auto digits = stem.find_last_not_of("0123456789");
+    if (digits + 1 < stem.size()) err_split[(stem.back() - '0') % 2].push_back(e);
   }
   const double within = err.empty()
                             ? 0.0
@@ -161,6 +164,14 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
                            " labelled images, " + std::to_string(found) + " with a tip";
   m["fingertip_error_px.ti1k_median"] = {median(err), "<= 12", note + "; misses = diagonal"};
   m["fingertip_error_px.ti1k_within_20px"] = {within, "", "fraction of the images"};
+  // Parameters of graphs/egocentric_swipe_real.yaml were chosen on the even-numbered images; the
+  // odd-numbered ones are the held-out check.
+  m["fingertip_error_px.ti1k_median_even"] = {
+      median(err_split[0]), "",
+      std::to_string(err_split[0].size()) + " even-numbered images (tuning set)"};
+  m["fingertip_error_px.ti1k_median_odd"] = {
+      median(err_split[1]), "",
+      std::to_string(err_split[1].size()) + " odd-numbered images (held out)"};
 }
 
 void evaluate_egogestar(const EvalOptions& opts, Metrics& m, std::ostream* log) {

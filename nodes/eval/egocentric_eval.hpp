@@ -12,7 +12,9 @@
 // Real (graphs/<name>_real.yaml next to the graph: video_source, no screen chain, the whole image
 // is the region; ../shared/data/hands/ README):
 //   fingertip_error_px.ti1k_median and .ti1k_within_20px over every image in ti1k/labels.txt
-//   (tip_raw.tip: still images are not a track); swipe_accuracy.egogestar (videos
+//   (tip_raw.tip: still images are not a track), and the median split into .ti1k_median_even
+//   (the even-numbered images, on which the real graph's parameters were chosen) and
+//   .ti1k_median_odd (the odd-numbered ones, held out); swipe_accuracy.egogestar (videos
 //   testvideo_{left,right,up,down}_*: exactly one event, the labelled one) and
 //   swipe_false_alarm_rate.egogestar (the other videos with any event).
 // Node ids used: camera, roi, tip, tip_raw, swipe.

@@ -23,6 +23,10 @@ NodeSpec PointingFingertip::spec() {
              100)
       .param(&Params::min_length_px, "min_length_px",
              "the tip must be at least this far from the base (px)", 0, 10000)
+      .param(&Params::cap_arc_px, "cap_arc_px",
+             "> 0: the tip is the midpoint of the contour points this far (arc length, px) on "
+             "either side of the extreme vertex, the centre of the fingertip's pad; 0: the vertex",
+             0, 1000)
       .parallel()
       .example(
           "- id: tip_raw\n  type: pointing_fingertip\n"
@@ -40,6 +44,21 @@ double segment_distance(cv::Point2f p, cv::Point2f a, cv::Point2f b) {
 }
 
 }  // namespace
+
+cv::Point2f cap_centre(const std::vector<cv::Point>& contour, int vertex, double arc_px) {
+  const int n = static_cast<int>(contour.size());
+  auto walk = [&](int step) {
+    double s = 0;
+    int j = vertex;
+    for (int k = 0; k < n - 1 && s < arc_px; ++k) {
+      const int next = (j + step + n) % n;
+      s += cv::norm(contour[static_cast<size_t>(next)] - contour[static_cast<size_t>(j)]);
+      j = next;
+    }
+    return cv::Point2f(contour[static_cast<size_t>(j)]);
+  };
+  return (walk(1) + walk(-1)) * 0.5f;
+}
 
 void PointingFingertip::process(ProcessContext& ctx) {
   const auto* contour = ctx.get<HandContour>("contour");
@@ -78,14 +97,16 @@ void PointingFingertip::process(ProcessContext& ctx) {
   std::vector<int> hull;
   cv::convexHull(contour->points, hull, false, false);
   double best = p_.min_length_px;
-  cv::Point2f tip(-1, -1);
+  int tip_index = -1;
   for (int i : hull) {
     const cv::Point2f p = contour->points[static_cast<size_t>(i)];
     if (on_boundary(p)) continue;
     const double d = cv::norm(p - base);
-    if (d > best) best = d, tip = p;
+    if (d > best) best = d, tip_index = i;
   }
-  if (tip.x < 0) return;
+  if (tip_index < 0) return;
+  cv::Point2f tip = contour->points[static_cast<size_t>(tip_index)];
+  if (p_.cap_arc_px > 0) tip = cap_centre(contour->points, tip_index, p_.cap_arc_px);
   if (region && !region->contains(tip)) return;
   ctx.emit("tip", Fingertip{tip, 1.0f, 1});
 }

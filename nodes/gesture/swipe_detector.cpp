@@ -30,6 +30,10 @@ NodeSpec SwipeDetector::spec() {
              "ignore a swipe opposite to the last one for this long: the hand's return (s)", 0, 10)
       .param(&Params::max_gap_s, "max_gap_s", "a gap without fingertip this long breaks the track",
              0, 10)
+      .param(&Params::max_step, "max_step",
+             "a step between two samples longer than this fraction of the region side is a lost "
+             "track, not a motion: the track restarts there (0 = off)",
+             0, 10)
       .param(&Params::ref_width, "ref_width", "scale without a region: width (px)", 1, 1e5)
       .param(&Params::ref_height, "ref_height", "scale without a region: height (px)", 1, 1e5)
       .example(
@@ -53,12 +57,16 @@ void SwipeDetector::process(ProcessContext& ctx) {
     return;
   }
   if (!track_.empty() && t - track_.back().t > p_.max_gap_s) track_.clear();
+  const double w = region ? region->width() : p_.ref_width;
+  const double h = region ? region->height() : p_.ref_height;
+  if (!track_.empty() && p_.max_step > 0) {
+    const cv::Point2f step = tip->point - track_.back().p;
+    if (std::abs(step.x) > p_.max_step * w || std::abs(step.y) > p_.max_step * h) track_.clear();
+  }
   track_.push_back({t, tip->point});
   while (track_.size() > 1 && t - track_.front().t > p_.window_s) track_.pop_front();
   if (track_.size() < 2 || t - last_event_t_ < p_.refractory_s) return;
 
-  const double w = region ? region->width() : p_.ref_width;
-  const double h = region ? region->height() : p_.ref_height;
   // Normalised so that 1 = the region's side: a swipe's size, not its pixels, decides.
   const cv::Point2f net = track_.back().p - track_.front().p;
   const double nx = net.x / w, ny = net.y / h;

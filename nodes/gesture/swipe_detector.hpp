@@ -14,11 +14,14 @@
 // the last event within return_suppress_s is taken for that return stroke and dropped (off by
 // default: on the synthetic swipes, 1.2 s cut stray events from 7 to 4 but lost 2 of 24 swipes,
 // suppressed after an unsuppressed stray).
-// A gap without fingertip longer than max_gap_s, or a tip outside the region, clears the track.
+// A gap without fingertip longer than max_gap_s, or a tip outside the region, clears the track;
+// so does, with max_step > 0, a jump between two samples longer than max_step x the region's side
+// along either axis: a finger does not cross a large part of the view in one frame, a detector
+// switching to another skin blob does (a real-video false alarm otherwise).
 //
 // Inputs: tip (Fingertip), region (optional ScreenQuad)   Outputs: event (SwipeEvent)
 // Parameters: window_s, min_displacement, dominance, straightness, refractory_s,
-//   return_suppress_s, max_gap_s,
+//   return_suppress_s, max_gap_s, max_step,
 //   ref_width, ref_height
 //
 //   - id: swipe
@@ -43,6 +46,7 @@ struct SwipeDetectorParams {
   double refractory_s = 0.4;
   double return_suppress_s = 0;
   double max_gap_s = 0.15;
+  double max_step = 0;
   double ref_width = 640, ref_height = 480;
 };
 

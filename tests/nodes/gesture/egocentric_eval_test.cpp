@@ -27,6 +27,15 @@ TEST(EgocentricEval, QuickRunMeetsConservativeThresholds) {
   EXPECT_LE(m.at("screen_corner_error_px.median").value, 5.0);
   EXPECT_LE(m.at("fingertip_error_px.median").value, 8.0);
   EXPECT_GE(m.at("fingertip_detection_rate").value, 0.6);
+  // Real TI1K images (when ../shared/data is there): the adaptive skin mask and the pad centre.
+  if (m.count("fingertip_error_px.ti1k_median")) {
+    EXPECT_LE(m.at("fingertip_error_px.ti1k_median").value, 20.0);
+    EXPECT_GE(m.at("fingertip_error_px.ti1k_within_20px").value, 0.6);
+    // The held-out half does not fall apart against the half the parameters were chosen on.
+    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_odd"));
+    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_even"));
+    EXPECT_LE(m.at("fingertip_error_px.ti1k_median_odd").value, 20.0);
+  }
 }
 
 TEST(EgocentricEval, RealGraphSitsNextToTheGraph) {

@@ -97,6 +97,16 @@ TEST(SwipeDetector, ATipOutsideTheRegionBreaksTheTrack) {
   EXPECT_TRUE(run_track(swipe({500, 450}, {330, 450}, 0.3), 3).empty());
 }
 
+TEST(SwipeDetector, AJumpLongerThanMaxStepIsALostTrackNotASwipe) {
+  // The tip sits on one blob, then the detector switches to another 0.5 of the width away.
+  auto jump = [](double t) { return cv::Point2f(t < 1 ? 500.f : 300.f, 270.f); };
+  EXPECT_EQ(run_track(jump, 2), std::vector<std::string>{"left"});  // a 1-frame "swipe"
+  EXPECT_TRUE(run_track(jump, 2, "max_step: 0.15").empty());
+  // A real swipe moves 0.42 of the width in 0.3 s: about 0.05 per frame, under max_step.
+  EXPECT_EQ(run_track(swipe({500, 270}, {330, 275}, 0.3), 3, "max_step: 0.15"),
+            std::vector<std::string>{"left"});
+}
+
 TEST(SwipeOverlay, DrawsRegionTipAndEvent) {
   cv::Mat img(600, 800, CV_8UC3, cv::Scalar(0, 0, 0));
   hf::NodeRunner r("type: swipe_overlay");
