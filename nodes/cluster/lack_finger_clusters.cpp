@@ -26,6 +26,9 @@ NodeSpec FingerClustering::spec() {
       .param(&Params::tip_max_px, "tip_max_px", "a tip is on a cluster within this distance", 0,
              100)
       .parallel()
+      .param(&Params::split_merged, "split_merged",
+             "a cluster holding several tips is split among them by angle around the palm centre "
+             "(false: it keeps its furthest tip)")
       .example(
           "- id: clusters\n  type: lack_finger_clusters\n"
           "  inputs: { segment: morph.segment, palm: palm.palm, tips: tips.tips }\n"
@@ -62,8 +65,8 @@ void FingerClustering::process(ProcessContext& ctx) {
     else
       members[label[i]].emplace_back(cvRound(pts[i].x), cvRound(pts[i].y));
   }
-  // Each tip goes to the cluster with the nearest member; a cluster keeps its furthest tip.
-  std::vector<int> tip_of(n, -1);
+  // Each tip goes to the cluster with the nearest member.
+  std::vector<std::vector<int>> tips_of(n);
   const float max2 =
       static_cast<float>(p_.tip_max_px * p_.tip_max_px) + static_cast<float>(p_.stride * p_.stride);
   const auto palm_dist = [&](cv::Point2f t) { return cv::norm(t - palm->center); };
@@ -76,17 +79,46 @@ void FingerClustering::process(ProcessContext& ctx) {
         const float d = (q.x - tip.x) * (q.x - tip.x) + (q.y - tip.y) * (q.y - tip.y);
         if (d <= best_d) best_d = d, best = c;
       }
-    if (best < 0) continue;
-    if (tip_of[best] < 0 || palm_dist(tip) > palm_dist(tips->tips[tip_of[best]]))
-      tip_of[best] = static_cast<int>(t);
+    if (best >= 0) tips_of[best].push_back(static_cast<int>(t));
+  }
+  // Fingers pressed together form one cluster with several tips: with `split_merged` its pixels
+  // are shared out by their angle around the palm centre (fingers are radial) to the nearest
+  // tip's; otherwise the cluster keeps its furthest tip.
+  const auto angle = [&](cv::Point2f q) {
+    return std::atan2(q.y - palm->center.y, q.x - palm->center.x);
+  };
+  std::vector<std::vector<cv::Point>> part_of_tip(tips->tips.size());
+  for (int c = 0; c < n; ++c) {
+    const std::vector<int>& ts = tips_of[c];
+    if (ts.empty()) continue;
+    if (ts.size() == 1 || !p_.split_merged) {
+      int keep = ts[0];
+      for (int t : ts)
+        if (palm_dist(tips->tips[t]) > palm_dist(tips->tips[keep])) keep = t;
+      part_of_tip[keep] = std::move(members[c]);
+      continue;
+    }
+    std::vector<double> ta;
+    for (int t : ts) ta.push_back(angle(tips->tips[t]));
+    for (const cv::Point& q : members[c]) {
+      const double a = angle(cv::Point2f(q));
+      size_t best = 0;
+      double bd = 1e9;
+      for (size_t i = 0; i < ts.size(); ++i) {
+        double d = std::abs(a - ta[i]);
+        if (d > CV_PI) d = 2 * CV_PI - d;
+        if (d < bd) bd = d, best = i;
+      }
+      part_of_tip[ts[best]].push_back(q);
+    }
   }
   // In tip order, so the output follows the hull like the tips.
-  for (size_t t = 0; t < tips->tips.size(); ++t)
-    for (int c = 0; c < n; ++c) {
-      if (tip_of[c] != static_cast<int>(t)) continue;
-      if (static_cast<int>(members[c].size()) * p_.stride * p_.stride < p_.min_pixels) continue;
-      out.clusters.push_back({std::move(members[c]), tips->tips[t], tips->depth_mm[t]});
-    }
+  for (size_t t = 0; t < tips->tips.size(); ++t) {
+    std::vector<cv::Point>& pts_t = part_of_tip[t];
+    if (pts_t.empty()) continue;
+    if (static_cast<int>(pts_t.size()) * p_.stride * p_.stride < p_.min_pixels) continue;
+    out.clusters.push_back({std::move(pts_t), tips->tips[t], tips->depth_mm[t]});
+  }
   ctx.emit("clusters", std::move(out));
 }
 

@@ -2,13 +2,14 @@
 // the palm disc (radius x `cut_factor`) is cut out of the hand mask, the remaining pixels are
 // clustered with DBSCAN (Algorithms 1-3, grid-indexed: nodes/cluster/dbscan.hpp) and each
 // fingertip is assigned to the cluster it lies on. Clusters without a tip (the wrist, palm
-// corners, noise) and small clusters are dropped; a cluster holding several tips keeps the one
-// furthest from the palm.
+// corners, noise) and small clusters are dropped; a cluster holding several tips (fingers pressed
+// together) is split among them by the angle of its pixels around the palm centre
+// (`split_merged`; otherwise it keeps the tip furthest from the palm).
 //
 // Inputs: segment (HandSegment), palm (PalmCircle), tips (FingertipSet)
 // Outputs: clusters (FingerClusters, in tip order)
 // Parameters: eps (px), min_pts, stride (cluster every stride-th pixel in x and y), cut_factor,
-//   min_pixels, tip_max_px (how far a tip may be from its cluster)
+//   min_pixels, tip_max_px (how far a tip may be from its cluster), split_merged
 //
 //   - id: clusters
 //     type: lack_finger_clusters
@@ -28,6 +29,7 @@ struct FingerClustersParams {
   double cut_factor = 1.15;
   int min_pixels = 15;
   double tip_max_px = 6;
+  bool split_merged = true;
 };
 
 class FingerClustering final : public Node {

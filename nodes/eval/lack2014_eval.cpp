@@ -7,7 +7,12 @@
 //       carries a wrong number (its tip is nearest another true finger's tip), or when a finger the
 //       script shows is reported with its number in less than half of a state's judged frames.
 //       Judged frames: the second half of every held state (the thesis rates the state after each
-//       transition, "until full recovery"); transitions are not judged.
+//       transition, "until full recovery"); transitions are not judged. The progress log names,
+//       per failed state of a repetition, each finger's first wrong frame (which number landed on
+//       which true finger) or how rarely it carried its number.
+//   finger_id_success_every_frame.occlusion_1..4  (no target) the stricter reading beside it: a
+//       repetition also fails on a wrong number in any frame with a hand, transitions and the first
+//       half of each state included.
 //   angle_mae_deg.base/.middle/.top   lateral_bend (Sec. 5.1, Table 5.1): mean |estimate - truth|
 //       of the four fingers' flexion angles over the held frames of all five steps; a frame
 //       without an estimate counts the thesis' hidden-finger angles (85/75/75) as the estimate.
@@ -21,6 +26,7 @@
 #include <map>
 #include <ostream>
 #include <set>
+#include <sstream>
 
 #include "nodes/eval/evaluator.hpp"
 #include "nodes/hand/lack_types.hpp"
@@ -72,17 +78,28 @@ int nearest_true_finger(const GroundTruth& t, cv::Point2f p) {
 }
 
 struct OcclusionStats {
-  int repetitions = 0, successes = 0;
+  int repetitions = 0, successes = 0, strict_successes = 0;
   std::vector<double> tip_err, palm_err;
   int tips_true = 0, tips_found = 0;
 };
 
+std::string digits(unsigned mask) {
+  std::string d;
+  for (int k = 0; k < synth::kFingers; ++k)
+    if (mask >> k & 1u) d += static_cast<char>('0' + k);
+  return d;
+}
+
 // One held state [b, e) of one repetition: true when every judged frame is right.
 bool judge_state(const std::vector<Frame>& fr, size_t b, size_t e, OcclusionStats& s,
-                 std::ostream* log) {
+                 std::ostream* out) {
+  // Why a state failed, one line per finger: its first wrong frame, or how rarely it was numbered.
+  std::ostringstream detail;
+  std::ostream* log = out ? &detail : nullptr;
   const size_t from = b + (e - b) / 2;
   const unsigned shown = fr[b].truth->scripted_visible;
   std::array<int, synth::kFingers> right{};
+  std::array<bool, synth::kFingers> told{};
   bool ok = true;
   for (size_t i = from; i < e; ++i) {
     const GroundTruth& t = *fr[i].truth;
@@ -93,10 +110,16 @@ bool judge_state(const std::vector<Frame>& fr, size_t b, size_t e, OcclusionStat
       if (!nf || !nf->finger[k].visible) continue;
       const int j = nearest_true_finger(t, nf->finger[k].tip);
       if (j != k) {
-        if (ok && log)
-          *log << "  repetition " << t.repetition << " frame " << i << ": finger " << k
-               << " is true finger " << j << " (tip " << nf->finger[k].tip << ", true "
-               << t.fingers[j].joints2d[3] << ", own " << t.fingers[k].joints2d[3] << ")\n";
+        if (!told[k] && log) {
+          *log << "    frame " << i << ": number " << k << " is on ";
+          if (j < 0)
+            *log << "no visible finger";
+          else
+            *log << "true finger " << j << " (tip " << nf->finger[k].tip << ", true "
+                 << t.fingers[j].joints2d[3] << ", own " << t.fingers[k].joints2d[3] << ")";
+          *log << "\n";
+        }
+        told[k] = true;
         ok = false;
         continue;
       }
@@ -108,10 +131,32 @@ bool judge_state(const std::vector<Frame>& fr, size_t b, size_t e, OcclusionStat
   for (int k = 0; k < synth::kFingers; ++k)
     if ((shown >> k & 1u) && 2 * right[k] < static_cast<int>(e - from)) {
       if (log)
-        *log << "  repetition " << fr[b].truth->repetition << " frames " << from << "-" << e
-             << ": finger " << k << " numbered in " << right[k] << " frames\n";
+        *log << "    finger " << k << " carries its number in " << right[k] << " of " << e - from
+             << " judged frames\n";
       ok = false;
     }
+  if (!ok && out)
+    *out << "  repetition " << fr[b].truth->repetition << " state {" << digits(shown)
+         << "} (held frames " << b << "-" << e << ", judged from " << from << "):\n"
+         << detail.str();
+  return ok;
+}
+
+// The stricter reading ("if a single finger is falsely assigned during the procedure, the test
+// is declared as having failed"): no reported finger carries a wrong number in any frame with a
+// hand, transitions and the first half of each state included. Reported beside the protocol.
+std::map<int, bool> judge_every_frame(const std::vector<Frame>& fr) {
+  std::map<int, bool> ok;
+  for (const Frame& f : fr) {
+    if (!f.truth || !f.truth->hand_present) continue;
+    auto [it, fresh] = ok.try_emplace(f.truth->repetition, true);
+    if (!f.fingers) continue;
+    for (int k = 0; k < synth::kFingers; ++k)
+      if (f.fingers->finger[k].visible) {
+        const int j = nearest_true_finger(*f.truth, f.fingers->finger[k].tip);
+        if (j != k) it->second = false;
+      }
+  }
   return ok;
 }
 
@@ -135,6 +180,8 @@ void judge_occlusion(const std::vector<Frame>& fr, OcclusionStats& s, std::ostre
   }
   s.repetitions = static_cast<int>(rep_ok.size());
   for (const auto& [r, ok] : rep_ok) s.successes += ok;
+  const std::map<int, bool> strict = judge_every_frame(fr);
+  for (const auto& [r, ok] : rep_ok) s.strict_successes += ok && strict.count(r) && strict.at(r);
 }
 
 Metrics lack2014_evaluate(const EvalOptions& opts) {
@@ -157,6 +204,9 @@ Metrics lack2014_evaluate(const EvalOptions& opts) {
         s.repetitions ? static_cast<double>(s.successes) / s.repetitions : 0.0, ">= 0.95",
         std::to_string(s.successes) + "/" + std::to_string(s.repetitions) +
             " repetitions; thesis: " + thesis[k - 1]};
+    m["finger_id_success_every_frame." + seq] = {
+        s.repetitions ? static_cast<double>(s.strict_successes) / s.repetitions : 0.0, "",
+        "no wrong number in any frame, transitions included"};
     all.tip_err.insert(all.tip_err.end(), s.tip_err.begin(), s.tip_err.end());
     all.palm_err.insert(all.palm_err.end(), s.palm_err.begin(), s.palm_err.end());
     all.tips_true += s.tips_true;

@@ -21,6 +21,16 @@ double wrap(double a) {
   return a;
 }
 
+// The widest circular gap between the observations' joints around the palm centre (radians).
+double widest_gap(const std::vector<FingerObservation>& obs, const PalmCircle& palm) {
+  std::vector<double> a;
+  for (const FingerObservation& o : obs) a.push_back(angle_of(o.joint, palm));
+  std::sort(a.begin(), a.end());
+  double widest = a.empty() ? 0 : a.front() + 2 * CV_PI - a.back();
+  for (size_t i = 1; i < a.size(); ++i) widest = std::max(widest, a[i] - a[i - 1]);
+  return widest;
+}
+
 NumberedFinger from_obs(const FingerObservation& o) {
   return {true, o.tip, o.joint, o.centroid, o.tip_depth_mm};
 }
@@ -43,6 +53,17 @@ NodeSpec FingerNumbering::spec() {
               {"auto", "left", "right"})
       .param(&Params::lost_frames, "lost_frames", "frames without a palm before forgetting", 0,
              1000)
+      .param(&Params::settle_frames, "settle_frames",
+             "frames after reappearing during which the joint map may still renumber a finger", 0,
+             100)
+      .param(&Params::wrist_sector_deg, "wrist_sector_deg",
+             "clusters within a sector this wide centred on the wrist direction are not fingers "
+             "(degrees; 0: off)",
+             0, 360)
+      .param(&Params::min_wrist_gap_deg, "min_wrist_gap_deg",
+             "an initialisation needs a gap of at least this between two neighbouring fingers' "
+             "joints (the wrist; degrees)",
+             0, 360)
       .example(
           "- id: numbering\n  type: lack_finger_numbering\n"
           "  inputs: { joints: joints.joints, palm: palm.palm }")
@@ -55,6 +76,8 @@ void FingerNumbering::reset() {
   missing_ = 0;
   finger_ = {};
   map_angle_ = {};
+  age_ = {};
+  wrist_angle_ = wrist_half_gap_ = 0;
 }
 
 void FingerNumbering::initialise(const std::vector<FingerObservation>& obs,
@@ -90,9 +113,36 @@ void FingerNumbering::initialise(const std::vector<FingerObservation>& obs,
   for (int k = 0; k < kFingers; ++k) {
     finger_[k] = from_obs(obs[idx[k]]);
     map_angle_[k] = a[idx[k]];
+    age_[k] = p_.settle_frames;
   }
+  // The wrist: the middle of the widest gap, i.e. of the gap between the thumb and the little
+  // finger that does not hold the other fingers.
+  wrist_angle_ = wrap(a[idx[0]] - dir * widest / 2);
+  wrist_half_gap_ = widest / 2;
   direction_ = dir;
   initialised_ = true;
+}
+
+double FingerNumbering::turn_of(const std::vector<FingerObservation>& obs,
+                                const std::array<int, kFingers>& match,
+                                const PalmCircle& palm) const {
+  // Not the thumb: its base joint moves with the thumb itself (its PCA axis turns by tens of
+  // degrees as it flexes and abducts, more than the hand turns between two initialisations).
+  double sx = 0, sy = 0;
+  for (int f = 1; f < kFingers; ++f)
+    if (match[f] >= 0 && age_[f] >= p_.settle_frames) {
+      const double d = wrap(angle_of(obs[match[f]].joint, palm) - map_angle_[f]);
+      sx += std::cos(d), sy += std::sin(d);
+    }
+  return (sx == 0 && sy == 0) ? 0 : std::atan2(sy, sx);
+}
+
+bool FingerNumbering::in_wrist_sector(const FingerObservation& o, const PalmCircle& palm,
+                                      double turn) const {
+  // The thumb's joint swings by tens of degrees with its abduction, so the sector is centred on
+  // the wrist with a fixed width rather than reaching to the fingers at initialisation.
+  const double reach = std::min(p_.wrist_sector_deg * CV_PI / 360, 0.8 * wrist_half_gap_);
+  return reach > 0 && std::abs(wrap(angle_of(o.joint, palm) - (wrist_angle_ + turn))) < reach;
 }
 
 void FingerNumbering::track(const std::vector<FingerObservation>& obs, const PalmCircle& palm) {
@@ -126,20 +176,18 @@ void FingerNumbering::track(const std::vector<FingerObservation>& obs, const Pal
         break;
       }
   }
-  // Reappearing fingers: the joint map, turned as the tracked fingers' joints turned.
+  // A finger that reappeared less than `settle_frames` ago is still emerging (its joint, from
+  // the PCA of a partial cluster, is unreliable): its number is decided again by the joint map.
+  for (int f = 0; f < kFingers; ++f)
+    if (match[f] >= 0 && age_[f] < p_.settle_frames) used[match[f]] = 0, match[f] = -1;
+  // Reappearing fingers: the joint map, turned as the settled fingers' joints turned.
+  const double turn = turn_of(obs, match, palm);
   std::vector<int> hidden, fresh;
   for (int f = 0; f < kFingers; ++f)
     if (match[f] < 0) hidden.push_back(f);
   for (int o = 0; o < n; ++o)
     if (!used[o]) fresh.push_back(o);
   if (!fresh.empty() && !hidden.empty()) {
-    double sx = 0, sy = 0;
-    for (int f = 0; f < kFingers; ++f)
-      if (match[f] >= 0) {
-        const double d = wrap(angle_of(obs[match[f]].joint, palm) - map_angle_[f]);
-        sx += std::cos(d), sy += std::sin(d);
-      }
-    const double turn = (sx == 0 && sy == 0) ? 0 : std::atan2(sy, sx);
     // Try every injective map of the fewer onto the more; keep the cheapest.
     const bool more_fresh = fresh.size() > hidden.size();
     std::vector<int> big = more_fresh ? fresh : hidden;
@@ -166,13 +214,19 @@ void FingerNumbering::track(const std::vector<FingerObservation>& obs, const Pal
   std::vector<int> ids, os;
   for (int f = 0; f < kFingers; ++f)
     if (match[f] >= 0) ids.push_back(f), os.push_back(match[f]);
-  std::sort(os.begin(), os.end(), [&](int x, int y) {
-    const double ax = wrap(angle_of(obs[x].joint, palm) - map_angle_[0]);
-    const double ay = wrap(angle_of(obs[y].joint, palm) - map_angle_[0]);
-    return direction_ > 0 ? ax < ay : ax > ay;
-  });
+  // The angle is measured from the wrist, so that the order has no seam between the thumb and
+  // the little finger.
+  const auto from_wrist = [&](int o) {
+    const double d = wrap(angle_of(obs[o].joint, palm) - (wrist_angle_ + turn)) * direction_;
+    return d < 0 ? d + 2 * CV_PI : d;
+  };
+  std::sort(os.begin(), os.end(), [&](int x, int y) { return from_wrist(x) < from_wrist(y); });
+  std::array<int, kFingers> was{};
+  for (int f = 0; f < kFingers; ++f) was[f] = finger_[f].visible ? age_[f] : -1;
   for (int f = 0; f < kFingers; ++f) finger_[f].visible = false;
   for (size_t i = 0; i < ids.size(); ++i) finger_[ids[i]] = from_obs(obs[os[i]]);
+  for (int f = 0; f < kFingers; ++f)
+    age_[f] = !finger_[f].visible ? 0 : was[f] < 0 ? 1 : std::min(was[f] + 1, p_.settle_frames);
 }
 
 void FingerNumbering::process(ProcessContext& ctx) {
@@ -185,10 +239,29 @@ void FingerNumbering::process(ProcessContext& ctx) {
   missing_ = 0;
   const std::vector<FingerObservation> none;
   const std::vector<FingerObservation>& obs = joints ? joints->fingers : none;
-  if (obs.size() == kFingers)
-    initialise(obs, *palm);
+  // Once the wrist is known, a cluster in its direction (the forearm at the segment's edge) is no
+  // finger, and does not count towards the five of an initialisation.
+  std::vector<FingerObservation> kept;
+  if (initialised_) {
+    // The turn from the settled fingers found again by centroid (Alg. 5 alone).
+    std::array<int, kFingers> near;
+    near.fill(-1);
+    for (int f = 0; f < kFingers; ++f)
+      for (size_t o = 0; o < obs.size() && finger_[f].visible; ++o)
+        if (cv::norm(obs[o].centroid - finger_[f].centroid) < p_.track_px) {
+          near[f] = static_cast<int>(o);
+          break;
+        }
+    const double turn = turn_of(obs, near, *palm);
+    for (const FingerObservation& o : obs)
+      if (!in_wrist_sector(o, *palm, turn)) kept.push_back(o);
+  }
+  const std::vector<FingerObservation>& fingers = initialised_ ? kept : obs;
+  if (fingers.size() == kFingers &&
+      widest_gap(fingers, *palm) >= p_.min_wrist_gap_deg * CV_PI / 180)
+    initialise(fingers, *palm);
   else if (initialised_)
-    track(obs, *palm);
+    track(fingers, *palm);
   NumberedFingers out;
   out.initialised = initialised_;
   out.palm = *palm;

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <set>
 
 #include "core/node_runner.hpp"
@@ -134,6 +136,58 @@ TEST(LackFingerClusters, OneClusterPerFingerWithItsTip) {
   EXPECT_TRUE(r.get<FingerClusters>("clusters")->clusters.empty());
   r.step();
   EXPECT_TRUE(r.output("clusters").empty());
+}
+
+// Two fingers pressed together: one DBSCAN cluster with two tips, shared out by angle.
+TEST(LackFingerClusters, FingersPressedTogetherAreSplitByAngle) {
+  const PalmCircle palm{{200, 200}, 30, 700};
+  HandSegment seg;
+  seg.mask = cv::Mat::zeros(400, 400, CV_8UC1);
+  std::vector<cv::Point> wedge;
+  const double kDeg = CV_PI / 180;
+  for (double a = -105; a <= -75; a += 1)
+    wedge.emplace_back(cvRound(200 + 85 * std::cos(a * kDeg)),
+                       cvRound(200 + 85 * std::sin(a * kDeg)));
+  for (double a = -75; a >= -105; a -= 1)
+    wedge.emplace_back(cvRound(200 + 36 * std::cos(a * kDeg)),
+                       cvRound(200 + 36 * std::sin(a * kDeg)));
+  cv::fillPoly(seg.mask, std::vector<std::vector<cv::Point>>{wedge}, 255);
+  FingertipSet tips;
+  const double tip_deg[2] = {-100, -80};
+  for (double a : tip_deg)
+    tips.tips.emplace_back(static_cast<float>(200 + 84 * std::cos(a * kDeg)),
+                           static_cast<float>(200 + 84 * std::sin(a * kDeg)));
+  tips.depth_mm = {700, 690};
+  const auto run = [&](const std::string& params) {
+    NodeRunner r("type: lack_finger_clusters\nparams: " + params);
+    r.set("segment", seg);
+    r.set("palm", palm);
+    r.set("tips", tips);
+    r.step();
+    return *r.get<FingerClusters>("clusters");
+  };
+  const FingerClusters split = run("{ eps: 2.5, min_pts: 4 }");
+  ASSERT_EQ(split.clusters.size(), 2u);
+  const int total = cv::countNonZero(seg.mask);
+  size_t members = 0;
+  for (int i = 0; i < 2; ++i) {
+    const FingerCluster& c = split.clusters[i];
+    EXPECT_EQ(c.tip, tips.tips[i]);
+    EXPECT_EQ(c.tip_depth_mm, tips.depth_mm[i]);
+    members += c.points.size();
+    // Each pixel is on its tip's side of the wedge's bisector (-90 degrees).
+    for (const cv::Point& q : c.points) {
+      const double a = std::atan2(q.y - 200.0, q.x - 200.0) / kDeg;
+      ASSERT_TRUE(i == 0 ? a <= -90 : a >= -90) << a;
+    }
+    // The halves are equal up to the bisector's own pixels.
+    EXPECT_NEAR(static_cast<double>(c.points.size()), total / 2.0, total * 0.05);
+  }
+  EXPECT_GT(members, static_cast<size_t>(total * 0.95)) << "pixels inside the cut disc aside";
+  const FingerClusters whole = run("{ eps: 2.5, min_pts: 4, split_merged: false }");
+  ASSERT_EQ(whole.clusters.size(), 1u);
+  EXPECT_EQ(whole.clusters[0].tip, tips.tips[0]) << "the tip furthest from the palm";
+  EXPECT_EQ(whole.clusters[0].points.size(), members);
 }
 
 }  // namespace

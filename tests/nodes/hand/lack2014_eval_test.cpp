@@ -20,20 +20,26 @@ TEST(Lack2014Eval, QuickRunProducesTheIssueMetricsWithSaneValues) {
   std::ostringstream log;
   opts.log = &log;
   const Metrics m = ev->run(opts);
-  for (const char* name :
-       {"finger_id_success.occlusion_1", "finger_id_success.occlusion_2",
-        "finger_id_success.occlusion_3", "finger_id_success.occlusion_4", "angle_mae_deg.base",
-        "angle_mae_deg.middle", "angle_mae_deg.top", "fingertip_error_px.median",
-        "palm_error_px.median", "false_hand_rate.no_hand"})
+  for (const char* name : {"finger_id_success.occlusion_1", "finger_id_success.occlusion_2",
+                           "finger_id_success.occlusion_3", "finger_id_success.occlusion_4",
+                           "angle_mae_deg.base", "angle_mae_deg.middle", "angle_mae_deg.top",
+                           "fingertip_error_px.median", "palm_error_px.median",
+                           "false_hand_rate.no_hand", "finger_id_success_every_frame.occlusion_1"})
     ASSERT_TRUE(m.count(name)) << name;
   EXPECT_GE(m.at("finger_id_success.occlusion_1").value, 0.5);
   double mean_id = 0;
   for (int k = 1; k <= 4; ++k)
     mean_id += m.at("finger_id_success.occlusion_" + std::to_string(k)).value / 4;
-  EXPECT_GE(mean_id, 0.25);
+  EXPECT_GE(mean_id, 0.75);
   EXPECT_LE(m.at("fingertip_error_px.median").value, 4.0);
   EXPECT_LE(m.at("palm_error_px.median").value, 6.0);
-  EXPECT_GE(m.at("fingertip_detection_rate").value, 0.6);
+  EXPECT_GE(m.at("fingertip_detection_rate").value, 0.85);
+  // The stricter reading can only fail more repetitions.
+  for (int k = 1; k <= 4; ++k) {
+    const std::string seq = "occlusion_" + std::to_string(k);
+    EXPECT_LE(m.at("finger_id_success_every_frame." + seq).value,
+              m.at("finger_id_success." + seq).value);
+  }
   EXPECT_LE(m.at("angle_mae_deg.base").value, 20.0);
   EXPECT_LE(m.at("angle_mae_deg.middle").value, 25.0);
   EXPECT_LE(m.at("angle_mae_deg.top").value, 25.0);

@@ -139,6 +139,72 @@ TEST(LackFingerNumbering, ThumbSideAndReset) {
   EXPECT_FALSE(r.output("fingers").get<NumberedFingers>().initialised);
 }
 
+// A finger still emerging at an ambiguous angle (the thumb coming out from behind the palm nearer
+// the index finger's joint) is renumbered while it settles: it ends as the thumb. Without the
+// settling (settle_frames 0) the first guess sticks, which is what the occlusion runs showed.
+std::string emerging_thumb(int settle_frames) {
+  NodeRunner r("type: lack_finger_numbering\nparams: { settle_frames: " +
+               std::to_string(settle_frames) + " }");
+  const auto step = [&](const BaseJoints& b) {
+    r.set("joints", b);
+    r.set("palm", kPalm);
+    r.step();
+    return visible(r.output("fingers").get<NumberedFingers>());
+  };
+  EXPECT_EQ(step(fingers({0, 1, 2, 3, 4})), "01234");
+  EXPECT_EQ(step(fingers({4})), "4");
+  // -135 degrees (10 from the index finger's -125, 35 from the thumb's -170), then 7 degrees a
+  // frame (6.7 px at the centroid: Alg. 5 tracks it) to the thumb's place.
+  for (double turn = 35; turn > 0; turn -= 7) {
+    BaseJoints b = fingers({4});
+    b.fingers.push_back(obs(0, turn));
+    step(b);
+  }
+  std::string last;
+  for (int i = 0; i < 10; ++i) last = step(fingers({0, 4}));
+  return last;
+}
+
+TEST(LackFingerNumbering, AnEmergingFingerIsRenumberedUntilItSettles) {
+  EXPECT_EQ(emerging_thumb(8), "04");
+  EXPECT_EQ(emerging_thumb(0), "1?04") << "the first guess sticks without settling";
+}
+
+TEST(LackFingerNumbering, AClusterTowardsTheWristIsNoFinger) {
+  NodeRunner r("type: lack_finger_numbering");
+  const auto step = [&](const BaseJoints& b) {
+    r.set("joints", b);
+    r.set("palm", kPalm);
+    r.step();
+    return visible(r.output("fingers").get<NumberedFingers>());
+  };
+  EXPECT_EQ(step(fingers({0, 1, 2, 3, 4})), "01234");
+  // The wrist gap runs from the little finger (-45) to the thumb (190 = -170): its middle is at
+  // 72.5 degrees. A forearm cluster at 80 degrees, 45 px out.
+  FingerObservation forearm = obs(0, 250);
+  BaseJoints b = fingers({0, 4});
+  b.fingers.insert(b.fingers.begin() + 1, forearm);
+  EXPECT_EQ(step(b), "04") << "not numbered, and the order check does not shift the thumb";
+  // Four fingers and the forearm are not five fingers: no re-initialisation.
+  b = fingers({0, 1, 2, 4});
+  b.fingers.push_back(forearm);
+  EXPECT_EQ(step(b), "0124");
+  // Switched off, the forearm takes a hidden finger's number.
+  NodeRunner off("type: lack_finger_numbering\nparams: { wrist_sector_deg: 0 }");
+  off.set("joints", fingers({0, 1, 2, 3, 4}));
+  off.set("palm", kPalm);
+  off.step();
+  b = fingers({0, 4});
+  b.fingers.push_back(forearm);
+  off.set("joints", b);
+  off.set("palm", kPalm);
+  off.step();
+  int numbered = 0;
+  for (const NumberedFinger& f : off.output("fingers").get<NumberedFingers>().finger)
+    numbered += f.visible;
+  EXPECT_EQ(numbered, 3);
+}
+
 NumberedFingers bent_finger(double base_deg, double chord_len_mm, bool invert) {
   // One index finger: joint 40 px above the palm centre at the palm depth, its tip nearer the
   // camera so that the joint -> tip direction is `base_deg` out of the palm plane (or, with the
