@@ -16,6 +16,10 @@
 # concurrently (and so do successive frames).
 # Fingertips are the finger ends along their axes (hand_features tip: apex; the paper's hull-vertex
 # mean: --set features_left.tip=hull_mean --set features_right.tip=hull_mean).
+# The palm centre fills the contour's shallow notches (defects up to defect_depth_px deep, i.e.
+# all but the finger gaps: hand_features notch_fill_px: 20) before the distance transform: shaded
+# skin missed at the palm-wrist junction otherwise pulls the centre towards the fingers (0 = the
+# paper's plain transform).
 # Disparities are refined by patch correlation (points.refine_px: 6; 0 = the paper's feature
 # disparities only). Scenes where a face is larger than the hand: hand_contour select:
 # finger_defects (see nodes/skin/hand_contour.hpp).
@@ -51,11 +55,11 @@ nodes:
   - id: features_left
     type: hand_features
     inputs: { contour: contour_left.contour }
-    params: { defect_depth_px: 20 }
+    params: { defect_depth_px: 20, notch_fill_px: 20 }
   - id: features_right
     type: hand_features
     inputs: { contour: contour_right.contour }
-    params: { defect_depth_px: 20 }
+    params: { defect_depth_px: 20, notch_fill_px: 20 }
   - id: points
     type: stereo_triangulate
     inputs: { left: features_left.features, right: features_right.features,

@@ -20,10 +20,11 @@ Convexity convexity(const std::vector<cv::Point>& contour, double min_depth_px) 
   }
   for (const auto& d : defects) {
     const double depth = d[3] / 256.0;
-    if (depth > min_depth_px) c.deep.push_back({d[0], d[1], d[2], depth});
+    (depth > min_depth_px ? c.deep : c.shallow).push_back({d[0], d[1], d[2], depth});
   }
-  std::sort(c.deep.begin(), c.deep.end(),
-            [](const Defect& a, const Defect& b) { return a.start < b.start; });
+  const auto by_start = [](const Defect& a, const Defect& b) { return a.start < b.start; };
+  std::sort(c.deep.begin(), c.deep.end(), by_start);
+  std::sort(c.shallow.begin(), c.shallow.end(), by_start);
   return c;
 }
 

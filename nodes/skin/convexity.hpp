@@ -16,6 +16,7 @@ struct Defect {
 struct Convexity {
   std::vector<int> hull;  // contour indices of the hull vertices, ascending
   std::vector<Defect> deep;
+  std::vector<Defect> shallow;  // the others (depth > 0), in contour order
 };
 
 Convexity convexity(const std::vector<cv::Point>& contour, double min_depth_px);

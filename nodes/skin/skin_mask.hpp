@@ -2,9 +2,12 @@
 // a pixel is skin when cb_min <= Cb <= cb_max and cr_min <= Cr <= cr_max (77..127, 133..173),
 // followed by the morphological clean-up of Sec. III-B: an opening removes small noise regions and
 // a closing connects adjacent large regions (elliptic kernels; size 0 = skip).
+// route: fused (default) computes Cb/Cr and the threshold in one pass over the pixels in OpenCV's
+// fixed point (bit-identical to cvtColor + inRange) and the opening/closing on a bit-packed mask
+// (64 pixels per word; bit-identical to morphologyEx); route: opencv is the plain OpenCV calls.
 //
 // Inputs: image (Mat 8UC3 BGR)   Outputs: mask (Mat 8UC1, 255 = skin)
-// Parameters: cb_min, cb_max, cr_min, cr_max, open_px, close_px
+// Parameters: cb_min, cb_max, cr_min, cr_max, open_px, close_px, route
 //
 //   - id: skin_left
 //     type: skin_mask
@@ -13,6 +16,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "core/node.hpp"
 
@@ -21,10 +25,16 @@ namespace hf::nodes {
 struct SkinMaskParams {
   int cb_min = 77, cb_max = 127, cr_min = 133, cr_max = 173;
   int open_px = 3, close_px = 7;
+  std::string route = "fused";
 };
 
 // Eq. (1) and the clean-up, outside the node for reuse by tests and other graphs.
 cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p);
+// Eq. (1) alone in one pass (the `fused` route's threshold; 8UC3 in, 8UC1 0/255 out).
+cv::Mat skin_threshold_fused(const cv::Mat& bgr, const SkinMaskParams& p);
+// Opening with an open_px ellipse, then closing with a close_px ellipse (<= 1 = skip), on a
+// bit-packed copy of `mask` (non-zero = set): morphologyEx's result with its default border.
+cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px);
 
 class SkinMask final : public Node {
  public:

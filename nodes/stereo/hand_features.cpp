@@ -27,6 +27,8 @@ NodeSpec HandFeatures::spec() {
              "a tip lies farther than this many palm radii from the palm centre", 0, 100)
       .param(&Params::plateau_px, "plateau_px",
              "palm centre: centroid of the distance values within this of the maximum (px)", 0, 100)
+      .param(&Params::notch_fill_px, "notch_fill_px",
+             "palm centre: fill convexity defects up to this deep (px; 0 = none) first", 0, 1000)
       .param(&Params::closed_middle, "closed_middle",
              "fewer than 3 tips (closed fingers): middle = the finger end farthest from the palm")
       .choice(&Params::tip, "tip",
@@ -39,26 +41,93 @@ NodeSpec HandFeatures::spec() {
       .build();
 }
 
+// The Euclidean distance transform of `fill` (8UC1, 0 = background; outside the image counts as
+// foreground, as in OpenCV) evaluated only at the pixels of `box`, exactly (sqrt of the integer
+// squared distance, as cv::distanceTransform's DIST_MASK_PRECISE): the column distances to the
+// nearest background pixel on all rows, then the lower envelope of parabolas (Felzenszwalb and
+// Huttenlocher) only along the rows of the box. The palm box is a fraction of the contour's
+// bounding box (which holds the arm), so most of the whole-image row pass is saved.
+cv::Mat box_distance_transform(const cv::Mat& fill, cv::Rect box) {
+  const int w = fill.cols, h = fill.rows;
+  constexpr int kFar = 1 << 20;  // no background in the column
+  cv::Mat g(h, w, CV_32S);
+  for (int y = 0; y < h; ++y) {  // downward: distance to the nearest background above or here
+    const uint8_t* f = fill.ptr<uint8_t>(y);
+    int* gr = g.ptr<int>(y);
+    const int* up = y > 0 ? g.ptr<int>(y - 1) : nullptr;
+    for (int x = 0; x < w; ++x) gr[x] = f[x] == 0 ? 0 : (up ? std::min(up[x] + 1, kFar) : kFar);
+  }
+  for (int y = h - 2; y >= 0; --y) {  // upward: or below
+    int* gr = g.ptr<int>(y);
+    const int* down = g.ptr<int>(y + 1);
+    for (int x = 0; x < w; ++x) gr[x] = std::min(gr[x], down[x] + 1);
+  }
+  cv::Mat out(box.size(), CV_32F);
+  std::vector<int> v(w);
+  std::vector<double> z(w + 1);
+  std::vector<int64_t> f2(w);
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const int* gr = g.ptr<int>(y);
+    for (int x = 0; x < w; ++x) f2[x] = int64_t(gr[x]) * gr[x];
+    int k = 0;
+    v[0] = 0;
+    z[0] = -1e300;
+    z[1] = 1e300;
+    for (int q = 1; q < w; ++q) {
+      const auto meet = [&](int p) {  // where the parabolas rooted at p and q intersect
+        return static_cast<double>(f2[q] + int64_t(q) * q - f2[p] - int64_t(p) * p) /
+               (2.0 * (q - p));
+      };
+      double s = meet(v[k]);
+      while (s <= z[k]) s = meet(v[--k]);  // z[0] = -inf stops it
+      ++k;
+      v[k] = q;
+      z[k] = s;
+      z[k + 1] = 1e300;
+    }
+    k = 0;
+    float* o = out.ptr<float>(y - box.y);
+    for (int q = 0; q < box.x + box.width; ++q) {
+      while (z[k + 1] < q) ++k;
+      if (q < box.x) continue;
+      const int64_t d = int64_t(q - v[k]) * (q - v[k]) + f2[v[k]];
+      o[q - box.x] = std::sqrt(static_cast<float>(d));
+    }
+  }
+  return out;
+}
+
 namespace {
 
 // Distance-transform maximum of the filled contour inside `box` (image coordinates).
-void palm_centre(const std::vector<cv::Point>& contour, cv::Rect box, double plateau_px,
-                 HandFeatures2D& f) {
+// `notches`: shallow convexity defects filled up to their hull chord before the transform.
+void palm_centre(const std::vector<cv::Point>& contour, const std::vector<Defect>& notches,
+                 cv::Rect box, double plateau_px, HandFeatures2D& f) {
   const cv::Rect bounds = cv::boundingRect(contour);
   const cv::Rect roi(bounds.x - 1, bounds.y - 1, bounds.width + 2, bounds.height + 2);
   cv::Mat fill = cv::Mat::zeros(roi.size(), CV_8UC1);
-  cv::drawContours(fill, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255),
-                   cv::FILLED, cv::LINE_8, cv::noArray(), 0, -roi.tl());
-  cv::Mat dist;
-  cv::distanceTransform(fill, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::vector<std::vector<cv::Point>> polys{contour};
+  const int n = static_cast<int>(contour.size());
+  for (const Defect& d : notches) {
+    std::vector<cv::Point> piece;  // the contour from the defect's start to its end, closed by
+    for (int i = d.start;; i = (i + 1) % n) {  // the hull chord
+      piece.push_back(contour[i]);
+      if (i == d.end) break;
+    }
+    polys.push_back(std::move(piece));
+  }
+  for (size_t i = 0; i < polys.size(); ++i)
+    cv::drawContours(fill, polys, static_cast<int>(i), cv::Scalar(255), cv::FILLED, cv::LINE_8,
+                     cv::noArray(), 0, -roi.tl());
   cv::Rect search = (box & roi) - roi.tl();
   if (search.area() == 0) search = cv::Rect(0, 0, roi.width, roi.height);
+  const cv::Mat dist = box_distance_transform(fill, search);
   double max_v = 0;
   cv::Point max_p;
-  cv::minMaxLoc(dist(search), nullptr, &max_v, nullptr, &max_p);
+  cv::minMaxLoc(dist, nullptr, &max_v, nullptr, &max_p);
   // The maximum is a plateau on a flat palm; its centroid is stable between the two views, where
   // the argmax alone jumps by pixels (= millimetres of depth).
-  cv::Mat plateau = dist(search) >= static_cast<float>(max_v - plateau_px);
+  cv::Mat plateau = dist >= static_cast<float>(max_v - plateau_px);
   const cv::Moments mo = cv::moments(plateau, true);
   const cv::Point2f centre = mo.m00 > 0 ? cv::Point2f(static_cast<float>(mo.m10 / mo.m00),
                                                       static_cast<float>(mo.m01 / mo.m00))
@@ -197,7 +266,10 @@ HandFeatures2D extract_hand_features(const std::vector<cv::Point>& contour,
   for (const auto& d : c.deep) f.defects.push_back(contour[d.far]);
   const cv::Rect box = f.defects.size() >= 2 ? cv::boundingRect(f.defects) + cv::Size(1, 1)
                                              : cv::boundingRect(contour);
-  palm_centre(contour, box, p.plateau_px, f);
+  std::vector<Defect> notches;
+  for (const Defect& d : c.shallow)
+    if (d.depth <= p.notch_fill_px) notches.push_back(d);
+  palm_centre(contour, notches, box, p.plateau_px, f);
   const int nd = static_cast<int>(c.deep.size());
   for (int k = 0; k < nd; ++k) {
     const int from = c.deep[k].end, to = c.deep[(k + 1) % nd].start;

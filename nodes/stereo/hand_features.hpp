@@ -18,7 +18,14 @@
 //   the box spanned by the convexity points (the defects' farthest points), so the arm is not
 //   taken for the palm (Fig. 4c/d). Fewer than two defects: the whole contour. The maximum is a
 //   plateau on a flat palm; its centroid (values within plateau_px of the maximum) is stable
-//   between the two views, where the argmax alone jumps by pixels (= millimetres of depth).
+//   between the two views, where the argmax alone jumps by pixels (= millimetres of depth). The
+//   transform is evaluated only inside that box (exactly: box_distance_transform).
+// - notch_fill_px (an addition, part of the paper's loosely specified clean-up; 0 = off): before
+//   the transform, convexity defects at most this deep are filled up to their hull chord. Skin
+//   missed in shade (the palm-wrist junction) leaves such shallow notches in the palm's side, and
+//   a notch pushes the distance maximum away from it (towards the fingers). Set it to
+//   defect_depth_px to fill every defect that is not a finger gap. Only the palm centre uses the
+//   filled shape; tips and defects come from the contour as it is.
 // - Labels (needs >= 3 tips): order the tips by angle around the palm centre, starting after the
 //   widest angular gap (the wrist side); the thumb is the end of that sequence with the larger
 //   angular gap to its neighbour (the thumb stands apart from the index finger); the middle
@@ -35,7 +42,7 @@
 //
 // Inputs: contour (HandContour)   Outputs: features (HandFeatures2D; empty when contour is empty)
 // Parameters: defect_depth_px, tip_spread_ratio, tip_distance_ratio, tip, plateau_px,
-//   closed_middle
+//   closed_middle, notch_fill_px
 //
 //   - id: features_left
 //     type: hand_features
@@ -57,6 +64,7 @@ struct HandFeaturesParams {
   std::string tip = "apex";
   double plateau_px = 1.0;
   bool closed_middle = true;
+  double notch_fill_px = 0;
 };
 
 // The finger contour points outside kApexPalmRatio palm radii from the palm centre define the
@@ -75,6 +83,10 @@ cv::Point2f finger_apex(const std::vector<cv::Point>& contour, int from, int to,
 // closed_middle: the middle fingertip of a hand whose fingers touch (see the header block).
 void closed_middle_tip(const std::vector<cv::Point>& contour, cv::Size image,
                        const HandFeaturesParams& p, HandFeatures2D& f);
+// The Euclidean distance transform of `fill` (8UC1, 0 = background) at the pixels of `box` only
+// (32F, box-sized): cv::distanceTransform(DIST_L2, DIST_MASK_PRECISE)(box), for a fraction of
+// the work when the box is small. `fill` needs a background pixel (else all values are "far").
+cv::Mat box_distance_transform(const cv::Mat& fill, cv::Rect box);
 // The features of a contour (exposed for tests and other graphs).
 // `image`: the image size; hull vertices on its border belong to a cut (the arm leaving the
 // image), never to a fingertip ({} = no such check).

@@ -2,9 +2,14 @@
 // 000_..., Sec. III-A, Fig. 2): remap with maps computed once at open() from the calibration
 // (initUndistortRectifyMap with M/D and R1,P1 for the left or R2,P2 for the right camera). One
 // instance per view, so the two views run in parallel.
+// interpolation: linear (colour images) or nearest (a skin mask thresholded on the raw view: a
+// 1-channel remap with maps rounded to the nearest pixel, so the mask stays binary; cheaper than
+// rectifying the colour view when only the mask is needed).
 //
-// Inputs: image (Mat 8UC3, the calibrated size)   Outputs: image (Mat 8UC3, rectified)
-// Parameters: calibration (OpenCV YAML, see calibration_file.hpp for how it is found), view
+// Inputs: image (Mat 8UC3 or 8UC1, the calibrated size)   Outputs: image (Mat, same type,
+// rectified) Parameters: calibration (OpenCV YAML, see calibration_file.hpp for how it is found),
+// view,
+//   interpolation
 //
 //   - id: rect_left
 //     type: stereo_rectify
@@ -22,6 +27,7 @@ namespace hf::nodes {
 struct StereoRectifyParams {
   std::string calibration = "stereo_rig.yml";
   std::string view = "left";
+  std::string interpolation = "linear";
 };
 
 class StereoRectify final : public Node {

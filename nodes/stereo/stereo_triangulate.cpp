@@ -1,6 +1,7 @@
 #include "nodes/stereo/stereo_triangulate.hpp"
 
 #include <cmath>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/mat.hpp"
@@ -19,6 +20,8 @@ NodeSpec StereoTriangulate::spec() {
       .input<HandFeatures2D>("right", "features of the rectified right view")
       .optional_input<cv::Mat>("left_image", "8UC3 rectified left image (for refinement)")
       .optional_input<cv::Mat>("right_image", "8UC3 rectified right image (for refinement)")
+      .optional_input<cv::Mat>("right_raw",
+                               "8UC3 raw right view: rectified here in the rows refinement uses")
       .output<HandFeatures3D>("points", "the three points in the rectified left camera frame (mm)")
       .param(&Params::calibration, "calibration",
              "stereo calibration YAML (Q); relative: first under the run's output folder")
@@ -75,6 +78,8 @@ void StereoTriangulate::open(const NodeEnv& env) {
   cv::Mat q;
   rig.Q.convertTo(q, CV_64F);
   Q_ = cv::Matx44d(q.ptr<double>());
+  cv::initUndistortRectifyMap(rig.M2, rig.D2, rig.R2, rig.P2, rig.size, CV_16SC2, right_map1_,
+                              right_map2_);
 }
 
 void StereoTriangulate::process(ProcessContext& ctx) {
@@ -85,17 +90,23 @@ void StereoTriangulate::process(ProcessContext& ctx) {
   const cv::Point2d pr[3] = {r->palm, r->tips[r->middle], r->tips[r->thumb]};
   const cv::Mat* li = ctx.get<cv::Mat>("left_image");
   const cv::Mat* ri = ctx.get<cv::Mat>("right_image");
+  const cv::Mat* raw = ri ? nullptr : ctx.get<cv::Mat>("right_raw");
   // Grey only in the band of rows the patches use (the features' rows +- the patch), not the
   // whole frame: the same pixels as a full conversion, for a fraction of the work.
   cv::Mat lg, rg;
-  if (p_.refine_px > 0 && li && ri) {
+  if (p_.refine_px > 0 && li && (ri || raw)) {
     check_mat(*li, CV_8UC3, "input 'left_image'");
-    check_mat(*ri, CV_8UC3, "input 'right_image'");
-    if (li->size() != ri->size())
-      throw RuntimeError("inputs 'left_image' and 'right_image' differ in size: " +
-                         describe_mat(*li) + " vs " + describe_mat(*ri));
+    check_mat(ri ? *ri : *raw, CV_8UC3, ri ? "input 'right_image'" : "input 'right_raw'");
+    if (li->size() != (ri ? *ri : *raw).size())
+      throw RuntimeError(
+          std::string("inputs 'left_image' and '") + (ri ? "right_image" : "right_raw") +
+          "' differ in size: " + describe_mat(*li) + " vs " + describe_mat(ri ? *ri : *raw));
+    if (raw && raw->size() != right_map1_.size())
+      throw RuntimeError("input 'right_raw': expected the calibrated size " +
+                         std::to_string(right_map1_.cols) + "x" + std::to_string(right_map1_.rows) +
+                         ", got " + describe_mat(*raw));
     lg = cv::Mat::zeros(li->size(), CV_8UC1);
-    rg = cv::Mat::zeros(ri->size(), CV_8UC1);
+    rg = cv::Mat::zeros(li->size(), CV_8UC1);
     double y0 = 1e9, y1 = -1e9;
     for (const auto& q : pl) {
       y0 = std::min(y0, q.y);
@@ -107,7 +118,14 @@ void StereoTriangulate::process(ProcessContext& ctx) {
     if (r1 > r0) {
       const cv::Range rows(r0, r1);
       cv::cvtColor((*li)(rows, cv::Range::all()), lg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
-      cv::cvtColor((*ri)(rows, cv::Range::all()), rg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
+      if (ri) {
+        cv::cvtColor((*ri)(rows, cv::Range::all()), rg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
+      } else {  // rectify just these rows: remap is per output pixel, so the band is exact
+        cv::Mat band;
+        cv::remap(*raw, band, right_map1_.rowRange(rows), right_map2_.rowRange(rows),
+                  cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+        cv::cvtColor(band, rg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
+      }
     }
   }
   cv::Point3d out[3];

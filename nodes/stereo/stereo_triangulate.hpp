@@ -15,8 +15,13 @@
 // grey image along the same row of the right image, within +-refine_px of the feature disparity
 // (sub-pixel by a parabola through the peak). Fingertip patches are moved inset_ratio palm radii
 // towards the palm centre so they lie on the finger, not on the background behind its tip.
+// right_raw (instead of right_image): the raw (distorted) right view; only the band of rows the
+// patches use is rectified, with the calibration's maps (the same pixels as stereo_rectify's), so
+// a graph that thresholds the right view's skin before rectifying (stereo_rectify interpolation:
+// nearest on the mask) need not rectify the whole right colour image.
 //
-// Inputs: left, right (HandFeatures2D), left_image, right_image (Mat 8UC3 rectified, optional)
+// Inputs: left, right (HandFeatures2D), left_image, right_image (Mat 8UC3 rectified, optional),
+//   right_raw (Mat 8UC3 raw right view, optional)
 // Outputs: points (HandFeatures3D)
 // Parameters: calibration, max_row_diff_px, min_hand_mm, max_hand_mm, refine_px, patch_px,
 //   inset_ratio
@@ -63,6 +68,7 @@ class StereoTriangulate final : public Node {
  private:
   Params p_;
   cv::Matx44d Q_;
+  cv::Mat right_map1_, right_map2_;  // the right view's rectification maps (for right_raw)
 };
 
 }  // namespace hf::nodes

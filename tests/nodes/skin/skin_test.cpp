@@ -4,6 +4,7 @@
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
+#include "nodes/skin/skin_mask.hpp"
 #include "nodes/stereo/stereo_types.hpp"
 
 namespace hf {
@@ -51,6 +52,74 @@ TEST(SkinMask, ParametersMoveTheThresholdAndCleanUpRemovesSpecks) {
   tight.set("image", img);
   tight.step();
   EXPECT_EQ(tight.output("mask").get<cv::Mat>().at<uchar>(50, 50), 0);
+}
+
+// The fused threshold against cvtColor + inRange on every 24-bit colour, for the paper's ranges,
+// this graph's, ranges touching 0 and 255 (saturated Cb/Cr) and an empty one: no difference.
+TEST(SkinMask, FusedThresholdEqualsOpenCvOnEveryColour) {
+  cv::Mat all(4096, 4096, CV_8UC3);
+  for (int i = 0; i < (1 << 24); ++i) {
+    uchar* p = all.ptr<uchar>() + 3 * static_cast<size_t>(i);
+    p[0] = static_cast<uchar>(i & 255);
+    p[1] = static_cast<uchar>((i >> 8) & 255);
+    p[2] = static_cast<uchar>(i >> 16);
+  }
+  cv::Mat ycrcb;
+  cv::cvtColor(all, ycrcb, cv::COLOR_BGR2YCrCb);
+  const cv::Vec4i ranges[] = {{77, 127, 133, 173}, {108, 127, 133, 173}, {0, 255, 0, 255},
+                              {0, 10, 245, 255},   {128, 128, 128, 128}, {200, 210, 20, 30}};
+  for (const cv::Vec4i& r : ranges) {
+    nodes::SkinMaskParams p;
+    p.cb_min = r[0], p.cb_max = r[1], p.cr_min = r[2], p.cr_max = r[3];
+    cv::Mat want;
+    cv::inRange(ycrcb, cv::Scalar(0, r[2], r[0]), cv::Scalar(255, r[3], r[1]), want);
+    const cv::Mat got = nodes::skin_threshold_fused(all, p);
+    EXPECT_EQ(cv::countNonZero(got != want), 0) << r;
+  }
+}
+
+// The bit-packed opening/closing against morphologyEx: random masks of odd sizes (words cut
+// mid-way, fewer than 64 columns, one row) and densities, odd and even kernels up to 51, and
+// skin masks of synthetic-stereo frames; the whole node equals the opencv route.
+TEST(SkinMask, BitPackedOpenCloseEqualsMorphologyEx) {
+  cv::RNG rng(11);
+  const cv::Size sizes[] = {{640, 480}, {67, 45}, {130, 1}, {1, 30}, {129, 64}, {200, 150}};
+  const int kernels[][2] = {{13, 9}, {3, 7}, {0, 5}, {6, 0}, {51, 2}, {4, 25}, {1, 1}};
+  for (const cv::Size s : sizes)
+    for (double density : {0.3, 0.7, 0.95}) {
+      cv::Mat noise(s, CV_32F), mask;
+      rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+      cv::blur(noise, noise, {5, 5});  // blobs, not only salt and pepper
+      mask = (noise < density * 0.6 + 0.2);
+      for (const auto& k : kernels) {
+        cv::Mat want = mask.clone();
+        if (k[0] > 1)
+          cv::morphologyEx(want, want, cv::MORPH_OPEN,
+                           cv::getStructuringElement(cv::MORPH_ELLIPSE, {k[0], k[0]}));
+        if (k[1] > 1)
+          cv::morphologyEx(want, want, cv::MORPH_CLOSE,
+                           cv::getStructuringElement(cv::MORPH_ELLIPSE, {k[1], k[1]}));
+        const cv::Mat got = nodes::binary_open_close(mask, k[0], k[1]);
+        ASSERT_EQ(got.size(), s);
+        EXPECT_EQ(cv::countNonZero(got != want), 0)
+            << s << " density " << density << " kernels " << k[0] << "," << k[1];
+      }
+    }
+  NodeRunner cam("type: synthetic_stereo\nparams: { sequence: palm_pose }");
+  for (int f = 0; f < 3; ++f) {
+    cam.step();
+    for (const char* view : {"left", "right"}) {
+      const cv::Mat& img = cam.output(view).get<cv::Mat>();
+      nodes::SkinMaskParams fused, plain;
+      fused.cb_min = plain.cb_min = 108;
+      fused.open_px = plain.open_px = 13;
+      fused.close_px = plain.close_px = 9;
+      plain.route = "opencv";
+      const cv::Mat a = nodes::skin_mask_ycbcr(img, fused), b = nodes::skin_mask_ycbcr(img, plain);
+      EXPECT_GT(cv::countNonZero(b), 1000);
+      EXPECT_EQ(cv::countNonZero(a != b), 0) << "frame " << f << " " << view;
+    }
+  }
 }
 
 TEST(SkinMask, WrongTypeEmptyInputAndBadRange) {

@@ -6,6 +6,7 @@
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
+#include "nodes/skin/skin_mask.hpp"
 #include "nodes/stereo/hand_features.hpp"
 #include "nodes/stereo/stereo_triangulate.hpp"
 #include "nodes/stereo/stereo_types.hpp"
@@ -118,6 +119,96 @@ TEST(HandFeatures, PalmCentreIgnoresAThickArm) {
   EXPECT_TRUE(f.palm_box.contains(cv::Point(f.palm)));
 }
 
+// box_distance_transform against cv::distanceTransform (DIST_MASK_PRECISE) on random blob masks of
+// odd sizes (single rows and columns), boxes inside, on the border and the whole image.
+TEST(HandFeatures, BoxDistanceTransformEqualsOpenCvs) {
+  cv::RNG rng(5);
+  const cv::Size sizes[] = {{208, 355}, {1, 1}, {37, 1}, {1, 23}, {64, 64}, {301, 97}};
+  for (const cv::Size s : sizes)
+    for (double level : {0.35, 0.5, 0.62}) {
+      cv::Mat noise(s, CV_32F);
+      rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+      cv::blur(noise, noise, {9, 9});
+      cv::Mat fill = noise < level;
+      // At least one background pixel (without any, both give "far", in different numbers).
+      fill.at<uchar>(rng.uniform(0, s.height), rng.uniform(0, s.width)) = 0;
+      cv::Mat want;
+      cv::distanceTransform(fill, want, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+      const cv::Rect boxes[] = {{0, 0, s.width, s.height},
+                                {s.width / 3, s.height / 4, (s.width + 1) / 2, (s.height + 1) / 2},
+                                {s.width - 1, 0, 1, s.height}};
+      for (const cv::Rect& b : boxes) {
+        const cv::Mat got = nodes::box_distance_transform(fill, b);
+        ASSERT_EQ(got.size(), b.size());
+        double err = 0;
+        cv::minMaxLoc(cv::abs(got - want(b)), nullptr, &err);
+        EXPECT_LE(err, 1e-4) << s << " level " << level << " box " << b;
+      }
+    }
+}
+
+// The palm centre from the in-box transform equals the one from OpenCV's transform of the whole
+// filled contour (searched in the same box, same plateau rule), for the drawn hand, the hand
+// with a thick arm, and a disk with two deep notches whose defects span a tiny box (the inscribed
+// circle reaches far beyond it).
+TEST(HandFeatures, PalmCentreEqualsTheWholeContoursTransform) {
+  std::vector<cv::Mat> masks{draw_hand().mask, draw_hand(true).mask};
+  masks.push_back(draw_hand().mask.clone());
+  cv::rectangle(masks.back(), cv::Point(240, 380), cv::Point(400, 479), 255, cv::FILLED);
+  cv::Mat disk = cv::Mat::zeros(480, 640, CV_8UC1);
+  cv::circle(disk, {320, 240}, 150, 255, cv::FILLED);
+  cv::rectangle(disk, cv::Point(300, 60), cv::Point(304, 236), 0, cv::FILLED);
+  cv::rectangle(disk, cv::Point(336, 60), cv::Point(340, 236), 0, cv::FILLED);
+  masks.push_back(disk);
+  for (size_t i = 0; i < masks.size(); ++i) {
+    const std::vector<cv::Point> c = contour_of(masks[i]).points;
+    const HandFeatures2D f = nodes::extract_hand_features(c, {}, masks[i].size());
+    ASSERT_GE(f.defects.size(), 2u) << i;
+    cv::Mat fill = cv::Mat::zeros(masks[i].size(), CV_8UC1), dist;
+    cv::drawContours(fill, std::vector<std::vector<cv::Point>>{c}, 0, 255, cv::FILLED);
+    cv::distanceTransform(fill, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    const cv::Rect box = f.palm_box & cv::Rect(0, 0, fill.cols, fill.rows);
+    double max_v = 0;
+    cv::minMaxLoc(dist(box), nullptr, &max_v);
+    const cv::Moments mo = cv::moments(dist(box) >= static_cast<float>(max_v - 1.0), true);
+    const cv::Point2f want(static_cast<float>(box.x + mo.m10 / mo.m00),
+                           static_cast<float>(box.y + mo.m01 / mo.m00));
+    EXPECT_NEAR(f.palm_radius, max_v, 1e-4) << i;
+    EXPECT_LT(cv::norm(f.palm - want), 1e-3) << i << " " << f.palm << " vs " << want;
+    if (i == 3) {
+      EXPECT_GT(max_v, box.height / 2.0 + 10) << "the construction does what the test needs";
+    }
+  }
+}
+
+// A shallow notch in the palm's side (skin missed in shade at the palm-wrist junction) pulls the
+// distance maximum away from it; notch_fill_px fills such defects up to their hull chord first,
+// which puts the palm centre back where the notch-free hand has it. Finger gaps (deeper) stay.
+TEST(HandFeatures, NotchFillUndoesAShallowPalmNotch) {
+  // A palm disk; the notched copy has a 12 px bite out of its left side.
+  cv::Mat clean = cv::Mat::zeros(480, 640, CV_8UC1);
+  cv::circle(clean, {320, 240}, 80, 255, cv::FILLED);
+  cv::Mat notched = clean.clone();
+  cv::circle(notched, {240, 240}, 12, 0, cv::FILLED);
+  nodes::HandFeaturesParams p;
+  const HandFeatures2D ref = nodes::extract_hand_features(contour_of(clean).points, p, {});
+  const HandFeatures2D bad = nodes::extract_hand_features(contour_of(notched).points, p, {});
+  p.notch_fill_px = 20;
+  const HandFeatures2D fixed = nodes::extract_hand_features(contour_of(notched).points, p, {});
+  ASSERT_GT(bad.palm.x - ref.palm.x, 3.0) << "the notch must push the plain palm centre away";
+  EXPECT_LT(cv::norm(fixed.palm - ref.palm), 1.0) << fixed.palm << " vs " << ref.palm;
+  EXPECT_NEAR(fixed.palm_radius, ref.palm_radius, 1.5);
+  // Finger gaps are deeper than notch_fill_px: the drawn hand's features do not change.
+  const DrawnHand h = draw_hand();
+  const HandFeatures2D a =
+      nodes::extract_hand_features(contour_of(h.mask).points, {}, h.mask.size());
+  const HandFeatures2D b =
+      nodes::extract_hand_features(contour_of(h.mask).points, p, h.mask.size());
+  EXPECT_EQ(a.defects.size(), b.defects.size());
+  EXPECT_EQ(a.tips.size(), b.tips.size());
+  EXPECT_LT(cv::norm(a.palm - b.palm), 1.5);
+}
+
 // Fingers held together (the STB frame): four parallel touching fingers over the palm, the middle
 // the longest, the thumb folded away. No gap is a deep defect, so fewer than three tips are found;
 // closed_middle labels the middle fingertip alone (and only with the rule on).
@@ -188,12 +279,47 @@ TEST(StereoRectify, EqualsDirectRemapAndChecksItsInput) {
     EXPECT_EQ(cv::norm(r.output("image").get<cv::Mat>(), want, cv::NORM_INF), 0) << view;
     r.set("image", cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(0)));
     EXPECT_THROW(r.step(), RuntimeError);
-    r.set("image", cv::Mat(480, 640, CV_8UC1, cv::Scalar::all(0)));
+    r.set("image", cv::Mat(480, 640, CV_16UC1, cv::Scalar::all(0)));
     EXPECT_THROW(r.step(), RuntimeError);
   }
   NodeRunner missing("type: stereo_rectify\nparams: { calibration: /nonexistent/rig.yml }");
   missing.set("image", img);
   EXPECT_THROW(missing.step(), RuntimeError);
+}
+
+// interpolation: nearest on a skin mask of the raw view = remap with the maps rounded to the
+// nearest pixel (binary stays binary).
+TEST(StereoRectify, NearestMaskEqualsRoundedRemap) {
+  const synth::StereoRig rig = synth::make_stereo_rig(60);
+  const fs::path d = rig_dir(rig);
+  NodeRunner cam("type: synthetic_stereo\nparams: { sequence: palm_pose }");
+  NodeRunner nearest(
+      "type: stereo_rectify\nparams: { calibration: rig.yml, view: right, interpolation: "
+      "nearest }");
+  nearest.set_out_dir(d);
+  cv::Mat mx, my;
+  cv::initUndistortRectifyMap(rig.M2, rig.D2, rig.R2, rig.P2, rig.size, CV_32FC1, mx, my);
+  nodes::SkinMaskParams sp;
+  sp.cb_min = 108, sp.open_px = 13, sp.close_px = 9;
+  for (int f = 0; f < 40; ++f) {
+    cam.step();
+    if (f % 10) continue;
+    const cv::Mat& raw = cam.output("right").get<cv::Mat>();
+    const cv::Mat raw_mask = nodes::skin_mask_ycbcr(raw, sp);
+    nearest.set("image", raw_mask);
+    nearest.step();
+    const cv::Mat& got = nearest.output("image").get<cv::Mat>();
+    ASSERT_EQ(got.type(), CV_8UC1);
+    cv::Mat want(raw_mask.size(), CV_8UC1);
+    for (int y = 0; y < want.rows; ++y)
+      for (int x = 0; x < want.cols; ++x) {
+        const int sx = cvRound(mx.at<float>(y, x)), sy = cvRound(my.at<float>(y, x));
+        want.at<uchar>(y, x) =
+            sx >= 0 && sy >= 0 && sx < raw.cols && sy < raw.rows ? raw_mask.at<uchar>(sy, sx) : 0;
+      }
+    EXPECT_EQ(cv::countNonZero(got != want), 0) << "frame " << f;
+    EXPECT_EQ(cv::countNonZero((got != 0) & (got != 255)), 0);
+  }
 }
 
 HandFeatures2D features_at(cv::Point2d palm, cv::Point2d middle, cv::Point2d thumb) {
@@ -268,6 +394,56 @@ TEST(StereoTriangulate, PatchRefinementRecoversAKnownShift) {
   EXPECT_NEAR(d, shift, 0.25);
   // Outside the image the feature disparity is kept.
   EXPECT_EQ(nodes::refine_disparity(left, right, {3, 100}, 33, 8, 15), 33);
+}
+
+// right_raw (the raw right view, rectified here only in the rows the patches use) gives exactly
+// what right_image (the whole rectified view) gives; a raw view of the wrong size is an error.
+TEST(StereoTriangulate, RawRightViewEqualsRectifiedRightImage) {
+  const synth::StereoRig rig = synth::make_stereo_rig(60);
+  const fs::path d = rig_dir(rig);
+  NodeRunner cam("type: synthetic_stereo\nparams: { sequence: palm_pose }");
+  cam.step();
+  const cv::Mat raw_l = cam.output("left").get<cv::Mat>().clone();
+  const cv::Mat raw_r = cam.output("right").get<cv::Mat>().clone();
+  cv::Mat m1, m2, rect_l, rect_r;
+  cv::initUndistortRectifyMap(rig.M1, rig.D1, rig.R1, rig.P1, rig.size, CV_16SC2, m1, m2);
+  cv::remap(raw_l, rect_l, m1, m2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::initUndistortRectifyMap(rig.M2, rig.D2, rig.R2, rig.P2, rig.size, CV_16SC2, m1, m2);
+  cv::remap(raw_r, rect_r, m1, m2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  // Feature positions on textured image areas: the refinement then moves them.
+  const HandFeatures2D l = features_at({300, 250}, {310, 150}, {380, 260});
+  const HandFeatures2D r = features_at({270, 251}, {281, 150}, {349, 259});
+  const std::string cfg =
+      "type: stereo_triangulate\nparams: { calibration: rig.yml, refine_px: 6, min_hand_mm: 0, "
+      "max_hand_mm: 10000 }";
+  NodeRunner a(cfg), b(cfg);
+  a.set_out_dir(d);
+  b.set_out_dir(d);
+  a.set("left", l);
+  a.set("right", r);
+  a.set("left_image", rect_l);
+  a.set("right_image", rect_r);
+  a.step();
+  b.set("left", l);
+  b.set("right", r);
+  b.set("left_image", rect_l);
+  b.set("right_raw", raw_r);
+  b.step();
+  const auto* pa = a.get<HandFeatures3D>("points");
+  const auto* pb = b.get<HandFeatures3D>("points");
+  ASSERT_NE(pa, nullptr);
+  ASSERT_NE(pb, nullptr);
+  EXPECT_EQ(pa->disparity_palm, pb->disparity_palm);
+  EXPECT_EQ(pa->disparity_middle, pb->disparity_middle);
+  EXPECT_EQ(pa->disparity_thumb, pb->disparity_thumb);
+  EXPECT_EQ(cv::norm(pa->palm - pb->palm), 0);
+  // The refinement did run (moved some disparity off the features' own), so the rows mattered.
+  EXPECT_TRUE(pa->disparity_palm != 30 || pa->disparity_middle != 29 || pa->disparity_thumb != 31);
+  b.set("left", l);
+  b.set("right", r);
+  b.set("left_image", rect_l);
+  b.set("right_raw", cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(0)));
+  EXPECT_THROW(b.step(), RuntimeError);
 }
 
 }  // namespace
