@@ -1,8 +1,8 @@
 graph: egocentric_swipe_real
 description: >
   graphs/egocentric_swipe_real.yaml with MediaPipe's hand models (plugin plugins/mediapipe_hands)
-  for the fingertip: used by `handflow eval graphs/egocentric_swipe.mediapipe.yaml` for TI1K and
-  EgoGestAR. MediaPipe's static-image mode: the palm detector runs on every frame and the landmark
+  for the fingertip: used by `handflow eval graphs/egocentric_swipe.mediapipe.yaml` for TI1K (the
+  EgoGestAR videos run graphs/egocentric_swipe.mediapipe_real_video.yaml). MediaPipe's static-image mode: the palm detector runs on every frame and the landmark
   node does not track (TI1K is a set of unrelated still images, so no crop is carried from one
   image to the next; each is scored on its own, as tip_raw of the classical chain). Whole image =
   region.

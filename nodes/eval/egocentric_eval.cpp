@@ -24,6 +24,16 @@ std::string real_graph_path(const std::string& graph) {
   return (p.parent_path() / (p.stem().string() + "_real" + p.extension().string())).string();
 }
 
+std::string video_graph_path(const std::string& real_graph) {
+  std::filesystem::path p(real_graph);
+  const auto video = p.parent_path() / (p.stem().string() + "_video" + p.extension().string());
+  return std::filesystem::exists(video) ? video.string() : real_graph;
+}
+
+bool egogestar_tuning(bool is_swipe, const std::string& number, int other_index) {
+  return is_swipe ? number == "1" || number == "2" : other_index % 2 == 0;
+}
+
 namespace {
 
 double median(std::vector<double> v) {
@@ -174,6 +184,12 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
       std::to_string(err_split[1].size()) + " odd-numbered images (held out)"};
 }
 
+EvalOptions video_options(const EvalOptions& opts) {
+  EvalOptions r = real_options(opts);
+  r.graph.graph = video_graph_path(r.graph.graph);
+  return r;
+}
+
 void evaluate_egogestar(const EvalOptions& opts, Metrics& m, std::ostream* log) {
   const auto dir = data_dir() / "hands" / "egogestar";
   if (!std::filesystem::exists(dir)) {
@@ -184,35 +200,52 @@ void evaluate_egogestar(const EvalOptions& opts, Metrics& m, std::ostream* log) 
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.path().extension() == ".mp4") videos.push_back(e.path());
   std::sort(videos.begin(), videos.end());
-  const EvalOptions r = real_options(opts);
-  int swipes = 0, correct = 0, others = 0, alarms = 0;
+  const EvalOptions r = video_options(opts);
+  if (log) *log << "egocentric: EgoGestAR with " << r.graph.graph << '\n';
+  // [0]: all, [1]: tuning split, [2]: held out. Tuning: the swipe videos numbered 1 and 2 and
+  // every other non-swipe video in name order (the first, third, ...); the rest is held out.
+  int swipes[3] = {}, correct[3] = {}, others[3] = {}, alarms[3] = {};
+  int other_index = 0;
   for (const auto& v : videos) {
     const std::string stem = v.stem().string();  // testvideo_<label>_<n>
     const auto a = stem.find('_'), b = stem.rfind('_');
     const std::string label = a == std::string::npos || b <= a ? "" : stem.substr(a + 1, b - a - 1);
     const bool is_swipe = label == "left" || label == "right" || label == "up" || label == "down";
+    const std::string number = b == std::string::npos ? "" : stem.substr(b + 1);
+    const bool tuning = egogestar_tuning(is_swipe, number, is_swipe ? 0 : other_index++);
     const Collected c = run_collect(r, {"camera.uri=" + v.string()}, {"swipe.event"});
     std::vector<std::string> dirs;
     for (const auto& f : c)
       if (const auto* e = get<SwipeEvent>(f, "swipe.event")) dirs.push_back(e->direction);
     if (log) {
-      *log << "egocentric: " << v.filename().string() << ":";
+      *log << "egocentric: " << v.filename().string() << (tuning ? " (tuning):" : " (held out):");
       for (const auto& d : dirs) *log << ' ' << d;
       *log << '\n';
     }
-    if (is_swipe) {
-      ++swipes;
-      correct += dirs.size() == 1 && dirs[0] == label;
-    } else {
-      ++others;
-      alarms += !dirs.empty();
+    for (int k : {0, tuning ? 1 : 2}) {
+      if (is_swipe) {
+        ++swipes[k];
+        correct[k] += dirs.size() == 1 && dirs[0] == label;
+      } else {
+        ++others[k];
+        alarms[k] += !dirs.empty();
+      }
     }
   }
-  m["swipe_accuracy.egogestar"] = {swipes ? static_cast<double>(correct) / swipes : std::nan(""),
-                                   ">= 0.9", std::to_string(swipes) + " swipe videos"};
-  m["swipe_false_alarm_rate.egogestar"] = {
-      others ? static_cast<double>(alarms) / others : std::nan(""), "<= 0.15",
-      std::to_string(others) + " non-swipe videos"};
+  const char* suffix[3] = {"", "_tuning", "_heldout"};
+  const char* what[3] = {"", " (tuning split)", " (held out)"};
+  for (int k = 0; k < 3; ++k) {
+    m[std::string("swipe_accuracy.egogestar") + suffix[k]] = {
+        swipes[k] ? static_cast<double>(correct[k]) / swipes[k] : std::nan(""),
+        k == 0 ? ">= 0.9" : "",
+        std::to_string(correct[k]) + " of " + std::to_string(swipes[k]) + " swipe videos" +
+            what[k]};
+    m[std::string("swipe_false_alarm_rate.egogestar") + suffix[k]] = {
+        others[k] ? static_cast<double>(alarms[k]) / others[k] : std::nan(""),
+        k == 0 ? "<= 0.15" : "",
+        std::to_string(alarms[k]) + " of " + std::to_string(others[k]) + " non-swipe videos" +
+            what[k]};
+  }
 }
 
 Metrics egocentric_evaluate(const EvalOptions& opts) {

@@ -16,7 +16,11 @@
 //   (the even-numbered images, on which the real graph's parameters were chosen) and
 //   .ti1k_median_odd (the odd-numbered ones, held out); swipe_accuracy.egogestar (videos
 //   testvideo_{left,right,up,down}_*: exactly one event, the labelled one) and
-//   swipe_false_alarm_rate.egogestar (the other videos with any event).
+//   swipe_false_alarm_rate.egogestar (the other videos with any event), on all videos and split
+//   into _tuning (swipe videos *_1 and *_2, and every other non-swipe video in name order: the
+//   set on which swipe parameters of the real graphs may be chosen) and _heldout (the rest).
+//   The videos run graphs/<name>_real_video.yaml when it exists (a tracking video chain), else
+//   graphs/<name>_real.yaml.
 // Node ids used: camera, roi, tip, tip_raw, swipe.
 #pragma once
 
@@ -27,5 +31,14 @@ namespace hf::eval {
 // The real-data variant of a graph file: "x/egocentric_swipe.yaml" ->
 // "x/egocentric_swipe_real.yaml".
 std::string real_graph_path(const std::string& graph);
+
+// The graph the EgoGestAR videos run: "x/a_real.yaml" -> "x/a_real_video.yaml" when that file
+// exists, else the argument.
+std::string video_graph_path(const std::string& real_graph);
+
+// The EgoGestAR tuning split: a swipe video (testvideo_<dir>_<number>) when numbered 1 or 2; a
+// non-swipe video when it is the first, third, ... (other_index 0, 2, ...) of the non-swipe
+// videos in name order.
+bool egogestar_tuning(bool is_swipe, const std::string& number, int other_index);
 
 }  // namespace hf::eval

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "core/registry.hpp"
 #include "nodes/gesture/gesture_types.hpp"
@@ -34,6 +35,12 @@ NodeSpec SwipeDetector::spec() {
              "a step between two samples longer than this fraction of the region side is a lost "
              "track, not a motion: the track restarts there (0 = off)",
              0, 10)
+      .param(&Params::settle_s, "settle_s",
+             "judge a stroke only once it is over: the tip at rest this long, or lost (s; 0 = "
+             "judge while moving)",
+             0, 10)
+      .param(&Params::rest, "rest",
+             "at rest: within this fraction of the region side over settle_s", 0, 1)
       .param(&Params::ref_width, "ref_width", "scale without a region: width (px)", 1, 1e5)
       .param(&Params::ref_height, "ref_height", "scale without a region: height (px)", 1, 1e5)
       .example(
@@ -44,42 +51,26 @@ NodeSpec SwipeDetector::spec() {
 
 void SwipeDetector::reset() {
   track_.clear();
+  settled_ = false;
   last_direction_.clear();
   last_event_t_ = -1e9;
 }
 
-void SwipeDetector::process(ProcessContext& ctx) {
-  const double t = ctx.timestamp().media_time_s;
-  const auto* tip = ctx.get<Fingertip>("tip");
-  const auto* region = ctx.get<ScreenQuad>("region");
-  if (!tip || (region && !region->contains(tip->point))) {
-    if (!track_.empty() && t - track_.back().t > p_.max_gap_s) track_.clear();
-    return;
-  }
-  if (!track_.empty() && t - track_.back().t > p_.max_gap_s) track_.clear();
-  const double w = region ? region->width() : p_.ref_width;
-  const double h = region ? region->height() : p_.ref_height;
-  if (!track_.empty() && p_.max_step > 0) {
-    const cv::Point2f step = tip->point - track_.back().p;
-    if (std::abs(step.x) > p_.max_step * w || std::abs(step.y) > p_.max_step * h) track_.clear();
-  }
-  track_.push_back({t, tip->point});
-  while (track_.size() > 1 && t - track_.front().t > p_.window_s) track_.pop_front();
-  if (track_.size() < 2 || t - last_event_t_ < p_.refractory_s) return;
-
+std::optional<SwipeEvent> SwipeDetector::judge(double t, double w, double h) {
+  if (track_.size() < 2 || t - last_event_t_ < p_.refractory_s) return std::nullopt;
   // Normalised so that 1 = the region's side: a swipe's size, not its pixels, decides.
   const cv::Point2f net = track_.back().p - track_.front().p;
   const double nx = net.x / w, ny = net.y / h;
   const bool horizontal = std::abs(nx) >= std::abs(ny);
   const double along = horizontal ? nx : ny, across = horizontal ? ny : nx;
   if (std::abs(along) < p_.min_displacement || std::abs(along) < p_.dominance * std::abs(across))
-    return;
+    return std::nullopt;
   double path = 0;
   for (size_t i = 1; i < track_.size(); ++i) {
     const cv::Point2f d = track_[i].p - track_[i - 1].p;
     path += horizontal ? std::abs(d.x) / w : std::abs(d.y) / h;
   }
-  if (std::abs(along) < p_.straightness * path) return;
+  if (std::abs(along) < p_.straightness * path) return std::nullopt;
 
   SwipeEvent e;
   e.direction = horizontal ? (along < 0 ? "left" : "right") : (along < 0 ? "up" : "down");
@@ -88,7 +79,7 @@ void SwipeDetector::process(ProcessContext& ctx) {
   if (!last_direction_.empty() && kOpposite.at(last_direction_) == e.direction &&
       t - last_event_t_ < p_.return_suppress_s) {
     track_.clear();  // the stroke back to where the swipe began
-    return;
+    return std::nullopt;
   }
   last_direction_ = e.direction;
   e.time_s = t;
@@ -98,7 +89,52 @@ void SwipeDetector::process(ProcessContext& ctx) {
   e.displacement = std::abs(along);
   last_event_t_ = t;
   track_.clear();
-  ctx.emit("event", std::move(e));
+  return e;
+}
+
+void SwipeDetector::break_track(ProcessContext& ctx, double t) {
+  // With settle_s, a stroke that ends by leaving the view (or the region) is judged as it stands.
+  if (p_.settle_s > 0 && !track_.empty() && !settled_)
+    if (auto e = judge(t, last_w_, last_h_)) ctx.emit("event", std::move(*e));
+  track_.clear();
+  settled_ = false;
+}
+
+void SwipeDetector::process(ProcessContext& ctx) {
+  const double t = ctx.timestamp().media_time_s;
+  const auto* tip = ctx.get<Fingertip>("tip");
+  const auto* region = ctx.get<ScreenQuad>("region");
+  if (!tip || (region && !region->contains(tip->point))) {
+    if (!track_.empty() && t - track_.back().t > p_.max_gap_s) break_track(ctx, t);
+    return;
+  }
+  if (!track_.empty() && t - track_.back().t > p_.max_gap_s) break_track(ctx, t);
+  const double w = region ? region->width() : p_.ref_width;
+  const double h = region ? region->height() : p_.ref_height;
+  if (!track_.empty() && p_.max_step > 0) {
+    const cv::Point2f step = tip->point - track_.back().p;
+    if (std::abs(step.x) > p_.max_step * w || std::abs(step.y) > p_.max_step * h)
+      break_track(ctx, t);
+  }
+  last_w_ = w, last_h_ = h;
+  track_.push_back({t, tip->point});
+  while (track_.size() > 1 && t - track_.front().t > p_.window_s) track_.pop_front();
+  if (p_.settle_s > 0) {
+    // The stroke is over when the tip has stayed within rest x the side of where it is now for
+    // settle_s (a track shorter than that has not settled yet).
+    // Judged once, when it comes to rest: while the tip stays there the window slides past the
+    // stroke's beginning, and what is left of it is not the stroke.
+    if (t - track_.front().t < p_.settle_s) return;
+    for (auto it = track_.rbegin(); it != track_.rend() && t - it->t <= p_.settle_s; ++it)
+      if (std::abs(it->p.x - tip->point.x) > p_.rest * w ||
+          std::abs(it->p.y - tip->point.y) > p_.rest * h) {
+        settled_ = false;
+        return;
+      }
+    if (settled_) return;
+    settled_ = true;
+  }
+  if (auto e = judge(t, w, h)) ctx.emit("event", std::move(*e));
 }
 
 HF_REGISTER_NODE(SwipeDetector)

@@ -14,6 +14,13 @@
 // the last event within return_suppress_s is taken for that return stroke and dropped (off by
 // default: on the synthetic swipes, 1.2 s cut stray events from 7 to 4 but lost 2 of 24 swipes,
 // suppressed after an unsuppressed stray).
+// With settle_s > 0 a swipe is a stroke: it is judged once, when it is over: when the tip has
+// stayed within rest x the region's side for settle_s, or when the track breaks (the finger
+// leaves the view or the region); the window then spans the stroke and its rest. A finger
+// drawing a shape (a square's sides, a star's strokes) turns without settling, so the window
+// holds two sides and fails the dominance or straightness test (a shape's last side, when it
+// fills the window and ends at rest, still counts). A stroke still moving when the stream ends
+// is never judged. 0 (the default) judges the moving track on every frame, as before.
 // A gap without fingertip longer than max_gap_s, or a tip outside the region, clears the track;
 // so does, with max_step > 0, a jump between two samples longer than max_step x the region's side
 // along either axis: a finger does not cross a large part of the view in one frame, a detector
@@ -21,7 +28,7 @@
 //
 // Inputs: tip (Fingertip), region (optional ScreenQuad)   Outputs: event (SwipeEvent)
 // Parameters: window_s, min_displacement, dominance, straightness, refractory_s,
-//   return_suppress_s, max_gap_s, max_step,
+//   return_suppress_s, max_gap_s, max_step, settle_s, rest,
 //   ref_width, ref_height
 //
 //   - id: swipe
@@ -32,9 +39,11 @@
 
 #include <deque>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 
 #include "core/node.hpp"
+#include "nodes/gesture/gesture_types.hpp"
 
 namespace hf::nodes {
 
@@ -47,6 +56,8 @@ struct SwipeDetectorParams {
   double return_suppress_s = 0;
   double max_gap_s = 0.15;
   double max_step = 0;
+  double settle_s = 0;
+  double rest = 0.03;
   double ref_width = 640, ref_height = 480;
 };
 
@@ -63,7 +74,11 @@ class SwipeDetector final : public Node {
     double t;
     cv::Point2f p;
   };
+  std::optional<SwipeEvent> judge(double t, double w, double h);
+  void break_track(ProcessContext& ctx, double t);
   Params p_;
+  double last_w_ = 1, last_h_ = 1;
+  bool settled_ = false;  // the track at rest has been judged
   std::deque<Sample> track_;
   double last_event_t_ = -1e9;
   std::string last_direction_;

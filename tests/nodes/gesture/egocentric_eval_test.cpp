@@ -43,4 +43,22 @@ TEST(EgocentricEval, RealGraphSitsNextToTheGraph) {
             "graphs/egocentric_swipe_real.yaml");
 }
 
+TEST(EgocentricEval, VideoGraphIsUsedOnlyWhereOneExists) {
+  const std::string g = std::string(HANDFLOW_SOURCE_DIR) + "/graphs/";
+  EXPECT_EQ(hf::eval::video_graph_path(g + "egocentric_swipe.mediapipe_real.yaml"),
+            g + "egocentric_swipe.mediapipe_real_video.yaml");
+  EXPECT_EQ(hf::eval::video_graph_path(g + "egocentric_swipe_real.yaml"),
+            g + "egocentric_swipe_real.yaml");
+}
+
+TEST(EgocentricEval, EgoGestARTuningSplit) {
+  EXPECT_TRUE(hf::eval::egogestar_tuning(true, "1", 0));
+  EXPECT_TRUE(hf::eval::egogestar_tuning(true, "2", 5));
+  EXPECT_FALSE(hf::eval::egogestar_tuning(true, "3", 0));
+  EXPECT_FALSE(hf::eval::egogestar_tuning(true, "4", 0));
+  int tuning = 0;
+  for (int i = 0; i < 9; ++i) tuning += hf::eval::egogestar_tuning(false, "1", i);
+  EXPECT_EQ(tuning, 5);  // of the 9 non-swipe videos: the 1st, 3rd, 5th, 7th, 9th
+}
+
 }  // namespace

@@ -107,6 +107,71 @@ TEST(SwipeDetector, AJumpLongerThanMaxStepIsALostTrackNotASwipe) {
             std::vector<std::string>{"left"});
 }
 
+// settle_s: a stroke is judged once the tip rests. Screen 400 x 250; rest 0.03 = 12 x 7.5 px.
+TEST(SwipeDetector, WithSettleASlowStrokeIsOneSwipeOnceTheTipRests) {
+  const std::string p = "window_s: 2.0, min_displacement: 0.3, settle_s: 0.3, rest: 0.03";
+  // 0.45 of the width in 1.5 s: too slow for the 0.3 s window, a swipe for the 2 s one.
+  const auto slow = swipe({280, 270}, {460, 268}, 1.5);
+  EXPECT_TRUE(run_track(slow, 4).empty());
+  hf::NodeRunner r("type: swipe_detector\nparams: {" + p + "}");
+  std::vector<double> times;
+  for (int i = 0; i / 30.0 < 4; ++i) {
+    r.set_media_time(i / 30.0);
+    r.set("tip", hf::Fingertip{slow(i / 30.0), 1, 1});
+    r.set("region", screen());
+    r.step();
+    if (const auto* e = r.get<hf::SwipeEvent>("event")) {
+      EXPECT_EQ(e->direction, "right");
+      times.push_back(e->time_s);
+    }
+  }
+  ASSERT_EQ(times.size(), 1u);
+  // The stroke ends at t = 2.5 (smoothstep: the last 0.1 s move under 12 px); the tip has rested
+  // settle_s = 0.3 s after that, so the event comes after 2.5 and before 2.5 + 0.3 + 1 frame.
+  EXPECT_GT(times[0], 2.5);
+  EXPECT_LT(times[0], 2.84);
+}
+
+// Along a square's top side then down its right side at 200 px/s, from t = 1, with `pause`
+// seconds at the corner; then at rest.
+cv::Point2f two_sides(double t, double pause) {
+  const double u = std::max(0.0, t - 1);
+  if (u < 1) return {static_cast<float>(250 + 200 * u), 180};
+  return {450, static_cast<float>(180 + 200 * std::clamp(u - 1 - pause, 0.0, 1.0))};
+}
+
+TEST(SwipeDetector, WithSettleTwoSidesOfAShapeWithoutARestAreNoSwipe) {
+  const std::string p =
+      "window_s: 2.0, min_displacement: 0.3, dominance: 3, settle_s: 0.3, rest: 0.03";
+  // No rest at the corner: when the tip settles, the window holds both sides (0.35 of the width
+  // across, 0.8 of the height along: under dominance 3).
+  EXPECT_TRUE(run_track([](double t) { return two_sides(t, 0); }, 5, p).empty());
+  // Without settle_s each side is a swipe as soon as it has moved enough.
+  EXPECT_EQ(run_track([](double t) { return two_sides(t, 0); }, 5,
+                      "window_s: 2.0, min_displacement: 0.3, dominance: 3"),
+            (std::vector<std::string>{"right", "down"}));
+  // A 0.6 s rest at the corner: two strokes, two swipes.
+  EXPECT_EQ(run_track([](double t) { return two_sides(t, 0.6); }, 5, p),
+            (std::vector<std::string>{"right", "down"}));
+}
+
+TEST(SwipeDetector, WithSettleAStrokeLeavingTheViewIsJudgedWhenTheTrackBreaks) {
+  const std::string p = "window_s: 2.0, min_displacement: 0.3, settle_s: 0.3, rest: 0.03";
+  // Up by 0.6 of the height in 0.6 s, then the tip is gone (no fingertip) before it can rest.
+  hf::NodeRunner r("type: swipe_detector\nparams: {" + p + "}");
+  std::vector<std::string> dirs;
+  const auto up = swipe({400, 380}, {400, 230}, 0.6);
+  for (int i = 0; i / 30.0 < 3; ++i) {
+    const double t = i / 30.0;
+    r.set_media_time(t);
+    if (t < 1.55) r.set("tip", hf::Fingertip{up(t), 1, 1});
+    r.set("region", screen());
+    r.step();
+    if (const auto* e = r.get<hf::SwipeEvent>("event")) dirs.push_back(e->direction);
+  }
+  EXPECT_EQ(dirs, std::vector<std::string>{"up"});
+}
+
 TEST(SwipeOverlay, DrawsRegionTipAndEvent) {
   cv::Mat img(600, 800, CV_8UC3, cv::Scalar(0, 0, 0));
   hf::NodeRunner r("type: swipe_overlay");
