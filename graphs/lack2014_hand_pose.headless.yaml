@@ -3,7 +3,9 @@
 # for throughput runs, e.g. on pre-rendered input:
 #   handflow render-dataset rgbd occlusion_1 out/occ1
 #   handflow bench graphs/lack2014_hand_pose.headless.yaml --swap camera=dataset_source \
-#     --set camera.dir=out/occ1 --threads 2
+#     --set camera.dir=out/occ1 --set camera.loop=true --set camera.preload=true --threads 2
+# (preload decodes the PNGs into memory before the run, ~1.8 MB a frame, bounded by
+# camera.max_preload_mb; the time it took is printed on stderr, outside the frame timings)
 graph: lack2014_hand_pose
 nodes:
   - id: camera

@@ -12,7 +12,9 @@
 //       which true finger) or how rarely it carried its number.
 //   finger_id_success_every_frame.occlusion_1..4  (no target) the stricter reading beside it: a
 //       repetition also fails on a wrong number in any frame with a hand, transitions and the first
-//       half of each state included.
+//       half of each state included, or when a true finger visible and shown by the script for
+//       more than 15 frames in a row (kNumberDueFrames: the settling window plus the detection of an emerging finger) is
+//       reported without its number ("no number" is not counted as right once it is due).
 //   angle_mae_deg.base/.middle/.top   lateral_bend (Sec. 5.1, Table 5.1): mean |estimate - truth|
 //       of the four fingers' flexion angles over the held frames of all five steps; a frame
 //       without an estimate counts the thesis' hidden-finger angles (85/75/75) as the estimate.
@@ -22,6 +24,7 @@
 //   false_hand_rate.no_hand           frames of no_hand with a palm reported
 // The graph runs as written (its writers write under the evaluation's temporary folder).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <ostream>
@@ -34,6 +37,12 @@
 
 namespace hf::eval {
 namespace {
+
+// The every-frame reading's grace for a finger coming into view: the numbering's settle_frames
+// (8 by default, during which hide_settling reports it without a number) plus 7 frames for a
+// finger growing from the truth's 20 visible pixels to a detected fingertip cluster. 15 frames =
+// 0.5 s at 30 fps.
+constexpr int kNumberDueFrames = 15;
 
 using lack::NumberedFingers;
 using synth::GroundTruth;
@@ -145,17 +154,35 @@ bool judge_state(const std::vector<Frame>& fr, size_t b, size_t e, OcclusionStat
 // The stricter reading ("if a single finger is falsely assigned during the procedure, the test
 // is declared as having failed"): no reported finger carries a wrong number in any frame with a
 // hand, transitions and the first half of each state included. Reported beside the protocol.
-std::map<int, bool> judge_every_frame(const std::vector<Frame>& fr) {
+// "No number" is no wrong number, but it is not right either once the finger has had time to
+// settle: a true finger visible (and shown by the script) for more than `due` frames in a row that
+// is not reported with its number fails the repetition too.
+std::map<int, bool> judge_every_frame(const std::vector<Frame>& fr, int due) {
   std::map<int, bool> ok;
+  std::array<int, synth::kFingers> run{};  // frames each true finger has been visible in a row
+  int rep = -1;
   for (const Frame& f : fr) {
-    if (!f.truth || !f.truth->hand_present) continue;
+    if (!f.truth || !f.truth->hand_present) {
+      run = {};
+      continue;
+    }
+    if (f.truth->repetition != rep) run = {}, rep = f.truth->repetition;
     auto [it, fresh] = ok.try_emplace(f.truth->repetition, true);
-    if (!f.fingers) continue;
-    for (int k = 0; k < synth::kFingers; ++k)
-      if (f.fingers->finger[k].visible) {
-        const int j = nearest_true_finger(*f.truth, f.fingers->finger[k].tip);
-        if (j != k) it->second = false;
-      }
+    std::array<bool, synth::kFingers> numbered{};
+    if (f.fingers)
+      for (int k = 0; k < synth::kFingers; ++k)
+        if (f.fingers->finger[k].visible) {
+          const int j = nearest_true_finger(*f.truth, f.fingers->finger[k].tip);
+          if (j != k) it->second = false;
+          else numbered[k] = true;
+        }
+    for (int k = 0; k < synth::kFingers; ++k) {
+      // visible in the image and meant to be shown by the script (a finger folded behind the
+      // palm can keep 20 visible pixels of knuckle that no detector calls a finger)
+      const bool shown = f.truth->fingers[k].visible && (f.truth->scripted_visible >> k & 1u);
+      run[k] = shown ? run[k] + 1 : 0;
+      if (run[k] > due && !numbered[k]) it->second = false;
+    }
   }
   return ok;
 }
@@ -180,7 +207,7 @@ void judge_occlusion(const std::vector<Frame>& fr, OcclusionStats& s, std::ostre
   }
   s.repetitions = static_cast<int>(rep_ok.size());
   for (const auto& [r, ok] : rep_ok) s.successes += ok;
-  const std::map<int, bool> strict = judge_every_frame(fr);
+  const std::map<int, bool> strict = judge_every_frame(fr, kNumberDueFrames);
   for (const auto& [r, ok] : rep_ok) s.strict_successes += ok && strict.count(r) && strict.at(r);
 }
 

@@ -56,6 +56,9 @@ NodeSpec FingerNumbering::spec() {
       .param(&Params::settle_frames, "settle_frames",
              "frames after reappearing during which the joint map may still renumber a finger", 0,
              100)
+      .param(&Params::hide_settling, "hide_settling",
+             "report a finger without a number (not visible) until it has been out for "
+             "settle_frames frames, instead of a provisional number")
       .param(&Params::wrist_sector_deg, "wrist_sector_deg",
              "clusters within a sector this wide centred on the wrist direction are not fingers "
              "(degrees; 0: off)",
@@ -265,7 +268,12 @@ void FingerNumbering::process(ProcessContext& ctx) {
   NumberedFingers out;
   out.initialised = initialised_;
   out.palm = *palm;
-  if (initialised_) out.finger = finger_;
+  if (initialised_) {
+    out.finger = finger_;
+    if (p_.hide_settling)
+      for (int f = 0; f < kFingers; ++f)
+        if (age_[f] < p_.settle_frames) out.finger[f].visible = false;
+  }
   ctx.emit("fingers", out);
 }
 

@@ -18,14 +18,19 @@
 //    that reappeared less than `settle_frames` frames ago takes part again (a finger still emerging
 //    from behind the palm has an unreliable PCA joint), so its number is final once it is out;
 //  - Algorithm 7: visible fingers must be in angular order, counted from the wrist; if not, their
-//    numbers are sorted.
+//    numbers are sorted;
+//  - `hide_settling` (default on): a finger that reappeared less than `settle_frames` frames ago
+//    is reported without a number (not visible, as a hidden finger is) while its number may still
+//    change, so that no provisional wrong number is shown — better no number than a wrong one (the
+//    thesis fails a test when "a single finger is falsely assigned during the procedure"). The
+//    tracking itself is unchanged. Fingers numbered by an initialisation are shown at once.
 // Five visible fingers (outside the wrist sector) re-initialise; `lost_frames` frames without a
 // palm forget the hand.
 // Serial: it keeps state across frames.
 //
 // Inputs: joints (BaseJoints), palm (PalmCircle)
 // Outputs: fingers (NumberedFingers; empty while there is no palm)
-// Parameters: track_px, thumb_side (auto|left|right), lost_frames, settle_frames,
+// Parameters: track_px, thumb_side (auto|left|right), lost_frames, settle_frames, hide_settling,
 // wrist_sector_deg, min_wrist_gap_deg
 //
 //   - id: numbering
@@ -45,6 +50,7 @@ struct FingerNumberingParams {
   std::string thumb_side = "auto";
   int lost_frames = 5;
   int settle_frames = 8;
+  bool hide_settling = true;
   double wrist_sector_deg = 100;
   double min_wrist_gap_deg = 90;
 };

@@ -1,7 +1,14 @@
 #include "nodes/synth/dataset_source.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cstdio>
+#include <exception>
 #include <fstream>
+#include <iostream>
+#include <mutex>
+#include <thread>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/registry.hpp"
@@ -23,11 +30,21 @@ NodeSpec DatasetSource::spec() {
       .path(&Params::dir, "dir", "dataset folder (with meta.json and truth.jsonl)", PathRole::input)
       .param(&Params::frames, "frames", "stop after this many frames (-1 = all)", -1, 1e12)
       .param(&Params::loop, "loop", "start again at the end (until `frames`)")
+      .param(&Params::preload, "preload",
+             "decode every frame into memory in open() (in parallel), so decoding is not on the "
+             "graph's critical path; the time is printed on stderr")
+      .param(&Params::decode_threads, "decode_threads",
+             "threads decoding the preload (0 = one per core)", 0, 256)
+      .param(&Params::max_preload_mb, "max_preload_mb",
+             "preload refuses (error) a sequence whose decoded frames would take more MiB", 1,
+             1e7)
       .example("- id: replay\n  type: dataset_source\n  params: { dir: out/occlusion_1 }")
       .build();
 }
 
-void DatasetSource::open(const NodeEnv&) {
+void DatasetSource::open(const NodeEnv& env) {
+  id_ = env.node_id;
+  cache_.clear();
   dir_ = p_.dir;
   std::ifstream meta_in(dir_ / "meta.json");
   if (!meta_in) throw RuntimeError("no dataset in '" + p_.dir + "' (meta.json missing)");
@@ -54,6 +71,82 @@ void DatasetSource::open(const NodeEnv&) {
     }
   }
   if (truth_.empty()) throw RuntimeError("dataset '" + p_.dir + "' has no frames");
+  if (p_.preload) preload_all();
+}
+
+cv::Mat DatasetSource::read(int64_t frame, size_t folder) const {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(frame));
+  const std::filesystem::path p = dir_ / folders_[folder] / name;
+  cv::Mat img = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
+  if (img.empty()) throw RuntimeError("cannot read '" + p.string() + "'");
+  return img;
+}
+
+void DatasetSource::preload_all() {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int64_t n = static_cast<int64_t>(truth_.size());
+  // only the frames the run can reach (with `loop` every frame is replayed)
+  const int64_t count = (p_.frames >= 0 && !p_.loop) ? std::min(p_.frames, n) : n;
+  std::vector<std::vector<cv::Mat>> cache(static_cast<size_t>(count),
+                                          std::vector<cv::Mat>(folders_.size()));
+  if (count == 0) return;
+  // estimate from the first frame before decoding the rest
+  size_t frame_bytes = 0;
+  for (size_t f = 0; f < folders_.size(); ++f) {
+    cache[0][f] = read(0, f);
+    frame_bytes += cache[0][f].total() * cache[0][f].elemSize();
+  }
+  const double limit = p_.max_preload_mb * 1024.0 * 1024.0;
+  const double estimate = static_cast<double>(frame_bytes) * static_cast<double>(count);
+  if (estimate > limit) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "preload of %lld frames would take %.0f MiB, more than max_preload_mb = %.0f "
+                  "(raise it, limit `frames`, or set preload: false)",
+                  static_cast<long long>(count), estimate / (1024.0 * 1024.0), p_.max_preload_mb);
+    throw RuntimeError("dataset_source '" + id_ + "' ('" + p_.dir + "'): " + msg);
+  }
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const int64_t threads =
+      std::min<int64_t>(count, p_.decode_threads > 0 ? p_.decode_threads : cores);
+  std::atomic<int64_t> next{1};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mu;
+  auto work = [&] {
+    for (int64_t i; !failed && (i = next.fetch_add(1)) < count;) {
+      try {
+        for (size_t f = 0; f < folders_.size(); ++f)
+          cache[static_cast<size_t>(i)][f] = read(i, f);
+      } catch (...) {
+        std::lock_guard lock(error_mu);
+        if (!error) error = std::current_exception();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int64_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  size_t bytes = 0;
+  for (const auto& frame : cache)
+    for (const auto& m : frame) bytes += m.total() * m.elemSize();
+  if (static_cast<double>(bytes) > limit)
+    throw RuntimeError("dataset_source '" + id_ + "' ('" + p_.dir + "'): preloaded frames take " +
+                       std::to_string(bytes >> 20) + " MiB, more than max_preload_mb");
+  cache_ = std::move(cache);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "dataset_source '%s': preloaded %lld frames (%.0f MiB) in %.0f ms on %lld "
+                "threads\n",
+                id_.c_str(), static_cast<long long>(count), bytes / (1024.0 * 1024.0), ms,
+                static_cast<long long>(threads));
+  std::cerr << line;
 }
 
 int64_t DatasetSource::expected_frames() const {
@@ -67,13 +160,11 @@ void DatasetSource::process(ProcessContext& ctx) {
   if ((p_.frames >= 0 && next_ >= p_.frames) || (!p_.loop && next_ >= n))
     return ctx.end_of_stream();
   const int64_t i = next_ % n;
-  char name[32];
-  std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(i));
-  for (const auto& f : folders_) {
-    const std::filesystem::path p = dir_ / f / name;
-    const cv::Mat img = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
-    if (img.empty()) throw RuntimeError("cannot read '" + p.string() + "'");
-    ctx.emit(f, img);
+  for (size_t f = 0; f < folders_.size(); ++f) {
+    if (!cache_.empty())  // shared, read-only like every packet's value
+      ctx.emit(folders_[f], cache_[static_cast<size_t>(i)][f]);
+    else
+      ctx.emit(folders_[f], read(i, f));
   }
   ctx.set_media_time(next_ / fps_);
   ctx.emit("truth", truth_[static_cast<size_t>(i)]);

@@ -103,7 +103,8 @@ std::string visible(const NumberedFingers& f) {
 }
 
 TEST(LackFingerNumbering, InitialisesTracksHidesAndReassignsByTheJointMap) {
-  NodeRunner r("type: lack_finger_numbering");
+  // hide_settling off: the numbers are shown from the first frame a finger is back
+  NodeRunner r("type: lack_finger_numbering\nparams: { hide_settling: false }");
   const auto step = [&](const BaseJoints& b) {
     r.set("joints", b);
     r.set("palm", kPalm);
@@ -142,9 +143,11 @@ TEST(LackFingerNumbering, ThumbSideAndReset) {
 // A finger still emerging at an ambiguous angle (the thumb coming out from behind the palm nearer
 // the index finger's joint) is renumbered while it settles: it ends as the thumb. Without the
 // settling (settle_frames 0) the first guess sticks, which is what the occlusion runs showed.
-std::string emerging_thumb(int settle_frames) {
+std::string emerging_thumb(int settle_frames, bool hide = false,
+                           std::vector<std::string>* shown = nullptr) {
   NodeRunner r("type: lack_finger_numbering\nparams: { settle_frames: " +
-               std::to_string(settle_frames) + " }");
+               std::to_string(settle_frames) + ", hide_settling: " + (hide ? "true" : "false") +
+               " }");
   const auto step = [&](const BaseJoints& b) {
     r.set("joints", b);
     r.set("palm", kPalm);
@@ -158,10 +161,14 @@ std::string emerging_thumb(int settle_frames) {
   for (double turn = 35; turn > 0; turn -= 7) {
     BaseJoints b = fingers({4});
     b.fingers.push_back(obs(0, turn));
-    step(b);
+    const std::string v = step(b);
+    if (shown) shown->push_back(v);
   }
   std::string last;
-  for (int i = 0; i < 10; ++i) last = step(fingers({0, 4}));
+  for (int i = 0; i < 10; ++i) {
+    last = step(fingers({0, 4}));
+    if (shown) shown->push_back(last);
+  }
   return last;
 }
 
@@ -170,8 +177,29 @@ TEST(LackFingerNumbering, AnEmergingFingerIsRenumberedUntilItSettles) {
   EXPECT_EQ(emerging_thumb(0), "1?04") << "the first guess sticks without settling";
 }
 
+// hide_settling: while the thumb settles it has no number (never a provisional wrong one); it is
+// shown, as the thumb, once it has kept that number for settle_frames frames.
+TEST(LackFingerNumbering, ASettlingFingerIsShownWithoutANumber) {
+  std::vector<std::string> with, without;
+  EXPECT_EQ(emerging_thumb(8, true, &with), "04");
+  emerging_thumb(8, false, &without);
+  ASSERT_EQ(with.size(), 15u);  // 5 emerging frames, then 10 in place
+  // "4" (thumb unnumbered) for at least settle_frames - 1 = 7 frames (the window starts again
+  // when the joint map renumbers it), then "04" to the end; never a wrong number.
+  size_t hidden = 0;
+  while (hidden < with.size() && with[hidden] == "4") ++hidden;
+  EXPECT_GE(hidden, 7u);
+  EXPECT_LE(hidden, 12u);
+  for (size_t i = hidden; i < with.size(); ++i) EXPECT_EQ(with[i], "04") << "frame " << i;
+  // without it, the first frames back show the thumb under the index finger's number
+  ASSERT_FALSE(without.empty());
+  EXPECT_EQ(without[0].substr(0, 1), "1") << without[0];
+  // settle_frames 0: nothing to hide, the first guess sticks as before
+  EXPECT_EQ(emerging_thumb(0, true), "1?04");
+}
+
 TEST(LackFingerNumbering, AClusterTowardsTheWristIsNoFinger) {
-  NodeRunner r("type: lack_finger_numbering");
+  NodeRunner r("type: lack_finger_numbering\nparams: { hide_settling: false }");
   const auto step = [&](const BaseJoints& b) {
     r.set("joints", b);
     r.set("palm", kPalm);
@@ -190,7 +218,8 @@ TEST(LackFingerNumbering, AClusterTowardsTheWristIsNoFinger) {
   b.fingers.push_back(forearm);
   EXPECT_EQ(step(b), "0124");
   // Switched off, the forearm takes a hidden finger's number.
-  NodeRunner off("type: lack_finger_numbering\nparams: { wrist_sector_deg: 0 }");
+  NodeRunner off(
+      "type: lack_finger_numbering\nparams: { wrist_sector_deg: 0, hide_settling: false }");
   off.set("joints", fingers({0, 1, 2, 3, 4}));
   off.set("palm", kPalm);
   off.step();
