@@ -18,6 +18,8 @@ target_link_libraries(handflow_core
   PUBLIC TBB::tbb opencv_core nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS})
 target_compile_definitions(handflow_core PRIVATE HANDFLOW_VERSION="${PROJECT_VERSION}")
+# Calls inside the library (now_ns from the scheduler's hot path) go direct, not through the PLT.
+target_compile_options(handflow_core PRIVATE -fno-semantic-interposition)
 
 add_executable(handflow main.cpp)
 target_link_libraries(handflow PRIVATE handflow_builtin)

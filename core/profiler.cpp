@@ -175,6 +175,7 @@ nlohmann::json RunReport::to_json() const {
     nodes_j.push_back({{"id", n.id},
                        {"type", n.type},
                        {"calls", n.calls},
+                       {"timed_calls", n.timed_calls},
                        {"p50_us", n.p50_us},
                        {"p90_us", n.p90_us},
                        {"p99_us", n.p99_us},

@@ -68,6 +68,7 @@ class Tracer {
 struct NodeReport {
   std::string id, type;
   uint64_t calls = 0, drops = 0;
+  uint64_t timed_calls = 0;  // calls behind the percentiles (sub-2-us nodes are sampled 1 in 8)
   double p50_us = 0, p90_us = 0, p99_us = 0, max_us = 0, queue_wait_p50_us = 0;
 };
 

@@ -31,6 +31,13 @@ namespace {
 
 constexpr int kMaxPorts = 32;
 constexpr int kMaxSources = 64;
+// A clock read costs 20-25 ns on the VMs we run on (rdtsc is intercepted), as much as a
+// pass-through node. A node whose last kCheapStreak timed calls each took under kCheapNs is timed
+// on every kSampleStride-th call only; one timed call at or above kCheapNs makes it timed on every
+// call again. Nodes doing real work are thus timed on every call, and their max is exact.
+constexpr int64_t kCheapNs = 2000;
+constexpr int kCheapStreak = 16;
+constexpr uint32_t kSampleStride = 8;
 const Packet kEmptyPacket;
 
 class FramePool;
@@ -41,7 +48,7 @@ struct FrameState {
   std::unique_ptr<std::atomic<int>[]> pending;  // per node: arrivals still missing
   std::unique_ptr<int64_t[]> ready_ns;          // per node: when it became ready
   std::vector<char> admitted;                   // per source (under the frames mutex)
-  std::atomic<int> remaining{0};                // non-source nodes still to run
+  std::atomic<int> remaining{0};                // sinks still to run (see Impl::n_sinks)
   std::atomic<int> refs{0};
   FramePool* pool = nullptr;
 };
@@ -101,9 +108,18 @@ void FramePool::recycle(FrameState* s) {
 }
 
 using Msg = FrameRef;
+
+// A parallel node's call count, one counter per worker slot on its own cache line, so counting a
+// call is a plain store, not a locked instruction. Folded into RtNode::calls after each run.
+struct alignas(64) SlotCounter {
+  std::atomic<uint64_t> n{0};
+};
 using Credits = int;  // a source pump's message: credits returned (0 = "a live frame arrived")
 
-using Worker = flow::multifunction_node<Msg, std::tuple<Msg>>;
+// Workers are function_nodes: they hand their output on by task bypass, the cheapest hop. A serial
+// worker that holds a frame back (it came early) returns an empty Msg, which every receiver
+// ignores.
+using Worker = flow::function_node<Msg, Msg>;
 using ParallelWorker = flow::function_node<Msg, Msg>;
 using Gate = flow::multifunction_node<Msg, std::tuple<Msg>, flow::lightweight>;
 using Pump = flow::multifunction_node<Credits, std::tuple<Msg>>;
@@ -121,15 +137,28 @@ struct RtNode {
   std::vector<int> input_slots;  // -1: unconnected optional input
   int out_base = 0, n_out = 0;
   int deps = 0;
-  bool gated = false, serial = false;
+  bool gated = false, serial = false, sink = true;
   int drop_capacity = 0;  // > 0: drop the oldest frame when more than this many wait
   std::vector<int> direct_succ;
   std::atomic<int> waiting{0};
   std::atomic<uint64_t> calls{0}, drops{0};
+  std::unique_ptr<SlotCounter[]> slot_calls;  // parallel nodes, during a run: calls per worker
+  int n_slot_calls = 0;
   Histogram proc, wait;
+  // Timing stride (1 or kSampleStride) and the run of cheap timed calls. Parallel workers update
+  // them with plain relaxed stores: a lost update only delays the switch by a call.
+  std::atomic<uint32_t> stride{1};
+  std::atomic<int> cheap_streak{0};
 
   std::unique_ptr<Worker> worker;  // serial nodes
   std::unique_ptr<ParallelWorker> parallel_worker;
+  // Serial nodes: the receivers of its output, for frames it releases beyond the one it returns.
+  std::vector<flow::receiver<Msg>*> receivers;
+  // Fusion: a parallel node whose only reader is a parallel node with no other input runs that
+  // reader in the same task (the hop costs more than a pass-through node). `fused` are the nodes
+  // run after this one, in chain order; `fused_into` is the chain's head for its members.
+  std::vector<RtNode*> fused;
+  RtNode* fused_into = nullptr;
   // Serial nodes: the next frame to process, and early arrivals at frame % size.
   int64_t next_frame = 0;
   std::vector<Msg> early;
@@ -159,9 +188,10 @@ struct RtNode {
     return *worker;
   }
   flow::sender<Msg>& exit() {
+    if (fused_into) return fused_into->exit();
     if (pump) return flow::output_port<0>(*pump);
     if (parallel_worker) return *parallel_worker;
-    return flow::output_port<0>(*worker);
+    return *worker;
   }
 };
 
@@ -181,6 +211,10 @@ struct Scheduler::Impl {
   std::vector<int> sources;
   std::vector<std::unique_ptr<PrevEdge>> prev_edges;
   int n_slots = 0, n_workers = 0, threads = 1;
+  // A frame is done when every sink (a node no other node reads, @prev aside) has run: each other
+  // node has run before its successors start, so counting sinks alone needs one atomic per sink,
+  // not one per node.
+  int n_sinks = 0;
   bool opened = false, closed = false;
 
   std::mutex frames_mu;
@@ -211,10 +245,12 @@ struct Scheduler::Impl {
     return it == frames.end() ? nullptr : &it->second;
   }
   void build_runtime();
+  void fuse_chains();
   void wire(flow::graph& fg);
   void unwire();
+  void connect(RtNode& from, flow::receiver<Msg>& to);
   void on_error(const RtNode& n, int64_t frame, const std::string& what);
-  Msg admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& outs);
+  Msg admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& outs, int64_t ready_ns);
   void end_source(RtNode& s, Pump::output_ports_type& ports);
   void pump_body(RtNode& s, Credits c, Pump::output_ports_type& ports);
   void capture_loop(RtNode& s);
@@ -271,6 +307,7 @@ void Scheduler::Impl::build_runtime() {
             rt->drop_capacity ? std::min(rt->drop_capacity, in.capacity) : in.capacity;
     }
     rt->deps += static_cast<int>(preds.size());
+    for (int p : preds) nodes[p]->sink = false;
     rt->gated = rt->deps > 1 || rt->drop_capacity > 0;
     if (!rt->gated)
       for (int p : preds) nodes[p]->direct_succ.push_back(rt->index);
@@ -280,6 +317,38 @@ void Scheduler::Impl::build_runtime() {
     if (rt->source) {
       rt->max_in_flight = rt->cfg->max_in_flight;
       rt->queue_capacity = rt->cfg->queue_capacity;
+    }
+  }
+  for (auto& rt : nodes)
+    if (!rt->source && rt->sink) ++n_sinks;
+  fuse_chains();
+}
+
+void Scheduler::Impl::fuse_chains() {
+  const size_t n = nodes.size();
+  std::vector<int> readers(n, 0), only_pred(n, -1);
+  for (auto& rt : nodes) {
+    std::set<int> preds;
+    for (const ValidInput& in : rt->cfg->inputs)
+      if (in.from_node >= 0 && !in.prev) preds.insert(in.from_node);
+    for (int p : preds) ++readers[p];
+    if (preds.size() == 1 && rt->deps == 1) only_pred[rt->index] = *preds.begin();
+  }
+  for (auto& e : prev_edges) ++readers[e->from_node];
+  auto parallel_worker = [](const RtNode& r) { return !r.source && !r.serial; };
+  std::vector<int> child(n, -1);
+  for (auto& rt : nodes) {
+    const int p = only_pred[rt->index];
+    if (p >= 0 && parallel_worker(*rt) && !rt->gated && parallel_worker(*nodes[p]) &&
+        readers[p] == 1)
+      child[p] = rt->index;
+  }
+  for (auto& rt : nodes) {
+    const int p = only_pred[rt->index];
+    if (child[rt->index] < 0 || (p >= 0 && child[p] == rt->index)) continue;  // not a head
+    for (int c = child[rt->index]; c >= 0; c = child[c]) {
+      rt->fused.push_back(nodes[c].get());
+      nodes[c]->fused_into = rt.get();
     }
   }
 }
@@ -293,33 +362,40 @@ void Scheduler::Impl::wire(flow::graph& fg) {
           [this, &n](Credits c, Pump::output_ports_type& ports) { pump_body(n, c, ports); });
       continue;
     }
-    if (!n.serial) {  // a function_node hands its output on by task bypass: the cheapest hop
+    if (n.fused_into) continue;  // runs inside its chain head's task
+    if (!n.serial) {
       n.parallel_worker =
           std::make_unique<ParallelWorker>(fg, flow::unlimited, [this, &n](const Msg& st) {
+            if (!st) return st;
             run_node(n, st);
+            for (RtNode* f : n.fused) run_node(*f, st);
             return st;
           });
     } else {
-      n.worker = std::make_unique<Worker>(
-          fg, flow::serial, [this, &n](const Msg& st, Worker::output_ports_type& ports) {
-            if (st->ts.frame != n.next_frame) {  // early: wait for the frames before it
-              n.early[static_cast<size_t>(st->ts.frame) & (n.early.size() - 1)] = st;
-              return;
-            }
-            Msg cur = st;
-            for (;;) {
-              run_node(n, cur);
-              std::get<0>(ports).try_put(cur);
-              Msg& next = n.early[static_cast<size_t>(++n.next_frame) & (n.early.size() - 1)];
-              if (!next || next->ts.frame != n.next_frame) break;
-              cur = std::move(next);
-              next = Msg();
-            }
-          });
+      n.worker = std::make_unique<Worker>(fg, flow::serial, [this, &n](const Msg& st) -> Msg {
+        if (!st) return st;
+        const size_t mask = n.early.size() - 1;
+        if (st->ts.frame != n.next_frame) {  // early: wait for the frames before it
+          n.early[static_cast<size_t>(st->ts.frame) & mask] = st;
+          return Msg();
+        }
+        // Release this frame and every early one that now follows it, in order: all but the last
+        // by explicit puts, the last as the return value.
+        Msg cur = st;
+        for (;;) {
+          run_node(n, cur);
+          Msg& next = n.early[static_cast<size_t>(++n.next_frame) & mask];
+          if (!next || next->ts.frame != n.next_frame) return cur;
+          for (flow::receiver<Msg>* r : n.receivers) r->try_put(cur);
+          cur = std::move(next);
+          next = Msg();
+        }
+      });
     }
     if (n.gated) {
       n.gate =
           std::make_unique<Gate>(fg, flow::unlimited, [&n](Msg st, Gate::output_ports_type& ports) {
+            if (!st) return;
             if (st->pending[n.index].fetch_sub(1, std::memory_order_acq_rel) == 1) {
               st->ready_ns[n.index] = now_ns();
               n.waiting.fetch_add(1, std::memory_order_relaxed);
@@ -333,12 +409,14 @@ void Scheduler::Impl::wire(flow::graph& fg) {
     std::set<int> preds;
     for (const ValidInput& in : up->cfg->inputs)
       if (in.from_node >= 0 && !in.prev) preds.insert(in.from_node);
-    for (int p : preds) flow::make_edge(nodes[p]->exit(), up->entry());
+    if (up->fused_into) continue;
+    for (int p : preds) connect(*nodes[p], up->entry());
   }
   for (auto& up : prev_edges) {
     PrevEdge& e = *up;
     e.adapter = std::make_unique<Gate>(
         fg, flow::unlimited, [this, &e](Msg st, Gate::output_ports_type& ports) {
+          if (!st) return;
           Msg target;
           const Packet& value = st->slots[nodes[e.from_node]->out_base + e.from_output];
           {
@@ -353,9 +431,16 @@ void Scheduler::Impl::wire(flow::graph& fg) {
           }
           if (target) std::get<0>(ports).try_put(target);
         });
-    flow::make_edge(nodes[e.from_node]->exit(), *e.adapter);
+    connect(*nodes[e.from_node], *e.adapter);
     flow::make_edge(*e.adapter, nodes[e.to_node]->entry());
   }
+}
+
+// An edge from `from`'s output (its chain head's, when fused) to `to`; a serial worker also keeps
+// the receiver for the frames it releases by explicit puts.
+void Scheduler::Impl::connect(RtNode& from, flow::receiver<Msg>& to) {
+  flow::make_edge(from.exit(), to);
+  if (from.serial) from.receivers.push_back(&to);
 }
 
 void Scheduler::Impl::unwire() {
@@ -364,6 +449,7 @@ void Scheduler::Impl::unwire() {
     n->gate.reset();
     n->worker.reset();
     n->parallel_worker.reset();
+    n->receivers.clear();
     n->early.clear();
     n->pump.reset();
   }
@@ -381,7 +467,9 @@ void Scheduler::Impl::on_error(const RtNode& n, int64_t frame, const std::string
   stop.store(true);
 }
 
-Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& outs) {
+// ready_ns: when the source's outputs were ready (the start of its successors' queue wait).
+Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& outs,
+                           int64_t ready_ns) {
   std::lock_guard lock(frames_mu);
   if (ts.frame >= end_frame) return Msg();
   Msg* found = find_frame(ts.frame);
@@ -398,7 +486,7 @@ Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& 
     for (size_t i = 0; i < nodes.size(); ++i)
       st.pending[i].store(nodes[i]->deps, std::memory_order_relaxed);
     st.admitted.assign(nodes.size(), 0);
-    st.remaining.store(n_workers, std::memory_order_relaxed);
+    st.remaining.store(n_sinks, std::memory_order_relaxed);
     for (auto& e : prev_edges) {  // the producer already ran frame - 1 (or there is none)
       if (ts.frame == 0 || e->pending_frame == ts.frame - 1) {
         st.slots[e->slot] = ts.frame == 0 ? Packet::empty(ts) : std::move(e->pending);
@@ -413,8 +501,7 @@ Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& 
   Msg& st = *found;
   st->admitted[s.index] = 1;
   for (int o = 0; o < s.n_out; ++o) st->slots[s.out_base + o] = std::move(outs[o]);
-  const int64_t t = now_ns();
-  for (int d : s.direct_succ) st->ready_ns[d] = t;
+  for (int d : s.direct_succ) st->ready_ns[d] = ready_ns;
   ++s.admitted;
   return st;
 }
@@ -442,6 +529,7 @@ void Scheduler::Impl::pump_body(RtNode& s, Credits c, Pump::output_ports_type& p
     std::vector<Packet>& outs = s.scratch;  // reused: admit() moves the packets out
     outs.assign(s.n_out, Packet());
     Timestamp ts{s.next, now_ns(), 0.0};
+    int64_t ready = 0;
     if (s.live) {
       std::lock_guard lock(s.live_mu);
       if (s.ring.empty()) {
@@ -453,9 +541,10 @@ void Scheduler::Impl::pump_body(RtNode& s, Credits c, Pump::output_ports_type& p
       ts.capture_ns = f.ts.capture_ns;
       ts.media_time_s = f.ts.media_time_s;
       for (int o = 0; o < s.n_out; ++o) outs[o] = f.outputs[o].with_timestamp(ts);
+      ready = now_ns();
     } else {
       ProcessContext ctx(*s.cfg->spec, ts, nullptr, outs.data());
-      const int64_t t0 = now_ns();
+      const int64_t t0 = ts.capture_ns;  // one clock read serves as capture and start time
       try {
         s.node->process(ctx);
       } catch (const std::exception& e) {
@@ -464,10 +553,11 @@ void Scheduler::Impl::pump_body(RtNode& s, Credits c, Pump::output_ports_type& p
       }
       if (ctx.ended()) return end_source(s, ports);
       ts = ctx.timestamp();
-      record(s, ts.frame, t0, now_ns(), tbb::this_task_arena::current_thread_index());
+      ready = now_ns();
+      record(s, ts.frame, t0, ready, tbb::this_task_arena::current_thread_index());
       for (auto& p : outs) p = p.empty() ? Packet::empty(ts) : p.with_timestamp(ts);
     }
-    Msg st = admit(s, ts, outs);
+    Msg st = admit(s, ts, outs, ready);
     if (!st) return end_source(s, ports);
     --s.credits;
     ++s.next;
@@ -519,7 +609,6 @@ void Scheduler::Impl::capture_loop(RtNode& s) {
 }
 
 void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
-  const int64_t t0 = now_ns();
   const int64_t frame = st->ts.frame;
   bool skip = frame >= error_frame.load(std::memory_order_relaxed);
   if (n.gated) {
@@ -529,6 +618,21 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
       n.drops.fetch_add(1, std::memory_order_relaxed);
     }
   }
+  if (!skip) {
+    if (n.serial) {  // one frame at a time: plain stores, no locked instructions on the hot path
+      n.calls.store(n.calls.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    } else if (const int slot = tbb::this_task_arena::current_thread_index();
+               slot >= 0 && slot < n.n_slot_calls) {
+      auto& c = n.slot_calls[slot].n;
+      c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    } else {
+      n.calls.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  const bool timed =
+      !skip &&
+      (tracer || static_cast<uint64_t>(frame) % n.stride.load(std::memory_order_relaxed) == 0);
+  const int64_t t0 = timed ? now_ns() : 0;
   Packet* outs = &st->slots[n.out_base];
   if (!skip) {
     const Packet* ins[kMaxPorts];
@@ -550,26 +654,33 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
     else if (outs[o].frame() != frame)
       outs[o] = outs[o].with_timestamp(st->ts);  // a held value
   }
-  const int64_t t1 = now_ns();
-  if (!skip) {
-    if (n.serial) {  // one frame at a time: plain stores, no locked instructions on the hot path
-      n.calls.store(n.calls.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-      if (frame >= opts.warmup) {
+  int64_t t1 = 0;  // 0: this call was not timed, so its successors do not time their wait
+  if (timed) {
+    t1 = now_ns();
+    const int64_t ready = st->ready_ns[n.index];
+    if (frame >= opts.warmup) {
+      if (n.serial) {
         n.proc.add_exclusive(t1 - t0);
-        n.wait.add_exclusive(t0 - st->ready_ns[n.index]);
-      }
-    } else {
-      n.calls.fetch_add(1, std::memory_order_relaxed);
-      if (frame >= opts.warmup) {
+        if (ready) n.wait.add_exclusive(t0 - ready);
+      } else {
         n.proc.add(t1 - t0);
-        n.wait.add(t0 - st->ready_ns[n.index]);
+        if (ready) n.wait.add(t0 - ready);
       }
     }
     if (tracer)
       tracer->record(tbb::this_task_arena::current_thread_index(), {n.index, frame, t0, t1});
+    if (t1 - t0 >= kCheapNs) {
+      n.cheap_streak.store(0, std::memory_order_relaxed);
+      n.stride.store(1, std::memory_order_relaxed);
+    } else if (const int streak = n.cheap_streak.load(std::memory_order_relaxed) + 1;
+               streak >= kCheapStreak) {
+      n.stride.store(kSampleStride, std::memory_order_relaxed);
+    } else {
+      n.cheap_streak.store(streak, std::memory_order_relaxed);
+    }
   }
   for (int d : n.direct_succ) st->ready_ns[d] = t1;
-  if (st->remaining.fetch_sub(1, std::memory_order_acq_rel) == 1) complete(*st);
+  if (n.sink && st->remaining.fetch_sub(1, std::memory_order_acq_rel) == 1) complete(*st);
 }
 
 void Scheduler::Impl::record(RtNode& n, int64_t frame, int64_t t0, int64_t t1, int track) {
@@ -616,6 +727,7 @@ RunReport Scheduler::Impl::report() const {
     nr.id = n->cfg->id;
     nr.type = n->cfg->spec->name;
     nr.calls = n->calls.load();
+    nr.timed_calls = n->proc.count();
     nr.drops = n->drops.load();
     nr.p50_us = n->proc.percentile(0.5) / 1e3;
     nr.p90_us = n->proc.percentile(0.9) / 1e3;
@@ -689,6 +801,11 @@ RunReport Scheduler::run() {
   }
   const int wanted = m.opts.threads >= 0 ? m.opts.threads : m.graph.threads;
   m.threads = wanted > 0 ? wanted : tbb::info::default_concurrency();
+  for (auto& n : m.nodes)
+    if (!n->source && !n->serial) {
+      n->n_slot_calls = m.threads;
+      n->slot_calls = std::make_unique<SlotCounter[]>(static_cast<size_t>(m.threads));
+    }
   tbb::task_arena arena(m.threads);
   m.start_ns = now_ns();
   m.end_ns = m.start_ns;
@@ -715,6 +832,11 @@ RunReport Scheduler::run() {
     for (int s : m.sources)
       if (m.nodes[s]->capture.joinable()) m.nodes[s]->capture.join();
   });
+  for (auto& n : m.nodes) {
+    for (int i = 0; i < n->n_slot_calls; ++i) n->calls += n->slot_calls[i].n.load();
+    n->n_slot_calls = 0;
+    n->slot_calls.reset();
+  }
   return m.report();
 }
 

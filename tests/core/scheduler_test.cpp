@@ -293,5 +293,51 @@ nodes:
   for (const char* id : {"src", "work", "sink"}) EXPECT_EQ(frames[id].size(), 30u) << id;
 }
 
+// a -> bad -> b are parallel nodes that each read only the one before: the scheduler runs them in
+// one task (fusion). Each must still be counted, timed and named in errors on its own.
+TEST(Scheduler, FusedParallelChainCountsEachNodeAndNamesTheFailingOne) {
+  const char* yaml = R"(
+graph: fused
+scheduler: { threads: 2, max_in_flight: 4 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 200, width: 8, height: 8 } }
+  - { id: a, type: identity, inputs: { in: src.image } }
+  - { id: bad, type: test_fail_on, inputs: { in: a.out }, params: { fail_at: FAIL } }
+  - { id: b, type: identity, inputs: { in: bad.out }, params: { work_us: 5 } }
+  - { id: sink, type: test_recorder, inputs: { in: b.out } }
+)";
+  auto with_fail = [&](int at) {
+    std::string y = yaml;
+    y.replace(y.find("FAIL"), 4, std::to_string(at));
+    return graph_from_yaml(y);
+  };
+  {
+    Scheduler s(with_fail(1000000), {});
+    const RunReport r = with_timeout([&] { return s.run(); }, 30);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    for (const auto& n : r.nodes) EXPECT_EQ(n.calls, 200u) << n.id;
+    const auto& frames = node_as<Recorder>(s, "sink").frames;
+    ASSERT_EQ(frames.size(), 200u);
+    for (int64_t i = 0; i < 200; ++i) EXPECT_EQ(frames[i], i);
+    for (const auto& n : r.nodes) {
+      // Sub-2-us nodes are timed on a sample of calls; one with 5 us of work on every call.
+      if (n.id == "b") EXPECT_EQ(n.timed_calls, 200u);
+      if (n.id == "a") {
+        EXPECT_GT(n.timed_calls, 16u);
+        EXPECT_LT(n.timed_calls, 200u);
+      }
+    }
+  }
+  {
+    Scheduler s(with_fail(17), {});
+    const RunReport r = with_timeout([&] { return s.run(); }, 30);
+    EXPECT_NE(r.error.find("node 'bad' (test_fail_on) failed on frame 17"), std::string::npos)
+        << r.error;
+    const auto& frames = node_as<Recorder>(s, "sink").frames;
+    ASSERT_GE(frames.size(), 17u);
+    for (int64_t i = 0; i < 17; ++i) EXPECT_EQ(frames[i], i);
+  }
+}
+
 }  // namespace
 }  // namespace hf::test
