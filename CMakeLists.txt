@@ -20,6 +20,11 @@ option(HANDFLOW_BUILD_BENCHMARKS "Build the benchmarks" ON)
 set(HANDFLOW_SANITIZE "" CACHE STRING "Sanitizers: '', 'thread' or 'address,undefined'")
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports a false -Wrestrict inside libstdc++'s char_traits on plain std::string
+# concatenation at -O2 and above (GCC bug 105329, fixed in GCC 13); our code never sees it.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(HANDFLOW_SANITIZE)
   add_compile_options(-fsanitize=${HANDFLOW_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${HANDFLOW_SANITIZE})
