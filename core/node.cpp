@@ -59,20 +59,9 @@ std::filesystem::path NodeEnv::output_path(const std::string& p) const {
   return path;
 }
 
-int ProcessContext::input_slot(std::string_view port) const {
-  const int i = spec_.input_index(port);
-  if (i < 0)
-    throw std::logic_error("node '" + spec_.name + "' has no input port '" + std::string(port) +
-                           "'");
-  return i;
-}
-
-int ProcessContext::output_slot(std::string_view port) const {
-  const int i = spec_.output_index(port);
-  if (i < 0)
-    throw std::logic_error("node '" + spec_.name + "' has no output port '" + std::string(port) +
-                           "'");
-  return i;
+void ProcessContext::no_port(const char* kind, std::string_view port) const {
+  throw std::logic_error("node '" + spec_.name + "' has no " + kind + " port '" +
+                         std::string(port) + "'");
 }
 
 }  // namespace hf

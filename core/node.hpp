@@ -132,8 +132,19 @@ class ProcessContext {
   void set_media_time(double s) { ts_.media_time_s = s; }
 
  private:
-  int input_slot(std::string_view port) const;
-  int output_slot(std::string_view port) const;
+  // Inline: every emit() looks its port up by name, and a call into the library costs more than
+  // comparing a few short strings.
+  int input_slot(std::string_view port) const {
+    for (size_t i = 0; i < spec_.inputs.size(); ++i)
+      if (spec_.inputs[i].name == port) return static_cast<int>(i);
+    no_port("input", port);
+  }
+  int output_slot(std::string_view port) const {
+    for (size_t i = 0; i < spec_.outputs.size(); ++i)
+      if (spec_.outputs[i].name == port) return static_cast<int>(i);
+    no_port("output", port);
+  }
+  [[noreturn]] void no_port(const char* kind, std::string_view port) const;
 
   const NodeSpec& spec_;
   Timestamp ts_;
