@@ -669,12 +669,16 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
     }
     if (tracer)
       tracer->record(tbb::this_task_arena::current_thread_index(), {n.index, frame, t0, t1});
+    // Store only on a change: the node's line is read by every worker on every call.
     if (t1 - t0 >= kCheapNs) {
-      n.cheap_streak.store(0, std::memory_order_relaxed);
-      n.stride.store(1, std::memory_order_relaxed);
+      if (n.cheap_streak.load(std::memory_order_relaxed) != 0)
+        n.cheap_streak.store(0, std::memory_order_relaxed);
+      if (n.stride.load(std::memory_order_relaxed) != 1)
+        n.stride.store(1, std::memory_order_relaxed);
     } else if (const int streak = n.cheap_streak.load(std::memory_order_relaxed) + 1;
                streak >= kCheapStreak) {
-      n.stride.store(kSampleStride, std::memory_order_relaxed);
+      if (n.stride.load(std::memory_order_relaxed) != kSampleStride)
+        n.stride.store(kSampleStride, std::memory_order_relaxed);
     } else {
       n.cheap_streak.store(streak, std::memory_order_relaxed);
     }
