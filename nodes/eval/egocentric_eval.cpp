@@ -55,7 +55,7 @@ struct SwipeScore {
 
 // Scripted swipes are the frames sharing a gesture_index; an event belongs to the swipe whose
 // span (extended by kLate for the recognition delay) holds its time.
-void score_swipes(const Collected& c, SwipeScore& s) {
+void score_swipes(const Collected& c, SwipeScore& s, std::ostream* log) {
   constexpr double kLate = 0.3;
   struct Span {
     double t0 = 1e18, t1 = -1e18;
@@ -81,6 +81,8 @@ void score_swipes(const Collected& c, SwipeScore& s) {
       if (e->time_s >= sp.t0 && e->time_s <= sp.t1 + kLate)
         sp.events.push_back(e->direction), matched = true;
     s.stray_events += !matched;
+    if (log && !matched)
+      *log << "egocentric:   stray event '" << e->direction << "' at " << e->time_s << " s\n";
   }
   for (const auto& [i, sp] : spans) {
     ++s.swipes;
@@ -260,7 +262,7 @@ Metrics egocentric_evaluate(const EvalOptions& opts) {
   for (const char* seq : {"swipe_left", "swipe_right", "swipe_up", "swipe_down"}) {
     if (log) *log << "egocentric: " << seq << '\n';
     const Collected c = run_collect(opts, {std::string("camera.sequence=") + seq, reps}, ports);
-    score_swipes(c, sw);
+    score_swipes(c, sw, log);
     add_errors(c, corner_err, tip_err, region_frames, tip_frames, tip_truth);
     frames += c.size();
   }
@@ -273,8 +275,13 @@ Metrics egocentric_evaluate(const EvalOptions& opts) {
     if (log) *log << "egocentric: " << seq << '\n';
     const Collected c = run_collect(opts, {std::string("camera.sequence=") + seq, reps}, ports);
     SwipeScore s;
-    score_swipes(c, s);
+    score_swipes(c, s, log);
+    const int regions0 = region_frames, tips0 = tip_frames;
     add_errors(c, corner_err, tip_err, region_frames, tip_frames, tip_truth);
+    if (log)
+      *log << "egocentric: " << seq << ": " << c.size() << " frames, " << region_frames - regions0
+           << " with a region, " << tip_frames - tips0 << " with a tip, " << s.stray_events
+           << " events\n";
     frames += c.size();
     const double minutes = std::max(s.minutes, 1e-9);
     m[std::string("swipe_false_alarms.") + seq] = {

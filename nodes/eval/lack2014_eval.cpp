@@ -13,8 +13,9 @@
 //   finger_id_success_every_frame.occlusion_1..4  (no target) the stricter reading beside it: a
 //       repetition also fails on a wrong number in any frame with a hand, transitions and the first
 //       half of each state included, or when a true finger visible and shown by the script for
-//       more than 15 frames in a row (kNumberDueFrames: the settling window plus the detection of an emerging finger) is
-//       reported without its number ("no number" is not counted as right once it is due).
+//       more than 15 frames in a row (kNumberDueFrames: the settling window plus the detection of
+//       an emerging finger) is reported without its number ("no number" is not counted as right
+//       once it is due).
 //   angle_mae_deg.base/.middle/.top   lateral_bend (Sec. 5.1, Table 5.1): mean |estimate - truth|
 //       of the four fingers' flexion angles over the held frames of all five steps; a frame
 //       without an estimate counts the thesis' hidden-finger angles (85/75/75) as the estimate.
@@ -173,8 +174,10 @@ std::map<int, bool> judge_every_frame(const std::vector<Frame>& fr, int due) {
       for (int k = 0; k < synth::kFingers; ++k)
         if (f.fingers->finger[k].visible) {
           const int j = nearest_true_finger(*f.truth, f.fingers->finger[k].tip);
-          if (j != k) it->second = false;
-          else numbered[k] = true;
+          if (j != k)
+            it->second = false;
+          else
+            numbered[k] = true;
         }
     for (int k = 0; k < synth::kFingers; ++k) {
       // visible in the image and meant to be shown by the script (a finger folded behind the

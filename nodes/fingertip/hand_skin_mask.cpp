@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/mat.hpp"
 #include "core/registry.hpp"
+#include "nodes/skin/skin_mask.hpp"
 
 namespace hf::nodes {
 
@@ -101,13 +102,8 @@ cv::Mat hand_skin_mask(const cv::Mat& bgr, const HandSkinMaskParams& p) {
       skin(box).setTo(255, labels(box) == l);
     }
   }
-  if (p.open_px > 1)
-    cv::morphologyEx(skin, skin, cv::MORPH_OPEN,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, {p.open_px, p.open_px}));
-  if (p.close_px > 1)
-    cv::morphologyEx(skin, skin, cv::MORPH_CLOSE,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, {p.close_px, p.close_px}));
-  return skin;
+  // Same result as morphologyEx open then close with ellipses, on a bit-packed copy.
+  return binary_open_close(skin, p.open_px, p.close_px);
 }
 
 void HandSkinMask::process(ProcessContext& ctx) {

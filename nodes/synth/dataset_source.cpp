@@ -8,8 +8,8 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
-#include <thread>
 #include <opencv2/imgcodecs.hpp>
+#include <thread>
 
 #include "core/registry.hpp"
 
@@ -36,8 +36,7 @@ NodeSpec DatasetSource::spec() {
       .param(&Params::decode_threads, "decode_threads",
              "threads decoding the preload (0 = one per core)", 0, 256)
       .param(&Params::max_preload_mb, "max_preload_mb",
-             "preload refuses (error) a sequence whose decoded frames would take more MiB", 1,
-             1e7)
+             "preload refuses (error) a sequence whose decoded frames would take more MiB", 1, 1e7)
       .example("- id: replay\n  type: dataset_source\n  params: { dir: out/occlusion_1 }")
       .build();
 }
@@ -117,8 +116,7 @@ void DatasetSource::preload_all() {
   auto work = [&] {
     for (int64_t i; !failed && (i = next.fetch_add(1)) < count;) {
       try {
-        for (size_t f = 0; f < folders_.size(); ++f)
-          cache[static_cast<size_t>(i)][f] = read(i, f);
+        for (size_t f = 0; f < folders_.size(); ++f) cache[static_cast<size_t>(i)][f] = read(i, f);
       } catch (...) {
         std::lock_guard lock(error_mu);
         if (!error) error = std::current_exception();

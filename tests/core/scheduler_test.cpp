@@ -321,7 +321,9 @@ nodes:
     for (int64_t i = 0; i < 200; ++i) EXPECT_EQ(frames[i], i);
     for (const auto& n : r.nodes) {
       // Sub-2-us nodes are timed on a sample of calls; one with 5 us of work on every call.
-      if (n.id == "b") EXPECT_EQ(n.timed_calls, 200u);
+      if (n.id == "b") {
+        EXPECT_EQ(n.timed_calls, 200u);
+      }
       if (n.id == "a") {
         EXPECT_GT(n.timed_calls, 16u);
         EXPECT_LT(n.timed_calls, 200u);

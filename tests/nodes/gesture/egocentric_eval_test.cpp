@@ -21,9 +21,9 @@ TEST(EgocentricEval, QuickRunMeetsConservativeThresholds) {
   opts.log = &log;
   const hf::eval::Metrics m = ev->run(opts);
   ASSERT_TRUE(m.count("swipe_accuracy")) << log.str();
-  EXPECT_GE(m.at("swipe_accuracy").value, 0.75);
-  EXPECT_LE(m.at("swipe_false_alarms.hover").value, 4.0);
-  EXPECT_LE(m.at("swipe_false_alarms.wander").value, 4.0);
+  EXPECT_GE(m.at("swipe_accuracy").value, 0.75) << log.str();
+  EXPECT_LE(m.at("swipe_false_alarms.hover").value, 4.0) << log.str();
+  EXPECT_LE(m.at("swipe_false_alarms.wander").value, 4.0) << log.str();
   EXPECT_LE(m.at("screen_corner_error_px.median").value, 5.0);
   EXPECT_LE(m.at("fingertip_error_px.median").value, 8.0);
   EXPECT_GE(m.at("fingertip_detection_rate").value, 0.6);

@@ -145,9 +145,9 @@ TEST(LackFingerNumbering, ThumbSideAndReset) {
 // settling (settle_frames 0) the first guess sticks, which is what the occlusion runs showed.
 std::string emerging_thumb(int settle_frames, bool hide = false,
                            std::vector<std::string>* shown = nullptr) {
-  NodeRunner r("type: lack_finger_numbering\nparams: { settle_frames: " +
-               std::to_string(settle_frames) + ", hide_settling: " + (hide ? "true" : "false") +
-               " }");
+  NodeRunner r(
+      "type: lack_finger_numbering\nparams: { settle_frames: " + std::to_string(settle_frames) +
+      ", hide_settling: " + (hide ? "true" : "false") + " }");
   const auto step = [&](const BaseJoints& b) {
     r.set("joints", b);
     r.set("palm", kPalm);

@@ -17,9 +17,8 @@ namespace {
 std::filesystem::path make_dataset(const std::string& name, const std::string& frames) {
   const auto dir = std::filesystem::temp_directory_path() / name;
   std::filesystem::remove_all(dir);
-  EXPECT_EQ(render_dataset({"rgbd", "occlusion_1", dir.string(), "--frames", frames, "--seed",
-                            "3"}),
-            0);
+  EXPECT_EQ(
+      render_dataset({"rgbd", "occlusion_1", dir.string(), "--frames", frames, "--seed", "3"}), 0);
   return dir;
 }
 
