@@ -22,7 +22,6 @@
 #include <mutex>
 #include <set>
 #include <thread>
-#include <unordered_map>
 
 namespace hf {
 namespace flow = tbb::flow;
@@ -108,6 +107,51 @@ void FramePool::recycle(FrameState* s) {
 }
 
 using Msg = FrameRef;
+
+// The frames in flight by index: a ring of cells at frame % capacity, doubled when a new frame's
+// cell still holds a live one (the span of live frames is not bounded by the credits: a frame can
+// wait in a parallel node while later ones finish). Unlike a hash map it allocates nothing per
+// frame once warm. Used under Impl::frames_mu.
+class FrameTable {
+ public:
+  void reset(size_t capacity) {
+    cells_.assign(std::bit_ceil(std::max<size_t>(capacity, 8)), Msg());
+  }
+  Msg* find(int64_t f) {
+    Msg& c = cell(f);
+    return c && c->ts.frame == f ? &c : nullptr;
+  }
+  // `m`'s timestamp must be set: it is the frame's key.
+  Msg& insert(Msg m) {
+    while (cell(m->ts.frame)) grow();
+    Msg& c = cell(m->ts.frame);
+    c = std::move(m);
+    return c;
+  }
+  // Takes the frame out (the caller drops the reference outside the lock).
+  Msg take(int64_t f) {
+    Msg* c = find(f);
+    return c ? std::exchange(*c, Msg()) : Msg();
+  }
+  template <class F>
+  void for_each(F&& fn) {
+    for (Msg& c : cells_)
+      if (c) fn(c);
+  }
+
+ private:
+  Msg& cell(int64_t f) { return cells_[static_cast<uint64_t>(f) & (cells_.size() - 1)]; }
+  void grow() {
+    std::vector<Msg> old = std::move(cells_);
+    cells_.assign(old.size() * 2, Msg());
+    for (Msg& c : old)
+      if (c) {
+        Msg& to = cell(c->ts.frame);  // first: `a = std::move(c)` evaluates the right side first
+        to = std::move(c);
+      }
+  }
+  std::vector<Msg> cells_ = std::vector<Msg>(8);
+};
 
 // A parallel node's call count, one counter per worker slot on its own cache line, so counting a
 // call is a plain store, not a locked instruction. Folded into RtNode::calls after each run.
@@ -221,7 +265,7 @@ struct Scheduler::Impl {
   FramePool pool;  // before `frames`: references must die before the pool
   // Frames in flight by index. Credits bound how many are alive, but not their span: a frame can
   // wait in a parallel node while later ones finish, so this is a map, not a ring.
-  std::unordered_map<int64_t, Msg> frames;
+  FrameTable frames;
   int live_frames = 0;
   // The first frame not to admit. Written under frames_mu; pumps also read it without the lock.
   std::atomic<int64_t> end_frame{LLONG_MAX};
@@ -240,10 +284,7 @@ struct Scheduler::Impl {
 
   Impl(const ValidGraph& gr, RunOptions o) : graph(gr), opts(std::move(o)) {}
 
-  Msg* find_frame(int64_t f) {
-    auto it = frames.find(f);
-    return it == frames.end() ? nullptr : &it->second;
-  }
+  Msg* find_frame(int64_t f) { return frames.find(f); }
   void build_runtime();
   void fuse_chains();
   void wire(flow::graph& fg);
@@ -474,10 +515,10 @@ Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& 
   if (ts.frame >= end_frame) return Msg();
   Msg* found = find_frame(ts.frame);
   if (!found) {
-    Msg& slot = frames[ts.frame];
-    slot = Msg(pool.acquire());
+    Msg fresh(pool.acquire());
+    fresh->ts = ts;
+    Msg& slot = frames.insert(std::move(fresh));
     FrameState& st = *slot;
-    st.ts = ts;
     st.slots.resize(n_slots);
     if (!st.pending) {
       st.pending = std::make_unique<std::atomic<int>[]>(nodes.size());
@@ -512,12 +553,13 @@ void Scheduler::Impl::end_source(RtNode& s, Pump::output_ports_type& ports) {
   {
     std::lock_guard lock(frames_mu);
     end_frame = std::min(end_frame.load(), s.next);
-    for (auto& [f, st] : frames)
-      if (f >= s.next && !st->admitted[s.index]) {
+    frames.for_each([&](Msg& st) {
+      if (st->ts.frame >= s.next && !st->admitted[s.index]) {
         for (int o = 0; o < s.n_out; ++o) st->slots[s.out_base + o] = Packet::empty(st->ts);
         for (int d : s.direct_succ) st->ready_ns[d] = now_ns();
         orphans.push_back(st);
       }
+    });
   }
   for (auto& st : orphans) std::get<0>(ports).try_put(st);
 }
@@ -701,11 +743,12 @@ void Scheduler::Impl::complete(FrameState& st) {
   }
   int refill[kMaxSources];
   int n_refill = 0;
+  Msg taken;  // released after the lock
   {
     std::lock_guard lock(frames_mu);
     for (int s : sources)
       if (st.admitted[s]) refill[n_refill++] = s;
-    frames.erase(st.ts.frame);
+    taken = frames.take(st.ts.frame);
     --live_frames;
     end_ns = t;
   }
@@ -779,8 +822,7 @@ RunReport Scheduler::run() {
   }
   size_t credits = 2;
   for (int s : m.sources) credits += m.nodes[s]->cfg->max_in_flight;
-  m.frames.clear();
-  m.frames.reserve(2 * credits);
+  m.frames.reset(2 * credits);
   m.live_frames = 0;
   for (auto& n :
        m.nodes) {  // early frames at a serial node are all alive: credits bound their span

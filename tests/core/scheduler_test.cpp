@@ -30,6 +30,28 @@ nodes:
   EXPECT_EQ(r.frames_total, 300u);
 }
 
+// A slow frame in a parallel sink lets many later frames finish first: the live frames span far
+// more indices than there are credits, and the frame table has to grow while frames are in it.
+TEST(Scheduler, SlowFrameInParallelSinkWhileLaterFramesFinish) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: span
+scheduler: { threads: 2, max_in_flight: 4 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 400, width: 8, height: 8 } }
+  - { id: a, type: test_random_delay, inputs: { in: src.image },
+      params: { max_us: 20, spin: true, slow_every: 150, slow_us: 30000 } }
+  - { id: b, type: test_random_delay, inputs: { in: src.image }, params: { max_us: 20, seed: 3 } }
+)");
+  Scheduler s(g, {});
+  for (uint64_t run = 1; run <= 2; ++run) {  // the second run starts with the grown table
+    const RunReport r = with_timeout([&] { return s.run(); });
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(r.frames_total, 400u * run);  // the report counts over the scheduler's runs
+    for (const auto& n : r.nodes) EXPECT_EQ(n.calls, 400u * run) << n.id;
+    EXPECT_LE(r.max_frames_in_flight, 4 + 2);
+  }
+}
+
 TEST(Scheduler, ParallelNodeRunsFramesConcurrentlySerialNodeDoesNot) {
   const ValidGraph g = graph_from_yaml(R"(
 graph: concurrent

@@ -33,6 +33,7 @@ void Recorder::process(ProcessContext& ctx) {
 
 namespace {
 int64_t delay_for(const DelayParams& p, int64_t frame) {
+  if (p.slow_every > 0 && frame % p.slow_every == 0) return p.slow_us;
   uint64_t x = static_cast<uint64_t>(frame * 2654435761u + p.seed * 40503u);
   x ^= x >> 13;
   x *= 0x5bd1e995;
@@ -55,6 +56,8 @@ NodeSpec delay_spec(const char* name) {
       .param(&DelayParams::max_us, "max_us", "max delay", 0, 1e7)
       .param(&DelayParams::seed, "seed", "seed", 0, 1e9)
       .param(&DelayParams::spin, "spin", "busy-wait instead of sleeping")
+      .param(&DelayParams::slow_every, "slow_every", "every N-th frame is slow (0 = none)", 0, 1e9)
+      .param(&DelayParams::slow_us, "slow_us", "delay of a slow frame", 0, 1e8)
       .build();
 }
 }  // namespace

@@ -64,6 +64,8 @@ struct DelayParams {
   int64_t max_us = 500;
   int64_t seed = 1;
   bool spin = false;
+  int64_t slow_every = 0;  // > 0: every slow_every-th frame takes slow_us instead
+  int64_t slow_us = 0;
 };
 class RandomDelay final : public Node {
  public:
