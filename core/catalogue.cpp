@@ -40,6 +40,7 @@ std::string catalogue_text(const std::vector<const NodeSpec*>& specs, bool detai
       << (s->concurrency == Concurrency::parallel ? "parallel" : "serial") << ")\n  " << s->summary
       << "\n";
     if (!s->reference.empty()) o << "  Implements: " << s->reference << "\n";
+    if (s->flush) o << "  Flushes at the end of the stream (one more call, inputs empty).\n";
     o << "\nInputs:\n";
     if (s->inputs.empty()) o << "  (none: a source)\n";
     for (const auto& p : s->inputs)
@@ -82,6 +83,7 @@ std::string catalogue_markdown(const std::vector<const NodeSpec*>& specs) {
       if (!s->reference.empty()) o << "Implements: " << s->reference << "\n\n";
       o << "Concurrency: " << (s->concurrency == Concurrency::parallel ? "parallel" : "serial")
         << "\n\n";
+      if (s->flush) o << "Flushes at the end of the stream: yes\n\n";
       o << "| port | direction | type | description |\n|---|---|---|---|\n";
       for (const auto& p : s->inputs)
         o << "| `" << p.name << "` | in" << (p.optional ? " (optional)" : "") << " | " << p.type
@@ -111,6 +113,7 @@ nlohmann::json catalogue_json(const std::vector<const NodeSpec*>& specs) {
         {"summary", s->summary},
         {"reference", s->reference},
         {"concurrency", s->concurrency == Concurrency::parallel ? "parallel" : "serial"},
+        {"flush", s->flush},
         {"example", s->example}};
     n["inputs"] = nlohmann::json::array();
     for (const auto& p : s->inputs)

@@ -61,6 +61,9 @@ struct NodeSpec {
   std::vector<PortSpec> inputs, outputs;
   std::vector<ParamSpec> params;
   Concurrency concurrency = Concurrency::serial;
+  // After the last frame the graph runs one flush frame (Timestamp::end_of_stream, every source
+  // output empty) for this node to emit what it still holds, e.g. a gesture still in progress.
+  bool flush = false;
   // Builds the node from checked parameter values (every param present).
   std::function<std::unique_ptr<Node>(const ParamSet&)> factory;
 
@@ -102,6 +105,8 @@ class ProcessContext {
 
   int64_t frame() const { return ts_.frame; }
   const Timestamp& timestamp() const { return ts_; }
+  // The flush frame after the last one (only for graphs with a NodeSpec::flush node).
+  bool flushing() const { return ts_.end_of_stream; }
 
   const Packet& input(std::string_view port) const { return *inputs_[input_slot(port)]; }
   const Packet& input(int index) const { return *inputs_[index]; }
@@ -185,6 +190,11 @@ class SpecBuilder {
   SpecBuilder& example(std::string s) { return set(spec_.example, std::move(s)); }
   SpecBuilder& parallel() {
     spec_.concurrency = Concurrency::parallel;
+    return *this;
+  }
+  // Asks for the flush frame at the end of the stream (see NodeSpec::flush).
+  SpecBuilder& flush_at_end() {
+    spec_.flush = true;
     return *this;
   }
   template <class T>

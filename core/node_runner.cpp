@@ -47,6 +47,7 @@ bool NodeRunner::step() {
     opened_ = true;
   }
   const Timestamp ts = next_ts();
+  last_media_time_ = ts.media_time_s;
   std::vector<const Packet*> ins(inputs_.size());
   for (size_t i = 0; i < inputs_.size(); ++i) {
     if (inputs_[i].frame() != ts.frame) inputs_[i] = Packet::empty(ts);
@@ -61,6 +62,29 @@ bool NodeRunner::step() {
   ++frame_;
   media_time_ = -1;
   return true;
+}
+
+void NodeRunner::step_flush() {
+  for (auto& in : inputs_) in = Packet();
+  // The scheduler's flush frame carries the last frame's media time (unless one was set).
+  Timestamp ts = next_ts();
+  if (media_time_ < 0) ts.media_time_s = last_media_time_;
+  ts.end_of_stream = true;
+  std::vector<Packet> empties(inputs_.size(), Packet::empty(ts));
+  std::vector<const Packet*> ins(inputs_.size());
+  for (size_t i = 0; i < inputs_.size(); ++i) ins[i] = &empties[i];
+  if (!opened_) {
+    std::filesystem::create_directories(out_dir_);
+    node_->open(NodeEnv{id_, out_dir_});
+    opened_ = true;
+  }
+  for (auto& o : outputs_) o = Packet();
+  ProcessContext ctx(*spec_, ts, ins.data(), outputs_.data());
+  node_->process(ctx);
+  for (auto& o : outputs_)
+    if (o.empty()) o = Packet::empty(ts);
+  ++frame_;
+  media_time_ = -1;
 }
 
 const Packet& NodeRunner::output(const std::string& port) const {

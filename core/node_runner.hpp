@@ -43,6 +43,9 @@ class NodeRunner {
   // Runs process() for one frame (opening the node first if needed). Returns false when a
   // source ended its stream. Exceptions from the node propagate.
   bool step();
+  // Runs the flush frame (Timestamp::end_of_stream, every input empty) as the scheduler does
+  // after the last frame for a node whose spec asks for it.
+  void step_flush();
   const Packet& output(const std::string& port) const;
   template <class T>
   const T* get(const std::string& port) const {
@@ -64,7 +67,7 @@ class NodeRunner {
   std::filesystem::path out_dir_;
   bool opened_ = false, closed_ = false;
   int64_t frame_ = 0;
-  double media_time_ = -1;
+  double media_time_ = -1, last_media_time_ = 0;
   std::vector<Packet> inputs_, outputs_;
 };
 

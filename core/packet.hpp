@@ -29,6 +29,9 @@ struct Timestamp {
   int64_t frame = -1;
   int64_t capture_ns = 0;
   double media_time_s = 0.0;
+  // The flush frame: one extra frame after the last, with empty source outputs, run when a node
+  // of the graph asked for it (NodeSpec::flush) so it can emit what it still holds.
+  bool end_of_stream = false;
 };
 
 // Per-type operations, one static instance per C++ type.

@@ -211,6 +211,7 @@ struct RtNode {
 
   // Source state. The pump is serial, so next/credits/ended are touched by one task at a time.
   int64_t next = 0;
+  double last_media_s = 0;  // the media time of the last frame admitted (for the flush frame)
   int credits = 0;
   std::atomic<bool> ended{false};
   bool live = false;
@@ -259,6 +260,8 @@ struct Scheduler::Impl {
   // node has run before its successors start, so counting sinks alone needs one atomic per sink,
   // not one per node.
   int n_sinks = 0;
+  // A node asked for the flush frame (NodeSpec::flush) and there is one source to end it.
+  bool flush = false;
   bool opened = false, closed = false;
 
   std::mutex frames_mu;
@@ -319,6 +322,9 @@ void Scheduler::Impl::build_runtime() {
       ++n_workers;
     nodes.push_back(std::move(rt));
   }
+  // With several sources the ends do not meet at one frame: no flush frame (core/README.md).
+  flush = sources.size() == 1 && std::any_of(nodes.begin(), nodes.end(),
+                                             [](const auto& n) { return n->cfg->spec->flush; });
   if (sources.empty())
     throw ConfigError(graph.file, "graph '" + graph.name + "' has no source node");
   if (sources.size() > kMaxSources)
@@ -562,6 +568,21 @@ void Scheduler::Impl::end_source(RtNode& s, Pump::output_ports_type& ports) {
     });
   }
   for (auto& st : orphans) std::get<0>(ports).try_put(st);
+  // The flush frame: after the last frame of a stream that ended normally, not on stop or error.
+  if (flush && s.next > 0 && !stop.load() && error_frame.load() == LLONG_MAX) {
+    Timestamp ts{s.next, now_ns(), s.last_media_s};
+    ts.end_of_stream = true;
+    std::vector<Packet>& outs = s.scratch;
+    outs.assign(s.n_out, Packet::empty(ts));
+    {
+      std::lock_guard lock(frames_mu);
+      end_frame = s.next + 1;
+    }
+    if (Msg st = admit(s, ts, outs, ts.capture_ns)) {
+      ++s.next;
+      std::get<0>(ports).try_put(st);
+    }
+  }
 }
 
 void Scheduler::Impl::pump_body(RtNode& s, Credits c, Pump::output_ports_type& ports) {
@@ -603,6 +624,7 @@ void Scheduler::Impl::pump_body(RtNode& s, Credits c, Pump::output_ports_type& p
     if (!st) return end_source(s, ports);
     --s.credits;
     ++s.next;
+    s.last_media_s = ts.media_time_s;
     std::get<0>(ports).try_put(st);
   }
   if (s.live && !s.ended) {
@@ -650,9 +672,24 @@ void Scheduler::Impl::capture_loop(RtNode& s) {
   g->release_wait();
 }
 
+// On the flush frame a node runs if it asked for it, or if it has something to work on: every
+// required input non-empty (the flush node's output, say), and at least one input.
+static bool runs_on_flush(const RtNode& n, const FrameState& st) {
+  if (n.cfg->spec->flush) return true;
+  bool any = false;
+  for (size_t i = 0; i < n.input_slots.size(); ++i) {
+    if (n.input_slots[i] >= 0 && !st.slots[n.input_slots[i]].empty())
+      any = true;
+    else if (!n.cfg->spec->inputs[i].optional)
+      return false;
+  }
+  return any;
+}
+
 void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
   const int64_t frame = st->ts.frame;
-  bool skip = frame >= error_frame.load(std::memory_order_relaxed);
+  bool skip = frame >= error_frame.load(std::memory_order_relaxed) ||
+              (st->ts.end_of_stream && !runs_on_flush(n, *st));
   if (n.gated) {
     const int behind = n.waiting.fetch_sub(1, std::memory_order_relaxed) - 1;
     if (!skip && n.drop_capacity > 0 && behind >= n.drop_capacity) {
@@ -737,7 +774,7 @@ void Scheduler::Impl::record(RtNode& n, int64_t frame, int64_t t0, int64_t t1, i
 
 void Scheduler::Impl::complete(FrameState& st) {
   const int64_t t = now_ns();
-  if (st.ts.frame >= opts.warmup) {
+  if (st.ts.frame >= opts.warmup && !st.ts.end_of_stream) {
     latency.add(t - st.ts.capture_ns);
     measured.fetch_add(1, std::memory_order_relaxed);
   }
@@ -820,7 +857,7 @@ RunReport Scheduler::run() {
   } else {
     for (auto& n : m.nodes) n->node->reset();
   }
-  size_t credits = 2;
+  size_t credits = 3;  // 2 to spare, and the flush frame
   for (int s : m.sources) credits += m.nodes[s]->cfg->max_in_flight;
   m.frames.reset(2 * credits);
   m.live_frames = 0;

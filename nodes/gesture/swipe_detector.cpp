@@ -13,6 +13,7 @@ namespace hf::nodes {
 
 NodeSpec SwipeDetector::spec() {
   return SpecBuilder<SwipeDetector>("swipe_detector", "gesture")
+      .flush_at_end()
       .summary(
           "Swipe left/right/up/down: a continuous, dominant-axis fingertip displacement "
           "relative to the region size within a time window; one event per swipe.")
@@ -102,6 +103,10 @@ void SwipeDetector::break_track(ProcessContext& ctx, double t) {
 
 void SwipeDetector::process(ProcessContext& ctx) {
   const double t = ctx.timestamp().media_time_s;
+  if (ctx.flushing()) {  // the stream ended: a stroke still open is judged as it stands
+    if (!track_.empty()) break_track(ctx, t);
+    return;
+  }
   const auto* tip = ctx.get<Fingertip>("tip");
   const auto* region = ctx.get<ScreenQuad>("region");
   if (!tip || (region && !region->contains(tip->point))) {

@@ -19,8 +19,9 @@
 // leaves the view or the region); the window then spans the stroke and its rest. A finger
 // drawing a shape (a square's sides, a star's strokes) turns without settling, so the window
 // holds two sides and fails the dominance or straightness test (a shape's last side, when it
-// fills the window and ends at rest, still counts). A stroke still moving when the stream ends
-// is never judged. 0 (the default) judges the moving track on every frame, as before.
+// fills the window and ends at rest, still counts). A stroke still open when the stream ends is
+// judged on the flush frame (the engine's end-of-stream call), as if the track broke there.
+// 0 (the default) judges the moving track on every frame, as before.
 // A gap without fingertip longer than max_gap_s, or a tip outside the region, clears the track;
 // so does, with max_step > 0, a jump between two samples longer than max_step x the region's side
 // along either axis: a finger does not cross a large part of the view in one frame, a detector

@@ -52,6 +52,65 @@ nodes:
   }
 }
 
+// A node asking for the flush frame gets one more call after the last frame, with every input
+// empty and the last frame's media time, and what it emits there reaches the sinks.
+TEST(Scheduler, FlushFrameFollowsTheLastFrameOnlyWhenAskedFor) {
+  const std::string yaml = R"(
+graph: flush
+scheduler: { threads: 2, max_in_flight: 4 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 50, width: 8, height: 8 } }
+  - { id: work, type: test_random_delay, inputs: { in: src.image }, params: { max_us: 100 } }
+  - { id: count, type: test_flush_counter, inputs: { in: work.out } }
+  - { id: sink, type: test_recorder, inputs: { in: count.count } }
+)";
+  {
+    Scheduler s(graph_from_yaml(yaml), {});
+    const RunReport r = with_timeout([&] { return s.run(); });
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    const auto& c = node_as<FlushCounter>(s, "count");
+    EXPECT_EQ(c.seen, 50);
+    EXPECT_EQ(c.flushed_at, 50);
+    EXPECT_NEAR(c.flush_media_time, 49 / 30.0, 1e-9);
+    const auto& rec = node_as<Recorder>(s, "sink");
+    ASSERT_EQ(rec.frames.size(), 51u);
+    EXPECT_EQ(rec.frames.back(), 50);
+    EXPECT_EQ(rec.empty_frames.size(), 50u);  // the count only on the flush frame
+    EXPECT_EQ(r.frames_total, 51u);
+    EXPECT_EQ(r.frames, 50u);      // statistics leave the flush frame out
+    for (const auto& n : r.nodes) {  // nothing to work on: not called on the flush frame
+      if (n.id == "work") {
+        EXPECT_EQ(n.calls, 50u);
+      }
+    }
+  }
+  {  // --frames stops the stream early: the flush frame follows the last frame run
+    RunOptions o;
+    o.max_frames = 20;
+    Scheduler s(graph_from_yaml(yaml), o);
+    ASSERT_TRUE(with_timeout([&] { return s.run(); }).error.empty());
+    EXPECT_EQ(node_as<FlushCounter>(s, "count").flushed_at, 20);
+  }
+  {  // an error stops the graph without a flush frame
+    std::string failing = yaml;
+    failing.replace(failing.find("test_random_delay"), 17, "test_fail_on");
+    failing.replace(failing.find("{ max_us: 100 }"), 15, "{ fail_at: 10 }");
+    Scheduler s(graph_from_yaml(failing), {});
+    EXPECT_FALSE(with_timeout([&] { return s.run(); }).error.empty());
+    EXPECT_EQ(node_as<FlushCounter>(s, "count").flushed_at, -1);
+  }
+  {  // without a flush node there is no extra frame
+    std::string plain = yaml;
+    plain.replace(plain.find("test_flush_counter"), 18, "test_serial_delay");
+    plain.replace(plain.find("count.count"), 11, "count.out");
+    Scheduler s(graph_from_yaml(plain), {});
+    const RunReport r = with_timeout([&] { return s.run(); });
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(r.frames_total, 50u);
+    EXPECT_EQ(node_as<Recorder>(s, "sink").frames.size(), 50u);
+  }
+}
+
 TEST(Scheduler, ParallelNodeRunsFramesConcurrentlySerialNodeDoesNot) {
   const ValidGraph g = graph_from_yaml(R"(
 graph: concurrent

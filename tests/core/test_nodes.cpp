@@ -191,6 +191,25 @@ void SerialProbe::process(ProcessContext& ctx) {
   ctx.emit("out", ctx.input(0));
 }
 
+NodeSpec FlushCounter::spec() {
+  return SpecBuilder<FlushCounter>("test_flush_counter", "test")
+      .summary("test: counts packets, emits the count on the flush frame")
+      .input<AnyType>("in", "any")
+      .output<int64_t>("count", "packets seen, on the flush frame")
+      .flush_at_end()
+      .build();
+}
+void FlushCounter::process(ProcessContext& ctx) {
+  if (ctx.flushing()) {
+    flushed_at = ctx.frame();
+    flush_media_time = ctx.timestamp().media_time_s;
+    ctx.emit("count", seen);
+    return;
+  }
+  seen += !ctx.input(0).empty();
+}
+
+HF_REGISTER_NODE(FlushCounter)
 HF_REGISTER_NODE(ParallelProbe)
 HF_REGISTER_NODE(SerialProbe)
 HF_REGISTER_NODE(Recorder)

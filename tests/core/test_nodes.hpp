@@ -59,6 +59,19 @@ class Recorder final : public Node {
   Params p_;
 };
 
+// Serial node asking for the flush frame: counts the non-empty packets it sees and emits the count
+// on the flush frame only.
+struct FlushCounterParams {};
+class FlushCounter final : public Node {
+ public:
+  using Params = FlushCounterParams;
+  static NodeSpec spec();
+  explicit FlushCounter(const Params&) {}
+  void process(ProcessContext& ctx) override;
+  int64_t seen = 0, flushed_at = -1;
+  double flush_media_time = -1;
+};
+
 // Parallel pass-through sleeping a pseudo-random 0..max_us per frame (deterministic per seed).
 struct DelayParams {
   int64_t max_us = 500;

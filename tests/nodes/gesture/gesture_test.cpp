@@ -6,6 +6,7 @@
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
+#include "core/registry.hpp"
 #include "nodes/gesture/gesture_types.hpp"
 #include "nodes/screen/screen_types.hpp"
 #include "nodes/types/hand_types.hpp"
@@ -170,6 +171,31 @@ TEST(SwipeDetector, WithSettleAStrokeLeavingTheViewIsJudgedWhenTheTrackBreaks) {
     if (const auto* e = r.get<hf::SwipeEvent>("event")) dirs.push_back(e->direction);
   }
   EXPECT_EQ(dirs, std::vector<std::string>{"up"});
+}
+
+// The stream ends while the stroke still moves: the flush frame judges it, once.
+TEST(SwipeDetector, WithSettleAStrokeOpenAtTheEndOfTheStreamIsJudgedOnTheFlushFrame) {
+  const std::string p = "window_s: 2.0, min_displacement: 0.3, settle_s: 0.3, rest: 0.03";
+  const auto left = swipe({460, 300}, {260, 300}, 0.6);
+  for (const bool flush : {false, true}) {
+    hf::NodeRunner r("type: swipe_detector\nparams: {" + p + "}");
+    std::vector<std::string> dirs;
+    for (int i = 0; i / 30.0 < 1.5; ++i) {  // the stroke runs from t = 1 to 1.6: still moving
+      r.set_media_time(i / 30.0);
+      r.set("tip", hf::Fingertip{left(i / 30.0), 1, 1});
+      r.set("region", screen());
+      r.step();
+      if (const auto* e = r.get<hf::SwipeEvent>("event")) dirs.push_back(e->direction);
+    }
+    EXPECT_TRUE(dirs.empty());
+    if (!flush) continue;
+    r.step_flush();
+    const auto* e = r.get<hf::SwipeEvent>("event");
+    ASSERT_NE(e, nullptr);
+    EXPECT_EQ(e->direction, "left");
+    EXPECT_NEAR(e->time_s, 44 / 30.0, 1e-9);  // the last frame's media time
+  }
+  EXPECT_TRUE(hf::Registry::global().find("swipe_detector")->flush);
 }
 
 TEST(SwipeOverlay, DrawsRegionTipAndEvent) {
