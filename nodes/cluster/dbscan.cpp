@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace hf::lack {
 namespace {
@@ -89,6 +91,83 @@ std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min
       }
       if (label[q] == kNoise) label[q] = c;
     }
+  }
+  return label;
+}
+
+std::vector<int> dbscan_lattice(const std::vector<cv::Point>& pts, int spacing, double eps,
+                                int min_pts) {
+  const int n = static_cast<int>(pts.size());
+  std::vector<int> label(n, kNoise);
+  if (n == 0 || eps <= 0) return label;
+  if (spacing < 1) throw std::invalid_argument("dbscan_lattice: spacing must be >= 1");
+  cv::Point lo = pts[0], hi = pts[0];
+  for (const cv::Point& p : pts) {
+    lo.x = std::min(lo.x, p.x), lo.y = std::min(lo.y, p.y);
+    hi.x = std::max(hi.x, p.x), hi.y = std::max(hi.y, p.y);
+  }
+  const auto floor_div = [](int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
+  // lattice coordinates relative to the box, on the lattice through pts[0]
+  const int ox = pts[0].x - spacing * floor_div(pts[0].x - lo.x, spacing);
+  const int oy = pts[0].y - spacing * floor_div(pts[0].y - lo.y, spacing);
+  // The offsets within eps, with the same float test as the grid query of dbscan().
+  const float e2 = static_cast<float>(eps * eps);
+  const int reach = static_cast<int>(eps / spacing) + 1;
+  // The index is padded by `reach` cells on every side, so a neighbour lookup needs no bounds
+  // check: an offset is one add to the point's cell.
+  const int cols = (hi.x - ox) / spacing + 1 + 2 * reach;
+  const int rows = (hi.y - oy) / spacing + 1 + 2 * reach;
+  std::vector<int> offsets;
+  for (int j = -reach; j <= reach; ++j)
+    for (int i = -reach; i <= reach; ++i) {
+      const float fx = static_cast<float>(i * spacing), fy = static_cast<float>(j * spacing);
+      if (fx * fx + fy * fy <= e2) offsets.push_back(j * cols + i);
+    }
+  // Reused per thread: a frame's box of finger pixels is ~100 KiB of indices.
+  thread_local std::vector<int> index;
+  index.assign(static_cast<size_t>(cols) * rows, -1);
+  std::vector<int> cell(n);
+  for (int i = 0; i < n; ++i) {
+    const int dx = pts[i].x - ox, dy = pts[i].y - oy;
+    if (dx % spacing || dy % spacing)
+      throw std::invalid_argument("dbscan_lattice: point " + std::to_string(i) +
+                                  " is off the lattice of spacing " + std::to_string(spacing));
+    cell[i] = (dy / spacing + reach) * cols + dx / spacing + reach;
+    if (index[cell[i]] >= 0)
+      throw std::invalid_argument("dbscan_lattice: point " + std::to_string(i) + " is a duplicate");
+    index[cell[i]] = i;
+  }
+  // The region query (Algorithm 3) into `nb`; returns whether the point is a core point.
+  std::vector<int> nb;
+  nb.reserve(offsets.size());
+  const auto query = [&](int p) {
+    nb.clear();
+    const int* at = index.data() + cell[p];
+    for (const int o : offsets)
+      if (const int k = at[o]; k >= 0) nb.push_back(k);
+    return static_cast<int>(nb.size()) >= min_pts;
+  };
+  std::vector<char> visited(n, 0);
+  std::vector<int> queue;
+  int cluster = 0;
+  for (int p = 0; p < n; ++p) {  // Algorithm 1
+    if (visited[p]) continue;
+    visited[p] = 1;
+    if (!query(p)) continue;
+    const int c = cluster++;
+    // Algorithm 2 with each point queued once: a neighbour of a core point joins the cluster
+    // unless an earlier cluster has it, and is queried once.
+    const auto expand = [&] {
+      for (const int k : nb) {
+        if (label[k] == kNoise) label[k] = c;
+        if (!visited[k]) visited[k] = 1, queue.push_back(k);
+      }
+    };
+    label[p] = c;
+    queue.clear();
+    expand();
+    for (size_t k = 0; k < queue.size(); ++k)
+      if (query(queue[k])) expand();
   }
   return label;
 }

@@ -14,4 +14,13 @@ inline constexpr int kNoise = -1;
 // when at least `min_pts` points (itself included) lie within distance `eps`.
 std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min_pts);
 
+// The same clustering for distinct points of a lattice with `spacing` (every coordinate differs
+// from the first point's by a multiple of it), e.g. a mask's pixels: the region query reads the
+// lattice offsets within eps from a dense index over the points' box, so no cell lists are built
+// and nothing is sorted. Gives dbscan()'s labels on the same points, in the same order (the
+// labels do not depend on the order in which a cluster's neighbours are walked). Throws on points
+// off the lattice or duplicated.
+std::vector<int> dbscan_lattice(const std::vector<cv::Point>& pts, int spacing, double eps,
+                                int min_pts);
+
 }  // namespace hf::lack

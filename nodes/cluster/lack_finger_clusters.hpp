@@ -1,6 +1,7 @@
 // lack_finger_clusters: finger pixels grouped into fingers (Lack 2014, Sec. 3.4.2, Fig. 3.11):
 // the palm disc (radius x `cut_factor`) is cut out of the hand mask, the remaining pixels are
-// clustered with DBSCAN (Algorithms 1-3, grid-indexed: nodes/cluster/dbscan.hpp) and each
+// clustered with DBSCAN (Algorithms 1-3, the region query as offsets on the pixel lattice:
+// dbscan_lattice in nodes/cluster/dbscan.hpp, same labels as the grid-indexed dbscan()) and each
 // fingertip is assigned to the cluster it lies on. Clusters without a tip (the wrist, palm
 // corners, noise) and small clusters are dropped; a cluster holding several tips (fingers pressed
 // together) is split among them by the angle of its pixels around the palm centre

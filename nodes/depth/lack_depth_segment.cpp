@@ -85,8 +85,9 @@ void DepthSegment::process(ProcessContext& ctx) {
     cv::drawContours(hand, contours, -1, cv::Scalar(255), cv::FILLED);
   }
   HandSegment out;
-  out.mask = cv::Mat::zeros(depth.size(), CV_8UC1);
+  out.mask = pool_.zeros(depth.size(), roi);
   hand.copyTo(out.mask(roi));
+  out.roi = roi;
   out.seed = seed->point;
   out.radius_px = static_cast<float>(r);
   out.depth_mm = static_cast<float>(z0);

@@ -10,7 +10,8 @@
 // centre at 750 mm spans 70 px with f = 525, so graphs set radius_px to fit their camera.
 //
 // Inputs: depth (Mat 16UC1, mm), seed (HandSeed)
-// Outputs: segment (HandSegment: 8UC1 mask + the disc it was cut from)
+// Outputs: segment (HandSegment: full-size 8UC1 mask, its roi = the disc's box, and the disc it
+//   was cut from; the masks come from a pool reused once no packet holds them)
 // Parameters: radius_px (55), depth_band_mm (100), fill_holes (true)
 //
 //   - id: segment
@@ -39,6 +40,7 @@ class DepthSegment final : public Node {
 
  private:
   Params p_;
+  MaskPool pool_;
 };
 
 }  // namespace hf::lack

@@ -40,8 +40,14 @@ NodeSpec Fingertips::spec() {
 std::vector<cv::Point2f> find_fingertips(const HandSegment& seg, const PalmCircle& palm,
                                          const FingertipsParams& p) {
   check_mat(seg.mask, CV_8UC1, "segment mask");
+  // The contours of the hand's box grown by one background pixel (clipped to the frame) are the
+  // whole frame's, in the same order; tracing the frame would copy and scan 300 KiB a frame.
+  const cv::Rect roi = mask_roi(seg);
+  const cv::Rect box = cv::Rect(roi.x - 1, roi.y - 1, roi.width + 2, roi.height + 2) &
+                       cv::Rect(0, 0, seg.mask.cols, seg.mask.rows);
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(seg.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  cv::findContours(seg.mask(box).clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
+                   box.tl());
   if (contours.empty()) return {};
   size_t hand = 0;
   for (size_t i = 0; i < contours.size(); ++i)

@@ -57,13 +57,22 @@ void Morphology::process(ProcessContext& ctx) {
   if (!in) return;
   check_mat(in->mask, CV_8UC1, "input 'segment' mask");
   HandSegment out = *in;
-  out.mask = in->mask.clone();
+  // A closing reaches at most dilate_px beyond the hand and reads at most erode_px beyond that;
+  // outside this box both the input and the dilated mask are 0, so working on it alone gives the
+  // whole frame's result (at the image edge the box ends where the frame does).
+  const int margin = std::max(p_.dilate_px, 0) + std::max(p_.erode_px, 0);
+  const cv::Rect box = cv::Rect(mask_roi(*in).tl() - cv::Point(margin, margin),
+                                mask_roi(*in).br() + cv::Point(margin, margin)) &
+                       cv::Rect(0, 0, in->mask.cols, in->mask.rows);
+  out.mask = pool_.zeros(in->mask.size(), box);
+  out.roi = box;
+  cv::Mat work = out.mask(box);
+  in->mask(box).copyTo(work);
   if (p_.dilate_px > 0)
-    cv::dilate(out.mask, out.mask,
+    cv::dilate(work, work,
                cv::getStructuringElement(cv::MORPH_ELLIPSE, {p_.dilate_px, p_.dilate_px}));
   if (p_.erode_px > 0)
-    cv::erode(out.mask, out.mask,
-              cv::getStructuringElement(cv::MORPH_ELLIPSE, {p_.erode_px, p_.erode_px}));
+    cv::erode(work, work, cv::getStructuringElement(cv::MORPH_ELLIPSE, {p_.erode_px, p_.erode_px}));
   const PalmCircle* palm = ctx.get<PalmCircle>("palm");
   const FingertipSet* tips = ctx.get<FingertipSet>("tips");
   if (palm && tips) cut_dilations(out.mask, *palm, tips->tips, p_.cut_px);

@@ -7,7 +7,8 @@
 //
 // Inputs: segment (HandSegment); palm (PalmCircle, optional, @prev); tips (FingertipSet,
 //   optional, @prev)
-// Outputs: segment (HandSegment, the repaired mask)
+// Outputs: segment (HandSegment, the repaired mask; the work is restricted to the input's roi
+//   grown by the kernels, which gives the same mask as the whole frame)
 // Parameters: dilate_px, erode_px (kernel sizes, 0 = skip), cut_px (line thickness, 0 = no
 //   reduction of dilations)
 //
@@ -37,6 +38,7 @@ class Morphology final : public Node {
 
  private:
   Params p_;
+  MaskPool pool_;
 };
 
 // Sec. 3.6.2 on a mask: the cut lines between neighbouring tips (in the order given).

@@ -39,7 +39,8 @@ void PalmCenter::process(ProcessContext& ctx) {
   const HandSegment* seg = ctx.get<HandSegment>("segment");
   if (!seg) return;
   check_mat(seg->mask, CV_8UC1, "input 'segment' mask");
-  const cv::Rect box = cv::boundingRect(seg->mask);
+  const cv::Rect area = mask_roi(*seg);
+  const cv::Rect box = cv::boundingRect(seg->mask(area)) + area.tl();
   if (box.area() == 0) return;
   const double disc = CV_PI * seg->radius_px * seg->radius_px;
   if (cv::countNonZero(seg->mask(box)) > p_.max_fill * disc) return;

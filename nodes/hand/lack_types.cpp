@@ -1,5 +1,7 @@
 #include "nodes/hand/lack_types.hpp"
 
+#include <atomic>
+
 namespace hf::lack {
 namespace {
 
@@ -21,6 +23,30 @@ nlohmann::json finger_json(const NumberedFinger& f) {
 
 }  // namespace
 
+cv::Rect mask_roi(const HandSegment& seg) {
+  const cv::Rect all(0, 0, seg.mask.cols, seg.mask.rows);
+  return seg.roi.empty() ? all : (seg.roi & all);
+}
+
+cv::Mat MaskPool::zeros(cv::Size size, cv::Rect write) {
+  write &= cv::Rect(cv::Point(0, 0), size);
+  std::lock_guard lock(mu_);
+  for (Buffer& b : buffers_) {
+    // 1: only the pool holds it; every packet and header that shared it has been released (the
+    // count is changed atomically by OpenCV; acquire pairs with its release of the last user).
+    if (std::atomic_ref<int>(b.mat.u->refcount).load(std::memory_order_acquire) != 1) continue;
+    if (b.mat.size() != size)
+      b.mat = cv::Mat::zeros(size, CV_8UC1);
+    else if (!b.dirty.empty())
+      b.mat(b.dirty).setTo(cv::Scalar(0));
+    b.dirty = write;
+    return b.mat;
+  }
+  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
+  if (buffers_.size() < kCapacity) buffers_.push_back({m, write});
+  return m;
+}
+
 void to_json(nlohmann::json& j, const HandSeed& v) {
   j = {{"point", pt(v.point)}, {"depth_mm", v.depth_mm}, {"tracked", v.tracked}};
 }
@@ -29,7 +55,7 @@ void to_json(nlohmann::json& j, const HandSegment& v) {
   j = {{"seed", pt(v.seed)},
        {"radius_px", v.radius_px},
        {"depth_mm", v.depth_mm},
-       {"pixels", v.mask.empty() ? 0 : cv::countNonZero(v.mask)}};
+       {"pixels", v.mask.empty() ? 0 : cv::countNonZero(v.mask(mask_roi(v)))}};
 }
 
 void to_json(nlohmann::json& j, const PalmCircle& v) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -23,11 +24,39 @@ struct HandSeed {
 };
 
 // The segmented hand (Sec. 3.2): a full-size 8UC1 mask (255 = hand) and the disc it was cut from.
+// `roi` bounds the non-zero pixels (every pixel outside it is 0), so readers can restrict their
+// work to it; empty = not known (the whole mask). Use mask_roi() to read it.
 struct HandSegment {
   cv::Mat mask;
   cv::Point2f seed;
   float radius_px = 0;
   float depth_mm = 0;
+  cv::Rect roi;
+};
+
+// The part of `seg.mask` that can hold hand pixels: `roi` clipped to the mask, or the whole mask.
+cv::Rect mask_roi(const HandSegment& seg);
+
+// Full-frame 8UC1 masks reused across frames. A 640x480 mask (300 KiB) is above glibc's mmap
+// threshold (128 KiB unless a larger block was freed before), so a fresh one every frame is a new
+// mapping whose pages all fault on first touch: on pre-rendered input that made the chain 3-4x
+// slower than on live-rendered input (the renderer's large frees raise glibc's threshold). A
+// buffer returns to the pool when no packet holds it any more (its reference count is the pool's
+// alone); only the rectangle the last user declared is cleared. Thread-safe (parallel nodes).
+class MaskPool {
+ public:
+  // A zeroed mask of `size`; the caller writes non-zero pixels only inside `write` (clipped to
+  // the mask). Beyond `capacity` buffers in use at once it returns a plain new mask.
+  cv::Mat zeros(cv::Size size, cv::Rect write);
+  static constexpr size_t kCapacity = 16;
+
+ private:
+  struct Buffer {
+    cv::Mat mat;
+    cv::Rect dirty;
+  };
+  std::mutex mu_;
+  std::vector<Buffer> buffers_;
 };
 
 // The palm (Sec. 3.3): centre, radius (the 2D model's circle) and the palm depth (Sec. 3.5.1).

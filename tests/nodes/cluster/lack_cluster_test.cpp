@@ -90,6 +90,40 @@ TEST(Dbscan, FindsTheKnownClustersAndNoise) {
   EXPECT_TRUE(dbscan({}, 2.0, 3).empty());
 }
 
+// The lattice version (used on mask pixels) against the grid version and the brute force, on
+// random blob masks sampled with several strides, in raster and in shuffled order.
+TEST(Dbscan, LatticeQueryGivesTheSameLabels) {
+  cv::RNG rng(11);
+  for (int trial = 0; trial < 6; ++trial) {
+    cv::Mat m = cv::Mat::zeros(90, 120, CV_8UC1);
+    for (int b = 0; b < 8; ++b)
+      cv::circle(m, cv::Point(rng.uniform(0, 120), rng.uniform(0, 90)), rng.uniform(2, 12),
+                 cv::Scalar(255), cv::FILLED);
+    for (int k = 0; k < 150; ++k) m.at<uint8_t>(rng.uniform(0, 90), rng.uniform(0, 120)) = 255;
+    for (int stride : {1, 2, 3}) {
+      std::vector<cv::Point> pts;
+      for (int y = 1; y < m.rows; y += stride)
+        for (int x = 2; x < m.cols; x += stride)
+          if (m.at<uint8_t>(y, x)) pts.emplace_back(x, y);
+      if (trial % 2) cv::randShuffle(pts, 1.0, &rng);
+      std::vector<cv::Point2f> fpts(pts.begin(), pts.end());
+      for (double eps : {1.0, 1.5, 2.5, 4.0})
+        for (int min_pts : {1, 4, 9}) {
+          const std::vector<int> want = dbscan(fpts, eps * stride, min_pts);
+          EXPECT_EQ(dbscan_lattice(pts, stride, eps * stride, min_pts), want)
+              << "trial " << trial << " stride " << stride << " eps " << eps << " min_pts "
+              << min_pts;
+          if (trial == 0 && stride == 2) {
+            EXPECT_EQ(brute_dbscan(fpts, eps * stride, min_pts), want);
+          }
+        }
+    }
+  }
+  EXPECT_TRUE(dbscan_lattice({}, 1, 2.0, 3).empty());
+  EXPECT_THROW(dbscan_lattice({{0, 0}, {3, 0}}, 2, 2.0, 3), std::invalid_argument);
+  EXPECT_THROW(dbscan_lattice({{0, 0}, {0, 0}}, 1, 2.0, 3), std::invalid_argument);
+}
+
 TEST(Dbscan, GridIndexIsNotQuadratic) {
   // 40000 pixels of a dense 200x200 square: the brute force would need 1.6e9 distance checks.
   std::vector<cv::Point2f> pts;

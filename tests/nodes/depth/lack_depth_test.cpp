@@ -40,6 +40,24 @@ TEST(LackDepthSegment, DiscDepthBandFloodFillAndHoleRepair) {
   EXPECT_NEAR(area, CV_PI * 30 * 30, 0.05 * CV_PI * 30 * 30);
   EXPECT_EQ(s.radius_px, 55);
   EXPECT_EQ(s.seed, cv::Point2f(100, 110));
+  // the roi is the disc's box and bounds the hand
+  EXPECT_EQ(s.roi, cv::Rect(45, 55, 111, 111));
+  EXPECT_EQ(cv::countNonZero(s.mask(s.roi)), area);
+  // Frames later, with the earlier masks released, a pooled mask holds only this frame's hand.
+  const cv::Mat first = s.mask.clone();
+  for (int i = 0; i < 3; ++i) {
+    r.set("depth", scene());
+    r.set("seed", HandSeed{{100, 110}, 700, true});
+    r.step();
+  }
+  EXPECT_EQ(cv::countNonZero(r.output("segment").get<HandSegment>().mask != first), 0);
+  r.set("depth", scene());
+  r.set("seed", HandSeed{{100, 60}, 700, true});  // a disc higher up: a different box
+  r.step();
+  const HandSegment& moved = r.output("segment").get<HandSegment>();
+  EXPECT_EQ(cv::countNonZero(moved.mask), cv::countNonZero(moved.mask(moved.roi)));
+  EXPECT_EQ(first.at<uint8_t>(122, 85), 255);
+  EXPECT_EQ(moved.mask.at<uint8_t>(122, 85), 0) << "beyond 55 px of the new seed";
 }
 
 TEST(LackDepthSegment, SeedOffTheHandUsesTheNearestHandPixel) {

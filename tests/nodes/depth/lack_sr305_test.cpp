@@ -98,8 +98,12 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
       EXPECT_EQ(c.size(), 8u);
       // The target is 7 of 8. Frames 6 and 7 point the fingers down with the forearm
       // raised towards the camera: the forearm is wider than the palm there, so the distance
-      // transform puts the palm centre on the wrist and the hull misses fingertips. Guarded at
-      // what the chain achieves so a regression shows.
+      // transform puts the palm centre on the wrist and the hull misses fingertips. In frame 6
+      // two real tips lie within cut_margin_px of the 150 px disc around that seed and are taken
+      // for the cut; a larger disc keeps them but brings in more forearm, and in frame 7 the palm
+      // goes onto the forearm and two forearm hull points count as tips (which this judge, whose
+      // region includes the forearm, would accept). Guarded at what the chain achieves so a
+      // regression shows.
       EXPECT_GE(five, 6) << name << ": five fingertips in " << five << " of 8 (target 7)";
     }
     EXPECT_GE(on_hand, static_cast<int>(c.size()) - 2) << name;
