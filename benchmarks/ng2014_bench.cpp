@@ -46,8 +46,8 @@ const Frames& frames() {
 }
 
 const char* kSkin =
-    "type: skin_mask\nparams: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 13, "
-    "close_px: 9 }";
+    "type: skin_mask\nparams: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, "
+    "close_px: 5 }";  // as graphs/ng2014_stereo_ar.yaml
 
 // One view's chain: rectify -> skin -> contour -> features.
 struct ViewChain {

@@ -10,7 +10,11 @@
 # out/calibrate_stereo/stereo_calib.yml and swap the camera for video sources.
 # Skin parameters: eq. (1)'s Cb >= 77 also takes the synthetic room's wooden desk, door and shelf
 # (Cb ~105-110, the hand ~118-126), which join the forearm into one blob, so cb_min is 108 here;
-# the opening (13 px) cuts the thin skin-coloured book spines off the fingers. The paper's exact
+# the opening (11 px) cuts the thin skin-coloured book spines off the fingers (9 px leaves them:
+# detection 0.24), and the closing is small (5 px): a wider one (9) bridges the finger gaps near
+# their bases, which lifts the palm's upper edge and pulls the distance-transform maximum towards
+# the fingers (left-view palm-centre error, medians over palm_pose: (3.2, -5.8) px with 13/9,
+# (2.5, -1.4) px with 11/5). The paper's exact
 # ranges: --set skin_left.cb_min=77 --set skin_right.cb_min=77.
 # The two views' chains are independent parallel nodes until stereo_triangulate, so they run
 # concurrently (and so do successive frames).
@@ -23,6 +27,8 @@
 # Disparities are refined by patch correlation (points.refine_px: 6; 0 = the paper's feature
 # disparities only). Scenes where a face is larger than the hand: hand_contour select:
 # finger_defects (see nodes/skin/hand_contour.hpp).
+# Variant: graphs/ng2014_stereo_ar.dataset.yaml (this chain on pre-rendered, preloaded input, for
+# throughput runs).
 graph: ng2014_stereo_ar
 nodes:
   - id: camera
@@ -39,11 +45,11 @@ nodes:
   - id: skin_left
     type: skin_mask
     inputs: { image: rect_left.image }
-    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 13, close_px: 9 }
+    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5 }
   - id: skin_right
     type: skin_mask
     inputs: { image: rect_right.image }
-    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 13, close_px: 9 }
+    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5 }
   - id: contour_left
     type: hand_contour
     inputs: { mask: skin_left.mask }

@@ -24,15 +24,24 @@
 //   palm_to_model_origin_mm.median     |t - palm_center3d| (reported only)
 //   detection_rate.palm_pose           frames with a pose / frames with a hand (reported only)
 //   false_hand_rate.no_hand / .distractors  frames with a pose / frames (no hand in the scene)
+// Diagnostics: with the environment variable HF_NG2014_DUMP=FILE the palm_pose frames with a pose
+// are written to FILE as CSV: the pose errors (translation components dx dy dz in mm), the 2D
+// errors of the palm centre, middle tip and thumb tip in both rectified views (px, against the
+// true points projected with P1/P2) and the disparity errors of the three points (px), so one can
+// see which feature drives the errors. The graph needs the nodes features_left, features_right
+// and points then.
 #include "nodes/eval/ng2014_eval.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <ostream>
 
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "core/error.hpp"
 #include "nodes/ar/hand_pose.hpp"
 #include "nodes/synth/ground_truth.hpp"
 #include "nodes/synth/hand_model.hpp"
@@ -173,13 +182,33 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
   const int64_t pose_frames = opts.quick ? 150 : -1;
   const int64_t empty_frames = opts.quick ? 30 : -1;
 
+  // HF_NG2014_DUMP=FILE: one CSV line per palm_pose frame with a pose (diagnostics: which of
+  // the palm centre, the fingertips, depth or rotation drives the errors). Needs the graph's
+  // features_left/features_right nodes.
+  const char* dump_path = std::getenv("HF_NG2014_DUMP");
+  std::ofstream dump;
+  cv::Matx34d P2;
+  if (dump_path && *dump_path) {
+    dump.open(dump_path);
+    if (!dump) throw RuntimeError(std::string("HF_NG2014_DUMP: cannot write ") + dump_path);
+    cv::Mat p2;
+    rig.P2.convertTo(p2, CV_64F);
+    P2 = cv::Matx34d(p2.ptr<double>());
+    dump << "frame,z_true,t_err,dx,dy,dz,rot_deg,palm_middle,cube_px,"
+            "palmL_dx,palmL_dy,palmR_dx,palmR_dy,midL_dx,midL_dy,midR_dx,midR_dy,"
+            "thL_dx,thL_dy,thR_dx,thR_dy,disp_palm_err,disp_mid_err,disp_th_err\n";
+  }
+
   Metrics m;
   std::vector<double> et, er, ed, ec, eo;
   int present = 0, found = 0;
   {
     if (log) *log << "ng2014: palm_pose\n";
-    const Collected c = run_collect(opts, {"camera.sequence=palm_pose"},
-                                    {"camera.truth", "pose.pose"}, pose_frames);
+    std::vector<std::string> ports{"camera.truth", "pose.pose"};
+    if (dump.is_open())
+      for (const char* q : {"features_left.features", "features_right.features", "points.points"})
+        ports.push_back(q);
+    const Collected c = run_collect(opts, {"camera.sequence=palm_pose"}, ports, pose_frames);
     for (const auto& f : c) {
       const auto t = f.find("camera.truth");
       if (t == f.end() || !t->second.holds<synth::GroundTruth>()) continue;
@@ -196,6 +225,37 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
       ed.push_back(e.palm_middle_mm);
       ec.push_back(e.cube_px);
       eo.push_back(e.model_origin_mm);
+      if (dump.is_open()) {
+        const auto fl = f.find("features_left.features"), fr = f.find("features_right.features");
+        const auto pp = f.find("points.points");
+        if (fl == f.end() || fr == f.end() || pp == f.end()) continue;
+        const auto& L = fl->second.get<HandFeatures2D>();
+        const auto& Rv = fr->second.get<HandFeatures2D>();
+        const auto& P3 = pp->second.get<HandFeatures3D>();
+        const auto& pose = p->second.get<HandFramePose>();
+        const cv::Vec3d O = R1 * cv::Vec3d(true_palm_centre(truth));
+        const cv::Vec3d X = R1 * cv::Vec3d(truth.fingers[2].joints3d[3]);
+        const cv::Vec3d A = R1 * cv::Vec3d(truth.fingers[0].joints3d[3]);
+        const auto err = [&](const cv::Point2f& got, const cv::Matx34d& P, const cv::Vec3d& X3) {
+          return cv::Point2d(got) - nodes::project(P, X3);
+        };
+        const cv::Point2d el[3] = {err(L.palm, P1, O), err(L.tips[L.middle], P1, X),
+                                   err(L.tips[L.thumb], P1, A)};
+        const cv::Point2d erv[3] = {err(Rv.palm, P2, O), err(Rv.tips[Rv.middle], P2, X),
+                                    err(Rv.tips[Rv.thumb], P2, A)};
+        const cv::Vec3d T3[3] = {O, X, A};
+        const double dgot[3] = {P3.disparity_palm, P3.disparity_middle, P3.disparity_thumb};
+        dump << truth.frame << ',' << O[2] << ',' << e.translation_mm << ',' << pose.t[0] - O[0]
+             << ',' << pose.t[1] - O[1] << ',' << pose.t[2] - O[2] << ',' << e.rotation_deg << ','
+             << e.palm_middle_mm << ',' << e.cube_px;
+        for (int i = 0; i < 3; ++i)
+          dump << ',' << el[i].x << ',' << el[i].y << ',' << erv[i].x << ',' << erv[i].y;
+        for (int i = 0; i < 3; ++i) {
+          const double dtrue = nodes::project(P1, T3[i]).x - nodes::project(P2, T3[i]).x;
+          dump << ',' << dgot[i] - dtrue;
+        }
+        dump << '\n';
+      }
     }
   }
   const std::string n = std::to_string(et.size()) + " frames with a pose";

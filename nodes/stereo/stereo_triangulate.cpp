@@ -69,8 +69,10 @@ double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p
     const double den = a - 2 * b + c;
     if (den < 0) sub = 0.5 * (a - c) / den;
   }
+  // The patch is centred on pixel x, so this is the disparity there; the point's fraction
+  // (p.x - x) moves both views alike on a smooth surface and does not change it.
   const double xr = xr0 + at.x + sub;
-  return x - xr + (p.x - x);
+  return x - xr;
 }
 
 void StereoTriangulate::open(const NodeEnv& env) {

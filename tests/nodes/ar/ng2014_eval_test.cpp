@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
@@ -65,7 +69,29 @@ TEST(Ng2014Eval, QuickRunOnSyntheticStereo) {
   EvalOptions o;
   o.graph.graph = "graphs/ng2014_stereo_ar.yaml";
   o.quick = true;
+  // With HF_NG2014_DUMP the per-frame diagnostics go to a CSV: a header and one line per frame
+  // with a pose.
+  const std::string dump =
+      (std::filesystem::temp_directory_path() / "ng2014_eval_test_dump.csv").string();
+  ::setenv("HF_NG2014_DUMP", dump.c_str(), 1);
   const Metrics m = ng2014_evaluate(o);
+  ::unsetenv("HF_NG2014_DUMP");
+  {
+    std::ifstream in(dump);
+    ASSERT_TRUE(in.good()) << dump;
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line.rfind("frame,z_true,t_err,", 0), 0u) << line;
+    int lines = 0;
+    while (std::getline(in, line)) {
+      ++lines;
+      EXPECT_EQ(std::count(line.begin(), line.end(), ','), 23) << line;
+    }
+    ASSERT_TRUE(m.count("pose_translation_error_mm.median"));
+    EXPECT_EQ(std::to_string(lines) + " frames with a pose",
+              m.at("pose_translation_error_mm.median").note);
+    std::filesystem::remove(dump);
+  }
   for (const char* k :
        {"pose_translation_error_mm.median", "pose_rotation_error_deg.median",
         "palm_middle_distance_error_mm.median", "cube_reprojection_error_px.median",

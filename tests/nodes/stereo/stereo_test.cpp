@@ -394,6 +394,10 @@ TEST(StereoTriangulate, PatchRefinementRecoversAKnownShift) {
   EXPECT_NEAR(d, shift, 0.25);
   // Outside the image the feature disparity is kept.
   EXPECT_EQ(nodes::refine_disparity(left, right, {3, 100}, 33, 8, 15), 33);
+  // A feature between pixels (sub-pixel palm centres and tips): the same disparity; the patch
+  // sits on the nearest pixel, whose disparity it measures (the fraction must not be added).
+  for (const double x : {150.4, 149.6, 150.49})
+    EXPECT_NEAR(nodes::refine_disparity(left, right, {x, 100.3}, 33, 8, 15), shift, 0.25) << x;
 }
 
 // right_raw (the raw right view, rectified here only in the rows the patches use) gives exactly
