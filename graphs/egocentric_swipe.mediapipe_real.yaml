@@ -15,8 +15,9 @@ nodes:
   # A permissive palm threshold (MediaPipe's default is 0.5): the landmark model's presence
   # (>= 0.5) is the hand check. TI1K's pointing hands, palms cut by the border, mostly score
   # below 0.5. Chosen among 0.5/0.3/0.1 on TI1K itself (index tip median 14.4/9.3/8.8 px with
-  # misses as the diagonal), so its TI1K score is optimistic. refine: 1 re-crops each still image
-  # from its own landmarks once (what the next video frame would do).
+  # misses as the diagonal), so its TI1K score is optimistic. refine: 3 re-crops each still image
+  # from its own landmarks three times (what the next video frames would do; one landmark pass
+  # each).
   - id: palm
     type: mp_palm_detector
     inputs: { image: camera.image }
@@ -24,10 +25,16 @@ nodes:
   - id: hand
     type: mp_hand_landmarks
     inputs: { image: camera.image, palms: palm.palms }
-    params: { model: lite, presence_threshold: 0.5, tracking: false, refine: 1 }
+    params: { model: lite, presence_threshold: 0.5, tracking: false, refine: 3 }
+  # TI1K's label convention (an adapter, not a model change): its tip label sits 0.16 of the
+  # DIP->TIP segment (landmarks 7->8, ~30 px here) back from landmark 8 and 0.12 of it to one side
+  # (clockwise of the finger on screen for this handedness). refine (0-3), tip_along and
+  # tip_across were chosen together on the even-numbered images only (grid 0.02; median index tip
+  # error, misses = diagonal); the odd-numbered ones are the held-out check (ti1k_median_odd).
   - id: tip_raw
     type: mp_index_fingertip
     inputs: { landmarks: hand.landmarks }
+    params: { tip_along: -0.16, tip_across: 0.12 }
   - id: tip
     type: one_euro_filter
     inputs: { tip: tip_raw.tip }

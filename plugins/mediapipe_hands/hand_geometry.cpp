@@ -216,4 +216,12 @@ HandRect landmarks_to_hand_rect(const std::array<cv::Point2f, 21>& p) {
   return transform_rect(r, 2.0f, 0.0f, -0.1f, true);
 }
 
+cv::Point2f adapt_tip(cv::Point2f dip, cv::Point2f tip, bool clockwise, double along,
+                      double across) {
+  const cv::Point2d t(tip), d = t - cv::Point2d(dip);
+  if (!(std::hypot(d.x, d.y) > 1e-6)) return tip;
+  const cv::Point2d n = clockwise ? cv::Point2d(-d.y, d.x) : cv::Point2d(d.y, -d.x);
+  return cv::Point2f(t + along * d + across * n);
+}
+
 }  // namespace handflow::mp

@@ -92,4 +92,12 @@ HandRect palm_to_hand_rect(const Detection& image_detection);
 // The next frame's crop from 21 landmarks in image pixels (hand_landmarks_to_rect + transform).
 HandRect landmarks_to_hand_rect(const std::array<cv::Point2f, 21>& points);
 
+// A fingertip moved to another label convention (mp_index_fingertip's tip_along/tip_across): `tip`
+// plus `along` x (tip - dip) plus `across` x (tip - dip) turned 90 deg, clockwise on screen (image
+// y down) when `clockwise` (MediaPipe handedness < 0.5), counter-clockwise otherwise, so a
+// mirrored hand gets the mirrored point. A degenerate segment (|tip - dip| <= 1e-6 px) returns
+// `tip`.
+cv::Point2f adapt_tip(cv::Point2f dip, cv::Point2f tip, bool clockwise, double along,
+                      double across);
+
 }  // namespace handflow::mp

@@ -3,13 +3,24 @@
 // it (graphs/egocentric_swipe.mediapipe.yaml). Confidence = the hand presence. With `region`
 // connected the tip must lie inside the screen quad (else: no fingertip); while it is empty (no
 // screen found) there is no tip when require_region is set.
+// Label-convention adapter (not a model change): a dataset may mark "the fingertip" elsewhere on
+// the finger than MediaPipe's landmark 8. `tip_along` moves the point along the DIP -> TIP
+// direction (landmarks 7 -> 8) by that fraction of the segment's length (negative: back towards
+// the DIP), `tip_across` across the finger by a fraction of the same length: positive is to the
+// right of the DIP -> TIP direction on screen (clockwise) for a hand of handedness < 0.5
+// (MediaPipe's "Left"), to its left for the other hand, so a mirrored image gets the mirrored
+// offset. 0/0 = MediaPipe's landmark 8. Both are fractions of the finger's own segment, so they
+// scale with the hand's size and turn with the finger. The region test uses the adapted point.
+// graphs/egocentric_swipe.mediapipe_real.yaml sets them to TI1K's convention (fitted on its
+// even-numbered images).
 //
 // Inputs: landmarks (HandLandmarks), region (optional ScreenQuad)   Outputs: tip (Fingertip)
-// Parameters: min_presence, require_region
+// Parameters: min_presence, require_region, tip_along, tip_across
 //
 //   - id: tip_raw
 //     type: mp_index_fingertip
 //     inputs: { landmarks: hand.landmarks, region: roi.region }
+//     params: { tip_along: 0.0, tip_across: 0.0 }
 #pragma once
 
 #include "core/node.hpp"
@@ -19,6 +30,8 @@ namespace handflow::mp {
 struct IndexFingertipParams {
   double min_presence = 0.0;
   bool require_region = false;
+  double tip_along = 0.0;
+  double tip_across = 0.0;
 };
 
 class IndexFingertipNode final : public hf::Node {

@@ -1,5 +1,6 @@
 // The geometry of the MediaPipe hand pipeline (plugins/mediapipe_hands/hand_geometry.hpp) on
-// constructed inputs: anchors, decoding, weighted NMS, rect transforms and crops.
+// constructed inputs: anchors, decoding, weighted NMS, rect transforms and crops, the fingertip
+// label-convention adapter.
 #include "plugins/mediapipe_hands/hand_geometry.hpp"
 
 #include <gtest/gtest.h>
@@ -169,6 +170,31 @@ TEST(RectTransforms, LandmarkRectFollowsTheHandAxisAndIsInvariantToRotation) {
   EXPECT_NEAR(up.width, 2.0f * 60.0f, 1e-3);
   EXPECT_NEAR(up.center.x, 100, 1e-3);
   EXPECT_NEAR(up.center.y, 170 - 0.1f * 60, 1e-3);
+}
+
+float dist(cv::Point2f a, cv::Point2f b) {
+  return static_cast<float>(cv::norm(a - b));
+}
+
+TEST(AdaptTip, MovesAlongAndAcrossTheLastSegment) {
+  constexpr float kTol = 1e-4f;                   // float arithmetic on coordinates ~100
+  const cv::Point2f dip(100, 100), tip(100, 80);  // pointing up, |dip -> tip| = 20 px
+  EXPECT_LT(dist(adapt_tip(dip, tip, true, 0, 0), tip), kTol) << "0/0 is the landmark itself";
+  EXPECT_LT(dist(adapt_tip(dip, tip, true, 0.5, 0), {100, 70}), kTol);
+  EXPECT_LT(dist(adapt_tip(dip, tip, true, -0.25, 0), {100, 85}), kTol) << "towards the DIP";
+  EXPECT_LT(dist(adapt_tip(dip, tip, true, -1, 0), dip), kTol) << "-1 is the DIP";
+  // Clockwise of "up" on screen (y down) is +x; the other hand gets -x.
+  EXPECT_LT(dist(adapt_tip(dip, tip, true, 0, 0.25), {105, 80}), kTol);
+  EXPECT_LT(dist(adapt_tip(dip, tip, false, 0, 0.25), {95, 80}), kTol);
+  // The offset turns with the finger: pointing right (+x, 30 px), clockwise is +y.
+  const cv::Point2f a = adapt_tip({10, 40}, {40, 40}, true, -0.2, 0.1);
+  EXPECT_LT(dist(a, {34, 43}), kTol);
+  // A mirrored image (x -> 200 - x) with the other hand gives the mirrored point.
+  const cv::Point2f b = adapt_tip({190, 40}, {160, 40}, false, -0.2, 0.1);
+  EXPECT_NEAR(b.x, 200 - a.x, kTol);
+  EXPECT_NEAR(b.y, a.y, kTol);
+  // A degenerate segment leaves the tip where it is.
+  EXPECT_LT(dist(adapt_tip(tip, tip, true, 0.5, 0.5), tip), kTol);
 }
 
 }  // namespace

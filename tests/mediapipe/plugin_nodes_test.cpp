@@ -59,12 +59,13 @@ TEST_F(MediapipePlugin, PalmsAndLandmarksOnTi1kImages) {
   ASSERT_EQ(labels.size(), 120u);
   // The detector at MediaPipe's default threshold (0.5) for the palm check; the landmark chain as
   // graphs/egocentric_swipe.mediapipe_real.yaml runs it (permissive palms, presence as the check,
-  // one landmark re-crop, no tracking between unrelated images).
+  // three landmark re-crops, no tracking between unrelated images, TI1K's tip convention).
   hf::NodeRunner palm("type: mp_palm_detector");
   hf::NodeRunner palm_low("type: mp_palm_detector\nparams: { score_threshold: 0.1 }");
-  hf::NodeRunner hand("type: mp_hand_landmarks\nparams: { tracking: false, refine: 1 }");
+  hf::NodeRunner hand("type: mp_hand_landmarks\nparams: { tracking: false, refine: 3 }");
+  hf::NodeRunner tip("type: mp_index_fingertip\nparams: { tip_along: -0.16, tip_across: 0.12 }");
   int detected = 0, centre_inside = 0;
-  std::vector<double> err;
+  std::vector<double> err, err_adapted;
   for (const auto& l : labels) {
     const cv::Mat img = cv::imread((dir / "images" / l.name).string(), cv::IMREAD_COLOR);
     ASSERT_FALSE(img.empty()) << l.name;
@@ -87,20 +88,30 @@ TEST_F(MediapipePlugin, PalmsAndLandmarksOnTi1kImages) {
     const cv::Point2f truth(l.index_x * img.cols, l.index_y * img.rows);
     err.push_back(h ? cv::norm(cv::Point2f(h->points[8].x, h->points[8].y) - truth)
                     : std::hypot(img.cols, img.rows));
+    tip.set("landmarks", hand.output("landmarks"));
+    tip.step();
+    const auto* t = tip.get<hf::Fingertip>("tip");
+    EXPECT_EQ(t != nullptr, h != nullptr) << l.name << ": a tip for every hand";
+    err_adapted.push_back(t ? cv::norm(t->point - truth) : std::hypot(img.cols, img.rows));
   }
   std::printf(
       "[ti1k] mp_palm_detector: %d of %zu images with a palm (score >= 0.5), hand rect "
       "holds the labelled box centre in %d; landmarks: median index tip error %.2f px, %zu within "
-      "20 px\n",
+      "20 px; TI1K's tip convention (tip_along -0.16, tip_across 0.12): median %.2f px\n",
       detected, labels.size(), centre_inside, median(err),
-      static_cast<size_t>(std::count_if(err.begin(), err.end(), [](double e) { return e < 20; })));
+      static_cast<size_t>(std::count_if(err.begin(), err.end(), [](double e) { return e < 20; })),
+      median(err_adapted));
   // The lite palm model scores many of TI1K's pointing hands (palm cut by the border) below 0.5
   // (see landmark_model_test: 86 of 120 above 0.5); every palm it does report must be the hand.
   EXPECT_GE(detected, 60);
   EXPECT_EQ(centre_inside, detected);
   // Misses count as the image diagonal (800 px). Tolerance 12 px: TI1K marks the tip a few px
-  // inside the finger, where the model puts it at the end (the median is ~9 px here).
+  // inside the finger, where the model puts it at the end (the median is ~8 px here).
   EXPECT_LT(median(err), 12.0);
+  // The label-convention adapter moves the point onto TI1K's tip: better than landmark 8 by a
+  // clear margin (median ~5.4 px here; 8 px leaves room for other XNNPACK builds).
+  EXPECT_LT(median(err_adapted), median(err) - 1.0);
+  EXPECT_LT(median(err_adapted), 8.0);
   const auto within = std::count_if(err.begin(), err.end(), [](double e) { return e < 20; });
   EXPECT_GE(within, 84) << "at least 70% of the tips within 20 px";
 }
@@ -185,6 +196,58 @@ TEST_F(MediapipePlugin, IndexFingertipIsLandmark8InsideTheRegion) {
   r.set("region", q);
   r.step();
   EXPECT_EQ(r.get<hf::Fingertip>("tip"), nullptr) << "presence below min_presence";
+}
+
+TEST_F(MediapipePlugin, FlushFrameWithoutAnImageIsNoError) {
+  HANDFLOW_REQUIRE_MODEL(palm_model, "palm_detection_lite.tflite");
+  // A graph with a flush_at_end node (swipe_detector) runs every node once more at the end with
+  // empty inputs; the model nodes then emit nothing instead of failing on the missing image.
+  hf::NodeRunner palm("type: mp_palm_detector");
+  hf::NodeRunner hand("type: mp_hand_landmarks");
+  EXPECT_NO_THROW(palm.step_flush());
+  EXPECT_EQ(palm.get<PalmDetections>("palms"), nullptr);
+  EXPECT_NO_THROW(hand.step_flush());
+  EXPECT_EQ(hand.get<hf::HandLandmarks>("landmarks"), nullptr);
+  // An empty image on an ordinary frame is still an error naming the input.
+  EXPECT_THROW(palm.step(), std::exception);
+}
+
+// A constructed finger: DIP (landmark 7) at (100, 100), TIP (8) at (100, 80), pointing up.
+hf::HandLandmarks upright_finger(float handedness) {
+  hf::HandLandmarks h;
+  for (int i = 0; i < 21; ++i) h.points[i] = {100.0f, 150.0f, 0.0f};
+  h.points[7] = {100.0f, 100.0f, 0.0f};
+  h.points[8] = {100.0f, 80.0f, 0.0f};
+  h.presence = 0.9f;
+  h.handedness = handedness;
+  return h;
+}
+
+TEST_F(MediapipePlugin, IndexFingertipNodeAppliesTheAdapterBeforeTheRegionTest) {
+  const hf::HandLandmarks h = upright_finger(0.1f);
+  hf::NodeRunner r("type: mp_index_fingertip\nparams: { tip_along: -0.5, tip_across: 0.25 }");
+  r.set("landmarks", h);
+  r.step();
+  const auto* t = r.get<hf::Fingertip>("tip");
+  ASSERT_NE(t, nullptr);
+  EXPECT_NEAR(t->point.x, 105.0f, 1e-4f);
+  EXPECT_NEAR(t->point.y, 90.0f, 1e-4f);
+  // Region y in [85, 120]: landmark 8 (y 80) is outside, the adapted tip (y 90) inside.
+  hf::ScreenQuad q;
+  q.corners = {cv::Point2f(50, 85), cv::Point2f(150, 85), cv::Point2f(150, 120),
+               cv::Point2f(50, 120)};
+  r.set("landmarks", h);
+  r.set("region", q);
+  r.step();
+  EXPECT_NE(r.get<hf::Fingertip>("tip"), nullptr) << "the adapted tip lies inside the region";
+  hf::NodeRunner raw("type: mp_index_fingertip");
+  raw.set("landmarks", h);
+  raw.set("region", q);
+  raw.step();
+  EXPECT_EQ(raw.get<hf::Fingertip>("tip"), nullptr) << "landmark 8 lies outside the region";
+  // Out of range parameters are rejected.
+  EXPECT_THROW(hf::NodeRunner("type: mp_index_fingertip\nparams: { tip_along: 1.5 }"),
+               std::exception);
 }
 
 TEST_F(MediapipePlugin, RunsInAGraphLoadedThroughItsPluginsKey) {
