@@ -259,8 +259,10 @@ class SpecBuilder {
     field = std::move(value);
     return *this;
   }
+  // Not inlined: GCC 12, inlining the moved strings into a long builder chain, reports a false
+  // -Wfree-nonheap-object in std::string's deallocation (and the specs are built once).
   template <class F>
-  ParamSpec& add(F Params::*field, std::string name, std::string doc) {
+  [[gnu::noinline]] ParamSpec& add(F Params::*field, std::string name, std::string doc) {
     using Traits = ParamTraits<F>;
     ParamSpec p;
     p.name = std::move(name);
