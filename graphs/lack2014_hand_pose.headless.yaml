@@ -44,6 +44,11 @@ nodes:
   - id: kalman
     type: lack_kalman
     inputs: { fingers: numbering.fingers }
+  # Angles by the thesis' Algorithms 8-10 (depth_fit: false = lack_joint_angles' result, ~3 us).
+  # `--set angles.depth_fit=true` fits the finger model to each finger's depth pixels instead
+  # (lateral_bend angle error base/middle/top 4.7/7.2/6.0 deg against 20.5/24.7/21.3, but ~19 ms
+  # a frame: outside the 2 ms chain budget, hence not the default).
   - id: angles
-    type: lack_joint_angles
-    inputs: { fingers: kalman.fingers }
+    type: lack_depth_angles
+    inputs: { fingers: kalman.fingers, clusters: clusters.clusters, depth: camera.depth }
+    params: { depth_fit: false }

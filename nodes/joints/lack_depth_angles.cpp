@@ -1,0 +1,478 @@
+#include "nodes/joints/lack_depth_angles.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "core/registry.hpp"
+
+namespace hf::lack {
+namespace {
+
+constexpr double kDeg = CV_PI / 180;
+constexpr double kTruncMm = 8;        // residuals beyond this count as this (outliers, holes)
+constexpr double kMaxMiddle = 100;    // the middle (PIP) joint's search limit, degrees
+constexpr size_t kCoarsePoints = 80;  // points per finger in the coarse grid searches
+
+struct Sample {
+  double s, h, w2;
+};
+
+// The model finger's three capsules in its flexion plane: (along, height) from the base joint.
+struct Chain2 {
+  std::array<cv::Vec2d, 3> a, d;
+  std::array<double, 3> len, rad;
+};
+
+Chain2 chain2(int f, double b, double m, double t) {
+  const auto& dims = hf::synth::default_dimensions();
+  Chain2 c;
+  cv::Vec2d p(0, 0);
+  double cum = 0;
+  const double ang[3] = {b, m, t};
+  for (int k = 0; k < 3; ++k) {
+    cum += ang[k];
+    c.a[k] = p;
+    c.d[k] = {std::cos(cum * kDeg), std::sin(cum * kDeg)};
+    c.len[k] = k == 2 ? dims.length[f][k] - dims.radius[f][k] : dims.length[f][k];
+    c.rad[k] = dims.radius[f][k];
+    p += c.d[k] * c.len[k];
+  }
+  return c;
+}
+
+double cost(const std::vector<Sample>& pts, const Chain2& c, double offset) {
+  double sum = 0;
+  for (const Sample& q : pts) {
+    double best = 1e9;
+    for (int k = 0; k < 3; ++k) {
+      const double vx = q.s - offset - c.a[k][0], vy = q.h - c.a[k][1];
+      const double u = std::clamp(vx * c.d[k][0] + vy * c.d[k][1], 0.0, c.len[k]);
+      const double ex = vx - u * c.d[k][0], ey = vy - u * c.d[k][1];
+      best = std::min(best, std::abs(std::sqrt(ex * ex + ey * ey + q.w2) - c.rad[k]));
+    }
+    best = std::min(best, kTruncMm);
+    sum += best * best;
+  }
+  return sum;
+}
+
+cv::Vec3d back_project(double x, double y, double z, const DepthAnglesParams& k) {
+  return {(x - k.cx) * z / k.focal_px, (y - k.cy) * z / k.focal_px, z};
+}
+
+// Where the camera ray through pixel (x, y) meets the plane.
+cv::Vec3d ray_on_plane(cv::Point2f px, const Plane3& pl, const DepthAnglesParams& k) {
+  const cv::Vec3d ray((px.x - k.cx) / k.focal_px, (px.y - k.cy) / k.focal_px, 1);
+  const double den = ray.dot(pl.normal);
+  const double t = std::abs(den) > 1e-9 ? pl.point.dot(pl.normal) / den : pl.point[2];
+  return ray * t;
+}
+
+// The in-plane unit direction of the image direction `dir` at pixel `px`.
+cv::Vec3d plane_direction(cv::Point2f px, cv::Point2f dir, const Plane3& pl,
+                          const DepthAnglesParams& k) {
+  const cv::Vec3d a = ray_on_plane(px, pl, k), b = ray_on_plane(px + dir * 10.f, pl, k);
+  cv::Vec3d d = b - a;
+  d -= pl.normal * d.dot(pl.normal);
+  const double n = cv::norm(d);
+  return n > 1e-9 ? d / n : cv::Vec3d(0, 0, 0);
+}
+
+}  // namespace
+
+std::optional<Plane3> fit_palm_plane(const std::vector<cv::Vec3d>& pts) {
+  if (pts.size() < 3) return std::nullopt;
+  // Start from the median depth, then trimmed least squares: fingers curled in front of the palm
+  // and the rounded palm edge are dropped as the band narrows.
+  std::vector<double> z;
+  z.reserve(pts.size());
+  for (const auto& p : pts) z.push_back(p[2]);
+  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+  double a = 0, b = 0, c = z[z.size() / 2];
+  for (double band : {10.0, 6.0, 4.0, 3.0}) {
+    cv::Matx33d ata = cv::Matx33d::zeros();
+    cv::Vec3d atb(0, 0, 0);
+    int n = 0;
+    for (const auto& p : pts) {
+      if (std::abs(p[2] - (a * p[0] + b * p[1] + c)) > band) continue;
+      const cv::Vec3d r(p[0], p[1], 1);
+      ata += r * r.t();
+      atb += r * p[2];
+      ++n;
+    }
+    if (n < 3) break;
+    cv::Vec3d x;
+    if (!cv::solve(ata, atb, x, cv::DECOMP_CHOLESKY)) break;
+    a = x[0];
+    b = x[1];
+    c = x[2];
+  }
+  Plane3 pl;
+  pl.normal = cv::normalize(cv::Vec3d(a, b, -1));
+  pl.point = {0, 0, c};
+  return pl;
+}
+
+std::optional<hf::synth::FingerAngles> fit_finger_flexion(int f, const std::vector<cv::Vec3d>& pts,
+                                                          const Plane3& mid,
+                                                          const DepthAnglesParams& p,
+                                                          const cv::Vec3d* axis_hint,
+                                                          const cv::Mat* depth) {
+  if (f < 1 || f >= kFingers || static_cast<int>(pts.size()) < std::max(3, p.min_points))
+    return std::nullopt;
+  const cv::Vec3d n = mid.normal;
+  // In-plane coordinates: a basis (e1, e2) of the mid-plane.
+  cv::Vec3d e1 = cv::Vec3d(1, 0, 0) - n * n[0];
+  e1 = cv::normalize(e1);
+  const cv::Vec3d e2 = n.cross(e1);
+  std::vector<cv::Vec2d> q(pts.size());
+  std::vector<double> h(pts.size());
+  cv::Vec2d mean(0, 0);
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const cv::Vec3d r = pts[i] - mid.point;
+    h[i] = r.dot(n);
+    q[i] = {r.dot(e1), r.dot(e2)};
+    mean += q[i];
+  }
+  mean *= 1.0 / static_cast<double>(pts.size());
+  double sxx = 0, sxy = 0, syy = 0;
+  for (const auto& v : q) {
+    const cv::Vec2d d = v - mean;
+    sxx += d[0] * d[0];
+    sxy += d[0] * d[1];
+    syy += d[1] * d[1];
+  }
+  const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
+  const double l1 = tr / 2 + std::sqrt(std::max(0.0, tr * tr / 4 - det));
+  const double l2 = tr - l1;
+  cv::Vec2d u;
+  const double mn = cv::norm(mean);
+  const cv::Vec2d hint =
+      axis_hint ? cv::Vec2d(axis_hint->dot(e1), axis_hint->dot(e2)) : cv::Vec2d(0, 0);
+  if (cv::norm(hint) > 1e-6) {
+    u = hint / cv::norm(hint);
+  } else if (l1 > 3 * std::max(l2, 1e-9) && (std::abs(sxy) > 1e-12 || sxx != syy)) {
+    u = std::abs(sxy) > 1e-12 ? cv::Vec2d(sxy, l1 - sxx)
+                              : (sxx >= syy ? cv::Vec2d(1, 0) : cv::Vec2d(0, 1));
+    u = cv::normalize(u);
+    if (u.dot(mean) < 0) u = -u;
+  } else if (mn > 1e-9) {
+    u = mean / mn;  // a finger seen end-on: radial from the palm centre
+  } else {
+    return std::nullopt;
+  }
+  const cv::Vec2d v(-u[1], u[0]);
+  const auto& dims = hf::synth::default_dimensions();
+  const double splay = dims.rest_splay[f] * kDeg;
+  const double base_along =
+      dims.base_joint[f][0] * std::sin(splay) + dims.base_joint[f][1] * std::cos(splay);
+  const double w0 = mean.dot(v);
+  std::vector<Sample> s;
+  const size_t step = std::max<size_t>(1, (pts.size() + p.max_points - 1) / p.max_points);
+  for (size_t i = 0; i < pts.size(); i += step) {
+    const double w = q[i].dot(v) - w0;
+    s.push_back({q[i].dot(u) - base_along, h[i], w * w});
+  }
+  // Free space: the model's surface (its axis samples' tops, towards the camera) must not lie in
+  // front of what the camera sees at that pixel: the seen surface farther away (or no hand there)
+  // costs the violation beyond 3 mm, truncated, times free_space_weight.
+  const bool free_space =
+      depth && !depth->empty() && p.free_space_weight > 0 && p.palm_facing_camera;
+  // The coarse grids use every k-th point (at most kCoarsePoints), scaled to the full count.
+  std::vector<Sample> sc;
+  const size_t kstep = std::max<size_t>(1, (s.size() + kCoarsePoints - 1) / kCoarsePoints);
+  for (size_t i = 0; i < s.size(); i += kstep) sc.push_back(s[i]);
+  const double scale = static_cast<double>(s.size()) / static_cast<double>(sc.size());
+  const auto total = [&](const Chain2& c, double o, bool coarse = false) {
+    double sum = coarse ? cost(sc, c, o) * scale : cost(s, c, o);
+    if (!free_space) return sum;
+    double fs = 0;
+    for (int k = 0; k < 3; ++k)
+      for (double t = 2; t < c.len[k]; t += 4) {
+        const cv::Vec2d a = c.a[k] + c.d[k] * t;
+        const cv::Vec2d pos = u * (a[0] + o + base_along) + v * w0;
+        const double top = a[1] + c.rad[k];
+        const cv::Vec3d X = mid.point + e1 * pos[0] + e2 * pos[1] + n * top;
+        if (X[2] <= 1) continue;
+        const int x = cvRound(X[0] / X[2] * p.focal_px + p.cx);
+        const int y = cvRound(X[1] / X[2] * p.focal_px + p.cy);
+        if (x < 0 || y < 0 || x >= depth->cols || y >= depth->rows) continue;
+        const uint16_t d = depth->at<uint16_t>(y, x);
+        double viol = kTruncMm;
+        if (d > 0) {
+          const cv::Vec3d P = back_project(x, y, d, p);
+          viol = std::min(kTruncMm, top - (P - mid.point).dot(n) - 3);
+        }
+        if (viol > 0) fs += viol * viol;
+      }
+    return sum + p.free_space_weight * fs;
+  };
+  const double mf = p.middle_factor, tf = p.top_factor;
+  // Coupled search over the base flexion and the along offset, coarse then fine.
+  double best = 1e300, bb = 0, bo = 0;
+  const double R = std::max(0.0, p.offset_search_mm);
+  for (double b = -20; b <= 110; b += 2)
+    for (double o = -R; o <= R + 1e-9; o += 2.5) {
+      const double c = total(chain2(f, b, b * mf, b * mf * tf), o, true);
+      if (c < best) best = c, bb = b, bo = o;
+    }
+  {
+    const double b0 = bb, o0 = bo;
+    best = total(chain2(f, bb, bb * mf, bb * mf * tf), bo);
+    for (double b = b0 - 2; b <= b0 + 2; b += 0.5)
+      for (double o = std::max(-R, o0 - 2.5); o <= std::min(R, o0 + 2.5) + 1e-9; o += 0.5) {
+        const double c = total(chain2(f, b, b * mf, b * mf * tf), o);
+        if (c < best) best = c, bb = b, bo = o;
+      }
+  }
+  double bm = bb * mf;
+  if (p.fit_middle) {
+    const double b0 = bb;
+    best = total(chain2(f, bb, bm, bm * tf), bo, true);
+    for (double b = b0 - 15; b <= b0 + 15; b += 1.5)
+      for (double m = -10; m <= kMaxMiddle; m += 2.5) {
+        const double c = total(chain2(f, b, m, m * tf), bo, true);
+        if (c < best) best = c, bb = b, bm = m;
+      }
+    const double b1 = bb, m1 = bm;
+    best = total(chain2(f, bb, bm, bm * tf), bo);
+    for (double b = b1 - 1.5; b <= b1 + 1.5; b += 0.5)
+      for (double m = m1 - 3; m <= std::min(kMaxMiddle, m1 + 3); m += 0.5)
+        for (double o = std::max(-R, bo - 1); o <= std::min(R, bo + 1) + 1e-9; o += 0.5) {
+          const double c = total(chain2(f, b, m, m * tf), o);
+          if (c < best) best = c, bb = b, bm = m, bo = o;
+        }
+  }
+  double bt = bm * tf;
+  if (p.fit_top) {  // the top joint alone, then the three together, locally
+    const double m0 = bm;
+    for (double t = m0 - 30; t <= m0 + 30; t += 1.5) {
+      const double c = total(chain2(f, bb, bm, t), bo);
+      if (c < best) best = c, bt = t;
+    }
+    const double b1 = bb, m1 = bm, t1 = bt;
+    for (double b = b1 - 1.5; b <= b1 + 1.5; b += 0.75)
+      for (double m = m1 - 3; m <= m1 + 3; m += 1)
+        for (double t = t1 - 3; t <= t1 + 3; t += 1) {
+          const double c = total(chain2(f, b, m, t), bo);
+          if (c < best) best = c, bb = b, bm = m, bt = t;
+        }
+  }
+  const double rms = std::sqrt(cost(s, chain2(f, bb, bm, bt), bo) / static_cast<double>(s.size()));
+  // A poor fit, or one at the middle joint's limit (a curled finger's knuckles fitted by a finger
+  // folded back on itself), is no measurement: the caller falls back to Algorithms 8-10.
+  if (rms > p.max_rms_mm || bm >= kMaxMiddle - 1) return std::nullopt;
+  return hf::synth::FingerAngles{0, bb, bm, bt};
+}
+
+NodeSpec DepthAngles::spec() {
+  return SpecBuilder<DepthAngles>("lack_depth_angles", "joints")
+      .summary(
+          "Finger flexion fitted to the depth of each finger's pixels (finger model on the palm "
+          "plane); abduction, thumb and hidden fingers by Algorithms 8-10; median filter.")
+      .reference("Lack 2014, Sec. 3.5 (Algorithms 8-10 replaced for the flexion)")
+      .input<NumberedFingers>("fingers", "numbered fingers with the palm")
+      .optional_input<FingerClusters>("clusters",
+                                      "the pixels of each finger (matched by the fingertip)")
+      .optional_input<cv::Mat>("depth", "16UC1 depth in mm (without it: Algorithms 8-10)")
+      .output<hf::synth::HandAngles>("angles",
+                                     "joint angles (degrees) for hand_model_render; the last "
+                                     "estimate (at first the open hand) while there is no hand")
+      .output<HandPoseEstimate>("estimate", "palm, fingers, 3D points and angles of the frame")
+      .param(&Params::depth_fit, "depth_fit",
+             "fit the flexion to the depth (false: Algorithms 8-10 alone, as lack_joint_angles)")
+      .param(&Params::focal_px, "focal_px", "focal length (px)", 1, 10000)
+      .param(&Params::cx, "cx", "principal point x (px)", -10000, 10000)
+      .param(&Params::cy, "cy", "principal point y (px)", -10000, 10000)
+      .param(&Params::thumb_offset_deg, "thumb_offset_deg", "added to the thumb's theta1", -180,
+             180)
+      .param(&Params::middle_factor, "middle_factor",
+             "coupled search: theta3 = this x theta2 (thesis: 0.9)", 0, 2)
+      .param(&Params::top_factor, "top_factor", "theta4 = this x theta3", 0, 2)
+      .param(&Params::fit_middle, "fit_middle",
+             "fit theta3 independently of theta2 (false: the coupling alone)")
+      .param(&Params::palm_facing_camera, "palm_facing_camera",
+             "flexion bends towards the camera (false: away, the back of the hand seen)")
+      .param(&Params::palm_half_thickness_mm, "palm_half_thickness_mm",
+             "seen palm surface to the mid-plane of the base joints (mm)", 0, 100)
+      .param(&Params::offset_search_mm, "offset_search_mm",
+             "searched shift of the base joint along the finger (mm)", 0, 50)
+      .param(&Params::min_points, "min_points",
+             "fewer depth pixels on a finger: Algorithms 8-10 for it", 3, 100000)
+      .param(&Params::max_points, "max_points", "pixels per finger used by the fit (subsampled)",
+             10, 100000)
+      .param(&Params::match_px, "match_px",
+             "a cluster belongs to a numbered finger when their tips are this close (px)", 0, 1000)
+      .param(&Params::hidden_from_depth, "hidden_from_depth",
+             "fit hidden fingers to the depth along their last seen line (false: Alg. 9/10)")
+      .param(&Params::corridor_mm, "corridor_mm",
+             "hidden finger: pixels this close to its line in the palm plane (mm)", 1, 100)
+      .param(&Params::raised_mm, "raised_mm",
+             "hidden finger: inside the palm circle, pixels this far in front of the palm (mm)", 0,
+             100)
+      .param(&Params::fit_top, "fit_top",
+             "fit theta4 as well (false: theta4 = top_factor x theta3)")
+      .param(&Params::max_rms_mm, "max_rms_mm",
+             "a fit whose rms point distance is larger is rejected (Algorithms 8-10 instead)", 0,
+             100)
+      .param(&Params::free_space_weight, "free_space_weight",
+             "weight of the model surface lying in front of the seen depth (0 = off)", 0, 1000)
+      .param(&Params::median_window, "median_window", "median over this many frames (1 = off)", 1,
+             99)
+      .example(
+          "- id: angles\n  type: lack_depth_angles\n  inputs: { fingers: kalman.fingers, "
+          "clusters: clusters.clusters, depth: camera.depth }")
+      .build();
+}
+
+void DepthAngles::corridor(const cv::Mat& depth, const PalmCircle& palm, const Plane3& seen,
+                           const Plane3& mid, int f, std::vector<cv::Vec3d>& out) const {
+  out.clear();
+  const double zp = palm.depth_mm;
+  const double k = p_.focal_px / zp;  // px per mm at the palm
+  const cv::Point2f dir = seen_[f].dir, perp(-dir.y, dir.x);
+  const cv::Point2f j = palm.center + seen_[f].offset_mm * static_cast<float>(k);
+  const double t0 = -15 * k, t1 = 100 * k, lw = (p_.corridor_mm + 6) * k;
+  cv::Rect box;
+  for (double t : {t0, t1})
+    for (double l : {-lw, lw}) {
+      const cv::Point2f c = j + dir * static_cast<float>(t) + perp * static_cast<float>(l);
+      const cv::Rect r(cvFloor(c.x), cvFloor(c.y), 2, 2);
+      box = box.area() ? (box | r) : r;
+    }
+  box &= cv::Rect(0, 0, depth.cols, depth.rows);
+  const cv::Vec3d j3 = ray_on_plane(j, mid, p_);
+  const cv::Vec3d axis = plane_direction(j, dir, mid, p_);
+  const double r2 = static_cast<double>(palm.radius) * palm.radius;
+  for (int y = box.y; y < box.y + box.height; ++y)
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      const cv::Point2f q = cv::Point2f(static_cast<float>(x), static_cast<float>(y)) - j;
+      const double t = q.dot(dir), l = q.dot(perp);
+      if (t < t0 || t > t1 || std::abs(l) > lw) continue;
+      const uint16_t d = depth.at<uint16_t>(y, x);
+      if (d == 0 || d < zp - 200 || d > zp + 40) continue;
+      const cv::Vec3d P = back_project(x, y, d, p_);
+      cv::Vec3d r = P - j3;
+      r -= mid.normal * r.dot(mid.normal);
+      r -= axis * r.dot(axis);
+      if (cv::norm(r) > p_.corridor_mm) continue;
+      const double raised = (P - seen.point).dot(seen.normal);
+      const double dx = x - palm.center.x, dy = y - palm.center.y;
+      if (raised < p_.raised_mm && dx * dx + dy * dy <= r2) continue;  // the palm itself
+      out.push_back(P);
+    }
+}
+
+void DepthAngles::process(ProcessContext& ctx) {
+  const NumberedFingers* nf = ctx.get<NumberedFingers>("fingers");
+  if (!nf || !nf->initialised) {
+    history_.clear();
+    ctx.emit("angles", held_);
+    return;
+  }
+  JointAnglesParams jp;
+  jp.focal_px = p_.focal_px;
+  jp.cx = p_.cx;
+  jp.cy = p_.cy;
+  jp.thumb_offset_deg = p_.thumb_offset_deg;
+  jp.middle_factor = p_.middle_factor;
+  jp.top_factor = p_.top_factor;
+  HandPoseEstimate e = estimate_pose(*nf, jp);
+
+  const cv::Mat* depth = ctx.get<cv::Mat>("depth");
+  const FingerClusters* cl = ctx.get<FingerClusters>("clusters");
+  if (p_.depth_fit && depth && !depth->empty()) {
+    check_mat(*depth, CV_16UC1, "lack_depth_angles input 'depth'");
+    const PalmCircle& palm = nf->palm;
+    const double zp = palm.depth_mm;
+    // The palm plane from the depth pixels of the palm disc (inner 80 %).
+    std::vector<cv::Vec3d> disc;
+    const int r = static_cast<int>(palm.radius * 0.8f);
+    const int cxp = cvRound(palm.center.x), cyp = cvRound(palm.center.y);
+    for (int y = std::max(0, cyp - r); y <= std::min(depth->rows - 1, cyp + r); y += 2)
+      for (int x = std::max(0, cxp - r); x <= std::min(depth->cols - 1, cxp + r); x += 2) {
+        if ((x - cxp) * (x - cxp) + (y - cyp) * (y - cyp) > r * r) continue;
+        const uint16_t d = depth->at<uint16_t>(y, x);
+        if (d == 0 || std::abs(d - zp) > 40) continue;
+        disc.push_back(back_project(x, y, d, p_));
+      }
+    const std::optional<Plane3> seen = fit_palm_plane(disc);
+    if (seen && zp > 0) {
+      Plane3 mid;
+      const cv::Vec3d surface_centre = ray_on_plane(palm.center, *seen, p_);
+      mid.point = surface_centre - seen->normal * p_.palm_half_thickness_mm;
+      mid.normal = p_.palm_facing_camera ? seen->normal : -seen->normal;
+      std::vector<bool> used(cl ? cl->clusters.size() : 0, false);
+      std::vector<cv::Vec3d> pts;
+      for (int f = 1; f < kFingers; ++f) {
+        const NumberedFinger& g = nf->finger[f];
+        if (!g.visible) {
+          if (p_.hidden_from_depth && seen_[f].valid) {
+            corridor(*depth, palm, *seen, mid, f, pts);
+            const cv::Vec3d axis = plane_direction(
+                palm.center + seen_[f].offset_mm * static_cast<float>(p_.focal_px / zp),
+                seen_[f].dir, mid, p_);
+            if (const auto a = fit_finger_flexion(f, pts, mid, p_, &axis, depth)) {
+              e.angles.finger[f].base = a->base;
+              e.angles.finger[f].middle = a->middle;
+              e.angles.finger[f].top = a->top;
+            }
+          }
+          continue;
+        }
+        const cv::Point2f dir = g.tip - g.joint;
+        const float dn = std::hypot(dir.x, dir.y);
+        if (dn > 1) {  // the line a hidden finger is searched along later
+          seen_[f].valid = true;
+          seen_[f].offset_mm = (g.joint - palm.center) * static_cast<float>(zp / p_.focal_px);
+          seen_[f].dir = dir / dn;
+        }
+        int best = -1;
+        double bd = p_.match_px;
+        for (size_t i = 0; cl && i < cl->clusters.size(); ++i) {
+          const double d = cv::norm(cl->clusters[i].tip - g.tip);
+          if (!used[i] && d <= bd) bd = d, best = static_cast<int>(i);
+        }
+        if (best < 0) continue;
+        used[best] = true;
+        pts.clear();
+        for (const cv::Point& px : cl->clusters[best].points) {
+          if (px.x < 0 || px.y < 0 || px.x >= depth->cols || px.y >= depth->rows) continue;
+          const uint16_t d = depth->at<uint16_t>(px.y, px.x);
+          if (d == 0 || d < zp - 200 || d > zp + 40) continue;  // holes, background
+          pts.push_back(back_project(px.x, px.y, d, p_));
+        }
+        if (const auto a = fit_finger_flexion(f, pts, mid, p_, nullptr, depth)) {
+          e.angles.finger[f].base = a->base;
+          e.angles.finger[f].middle = a->middle;
+          e.angles.finger[f].top = a->top;
+        }
+      }
+    }
+  }
+
+  history_.push_back(e.angles);
+  while (static_cast<int>(history_.size()) > p_.median_window) history_.pop_front();
+  if (history_.size() > 1) {
+    std::vector<double> v;
+    for (int f = 0; f < kFingers; ++f) {
+      double hf::synth::FingerAngles::*fields[4] = {
+          &hf::synth::FingerAngles::abduction, &hf::synth::FingerAngles::base,
+          &hf::synth::FingerAngles::middle, &hf::synth::FingerAngles::top};
+      for (auto field : fields) {
+        v.clear();
+        for (const auto& h : history_) v.push_back(h.finger[f].*field);
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        e.angles.finger[f].*field = v[v.size() / 2];
+      }
+    }
+  }
+  held_ = e.angles;
+  ctx.emit("angles", e.angles);
+  ctx.emit("estimate", std::move(e));
+}
+
+HF_REGISTER_NODE(DepthAngles)
+
+}  // namespace hf::lack

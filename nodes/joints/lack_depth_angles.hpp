@@ -1,0 +1,130 @@
+// lack_depth_angles: joint angles from the depth of each finger's pixels (an alternative to
+// lack_joint_angles' Sec. 3.5 / Algorithms 8-10, same outputs, swappable with it; the thesis'
+// method itself with `depth_fit: false`).
+// Algorithms 8-9 measure the flexion from the 2D joint -> tip vector and the tip's depth; when the
+// palm faces the camera and the fingers bend towards it, that chord sees the bend poorly. Here the
+// finger model of nodes/synth/hand_model.hpp (phalanx lengths and radii, base joint on the palm
+// mid-plane) is fitted to each finger's depth pixels, back-projected with the intrinsics:
+//  - palm plane: trimmed least squares through the palm disc's depth pixels (inner 80 %; fingers
+//    curled in front of the palm are trimmed away); the mid-plane of the base joints lies
+//    `palm_half_thickness_mm` behind it (12: the model palm's 13 mm capsules seen as a plane ~1 mm
+//    below their tops, calibrated on rendered model hands, see the tests);
+//  - points: a visible finger's cluster pixels (the cluster whose tip is within `match_px` of the
+//    numbered tip); a hidden finger's (Alg. 6) pixels within `corridor_mm` of the line it was last
+//    seen on, in front of the palm by `raised_mm` or outside the palm circle;
+//  - per point: height above the mid-plane, distance along the finger (the in-plane PCA axis, or
+//  the
+//    remembered line) from the model's base joint with a searched shift of up to
+//    `offset_search_mm` (the palm centre's error) and distance across it; the cost is the truncated
+//    (8 mm) squared distance of the points to the surface of the model's three capsules, plus
+//    `free_space_weight` x the squared amount by which the model's surface lies in front of the
+//    depth seen at its pixels (beyond 3 mm);
+//  - search: grids, coarse on <= 80 points then fine on <= `max_points`: first the thesis'
+//    coupling (middle = middle_factor x base, top = top_factor x middle), then (`fit_middle`) base
+//    and middle independently, top = top_factor x middle (the short last phalanx cannot be told
+//    apart in the depth: `fit_top` fits it too, which measured worse); the middle joint is limited
+//    to 100 degrees.
+// Fits with an rms point distance above `max_rms_mm`, at the middle joint's limit, with fewer than
+// `min_points` pixels, or without a remembered line keep Algorithms 8-10: the thumb and abduction
+// always; hidden fingers then 85/75/75 (Alg. 9/10). Then a median over `median_window` frames
+// (Sec. 3.5.2). Signs: positive flexion bends towards the palm side; with `palm_facing_camera`
+// that is towards the camera (false: away from it, the back of the hand seen; no free-space term).
+// Serial (the median and the remembered lines keep state).
+//
+// Inputs: fingers (NumberedFingers), clusters (FingerClusters, optional), depth (16UC1 mm,
+//   optional: without it Algorithms 8-10 for every finger)
+// Outputs: angles (HandAngles: every frame, the last estimate while there is no hand),
+//   estimate (HandPoseEstimate, for JSONL; empty without a hand)
+// Parameters: depth_fit, focal_px, cx, cy, thumb_offset_deg, middle_factor, top_factor, fit_middle,
+//   palm_facing_camera, palm_half_thickness_mm, offset_search_mm, min_points, max_points,
+//   match_px, hidden_from_depth, corridor_mm, raised_mm, free_space_weight, fit_top, max_rms_mm,
+//   median_window
+//
+//   - id: angles
+//     type: lack_depth_angles
+//     inputs: { fingers: kalman.fingers, clusters: clusters.clusters, depth: camera.depth }
+#pragma once
+
+#include <array>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "core/mat.hpp"
+#include "nodes/hand/lack_types.hpp"
+#include "nodes/joints/lack_joint_angles.hpp"
+
+namespace hf::lack {
+
+struct DepthAnglesParams {
+  bool depth_fit = true;  // false: Algorithms 8-10 for every finger (= lack_joint_angles)
+  double focal_px = 525;
+  double cx = 319.5;
+  double cy = 239.5;
+  double thumb_offset_deg = 35;
+  double middle_factor = 0.9;
+  double top_factor = 1.0;
+  bool fit_middle = true;
+  bool palm_facing_camera = true;
+  double palm_half_thickness_mm = 12;
+  double offset_search_mm = 10;
+  int min_points = 25;
+  int max_points = 240;
+  double match_px = 25;
+  bool hidden_from_depth = true;
+  double corridor_mm = 9;
+  double raised_mm = 3;
+  double free_space_weight = 3;
+  bool fit_top = false;
+  double max_rms_mm = 3;
+  int median_window = 5;
+};
+
+// A robust plane through 3D points: unit normal towards the camera (-z side) and a point on it.
+struct Plane3 {
+  cv::Vec3d normal{0, 0, -1};
+  cv::Vec3d point{0, 0, 0};
+};
+// Trimmed least squares z = a x + b y + c; nullopt with fewer than 3 points.
+std::optional<Plane3> fit_palm_plane(const std::vector<cv::Vec3d>& pts);
+
+// The flexion (base, middle, top; degrees) of model finger `finger` (1..4) fitted to its surface
+// points (camera mm) given the palm mid-plane (normal towards the palmar side... as seen: see
+// palm_facing_camera) and the palm centre on the mid-plane. nullopt with too few points.
+std::optional<hf::synth::FingerAngles> fit_finger_flexion(int finger,
+                                                          const std::vector<cv::Vec3d>& pts,
+                                                          const Plane3& mid_plane,
+                                                          const DepthAnglesParams& p,
+                                                          const cv::Vec3d* axis_hint = nullptr,
+                                                          const cv::Mat* depth = nullptr);
+
+class DepthAngles final : public Node {
+ public:
+  using Params = DepthAnglesParams;
+  static NodeSpec spec();
+  explicit DepthAngles(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+  void reset() override {
+    history_.clear();
+    held_ = hf::synth::open_hand();
+    seen_ = {};
+  }
+
+ private:
+  // Where a finger was last seen: base joint offset from the palm centre (mm at the palm depth)
+  // and its image direction (joint -> tip).
+  struct Seen {
+    bool valid = false;
+    cv::Point2f offset_mm, dir;
+  };
+  // The depth pixels of hidden finger f: in a corridor along its last seen line, raised above the
+  // seen palm surface or outside the palm circle.
+  void corridor(const cv::Mat& depth, const PalmCircle& palm, const Plane3& seen, const Plane3& mid,
+                int f, std::vector<cv::Vec3d>& out) const;
+  Params p_;
+  std::array<Seen, kFingers> seen_;
+  std::deque<hf::synth::HandAngles> history_;
+  hf::synth::HandAngles held_ = hf::synth::open_hand();
+};
+
+}  // namespace hf::lack

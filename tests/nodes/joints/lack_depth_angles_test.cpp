@@ -1,0 +1,170 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/node_runner.hpp"
+#include "nodes/joints/lack_depth_angles.hpp"
+#include "nodes/synth/hand_model.hpp"
+#include "nodes/synth/raster.hpp"
+
+namespace hf::lack {
+namespace {
+
+using hf::synth::HandAngles;
+
+// The model hand, palm towards the camera at 750 mm, rendered by ray casting: its 16UC1 depth,
+// the finger clusters (each finger's pixels outside the palm circle, as lack_finger_clusters
+// leaves them) and the numbered fingers (true tips, palm circle at the true palm centre).
+struct Scene {
+  cv::Mat depth;
+  FingerClusters clusters;
+  NumberedFingers fingers;
+};
+
+Scene render(const HandAngles& angles, double tilt_deg = 0) {
+  const hf::synth::Camera cam;
+  hf::synth::HandPose pose;
+  pose.R = hf::synth::rotate_camera_axes(hf::synth::palm_facing_camera(), tilt_deg, 0, 0);
+  pose.t = {-40, 20, 750};
+  const hf::synth::HandModel model;
+  hf::synth::Rasterizer rast(cam);
+  hf::synth::Buffers buf;
+  buf.reset(cam);
+  for (const auto& c : model.capsules(angles, pose, 1, false))
+    rast.draw(hf::synth::Primitive::capsule(c.a, c.b, c.r, c.label, 0), buf);
+  Scene s;
+  s.depth = cv::Mat(buf.depth.size(), CV_16UC1, cv::Scalar(0));
+  for (int y = 0; y < s.depth.rows; ++y)
+    for (int x = 0; x < s.depth.cols; ++x) {
+      const float z = buf.depth.at<float>(y, x);
+      if (std::isfinite(z)) s.depth.at<uint16_t>(y, x) = static_cast<uint16_t>(std::lround(z));
+    }
+  const hf::synth::HandSkeleton sk = model.skeleton(angles, pose, 1);
+  const cv::Point2d pc = cam.project(sk.palm_center);
+  s.fingers.initialised = true;
+  s.fingers.palm.center = cv::Point2f(pc);
+  s.fingers.palm.radius = 30;
+  s.fingers.palm.depth_mm = s.depth.at<uint16_t>(cvRound(pc.y), cvRound(pc.x));
+  for (int f = 0; f < kFingers; ++f) {
+    FingerCluster c;
+    for (int y = 0; y < s.depth.rows; ++y)
+      for (int x = 0; x < s.depth.cols; ++x)
+        if (buf.label.at<uint8_t>(y, x) == hf::synth::kLabelFinger0 + f &&
+            std::hypot(x - pc.x, y - pc.y) > s.fingers.palm.radius)
+          c.points.emplace_back(x, y);
+    const cv::Point2d tip = cam.project(sk.joints[f][3]);
+    c.tip = cv::Point2f(tip);
+    NumberedFinger& g = s.fingers.finger[f];
+    g.visible = c.points.size() > 20;
+    g.tip = c.tip;
+    g.joint = cv::Point2f(cam.project(sk.joints[f][0]));
+    g.tip_depth_mm = static_cast<float>(sk.joints[f][3].z);
+    if (g.visible) s.clusters.clusters.push_back(std::move(c));
+  }
+  return s;
+}
+
+HandAngles bent(double base, double middle, double top) {
+  HandAngles a = hf::synth::open_hand();
+  for (int f = 1; f < kFingers; ++f) a.finger[f] = {0, base, middle, top};
+  return a;
+}
+
+hf::synth::HandAngles run(const Scene& s, const std::string& params = "") {
+  NodeRunner r("type: lack_depth_angles\nparams: { median_window: 1" + params + " }");
+  r.set("fingers", s.fingers);
+  r.set("clusters", s.clusters);
+  r.set("depth", s.depth);
+  r.step();
+  return r.output("angles").get<hf::synth::HandAngles>();
+}
+
+// Fingers bent towards the camera at known angles (middle = 0.9 x base, top = middle: the
+// coupling of the fit, and an uncoupled bend): the flexion within 3 degrees (base) and 5 (middle,
+// top), where the 2D chord of Algorithm 8 sees a strongly foreshortened finger.
+TEST(LackDepthAngles, FlexionOfRenderedFingersBentTowardsTheCamera) {
+  const double cases[][3] = {{0, 0, 0}, {20, 18, 18}, {40, 36, 36}, {40, 20, 20}, {55, 30, 30}};
+  for (const auto& c : cases) {
+    const Scene s = render(bent(c[0], c[1], c[2]));
+    ASSERT_EQ(s.clusters.clusters.size(), 5u) << c[0];
+    const HandAngles a = run(s);
+    for (int f = 1; f < kFingers; ++f) {
+      EXPECT_NEAR(a.finger[f].base, c[0], 3.0) << "finger " << f << " base " << c[0];
+      EXPECT_NEAR(a.finger[f].middle, c[1], 5.0) << "finger " << f << " base " << c[0];
+      EXPECT_NEAR(a.finger[f].top, c[2], 5.0) << "finger " << f << " base " << c[0];
+    }
+  }
+}
+
+// The palm plane is measured, not assumed: a palm tilted 12 degrees about the camera x axis
+// leaves the fitted flexion within the same tolerance.
+TEST(LackDepthAngles, TiltedPalmPlane) {
+  const Scene s = render(bent(30, 27, 27), 12);
+  ASSERT_EQ(s.clusters.clusters.size(), 5u);
+  const HandAngles a = run(s);
+  for (int f = 1; f < kFingers; ++f) EXPECT_NEAR(a.finger[f].base, 30, 3.0) << f;
+}
+
+// Without depth pixels (a hole over the fingers) or without the depth input the node falls back
+// to Algorithms 8-10; hidden fingers take the thesis' 85/75 (Alg. 9/10); bad depth type throws.
+TEST(LackDepthAngles, FallbacksAndBadInput) {
+  Scene s = render(bent(40, 36, 36));
+  s.fingers.finger[3].visible = false;
+  NodeRunner r("type: lack_depth_angles\nparams: { median_window: 1 }");
+  r.set("fingers", s.fingers);
+  r.step();
+  const HandAngles plain = r.output("angles").get<HandAngles>();
+  const HandPoseEstimate alg = estimate_pose(s.fingers, JointAnglesParams{});
+  for (int f = 0; f < kFingers; ++f)
+    EXPECT_DOUBLE_EQ(plain.finger[f].base, alg.angles.finger[f].base);
+  const HandAngles a = run(s);
+  EXPECT_DOUBLE_EQ(a.finger[3].base, 85);
+  EXPECT_DOUBLE_EQ(a.finger[3].middle, 75);
+  EXPECT_NEAR(a.finger[1].base, 40, 3.0);
+  Scene holes = s;
+  for (const auto& c : holes.clusters.clusters)
+    for (const cv::Point& p : c.points) holes.depth.at<uint16_t>(p) = 0;
+  const HandAngles h = run(holes);
+  EXPECT_DOUBLE_EQ(h.finger[1].base, alg.angles.finger[1].base);
+  NodeRunner bad("type: lack_depth_angles");
+  bad.set("fingers", s.fingers);
+  bad.set("clusters", s.clusters);
+  bad.set("depth", cv::Mat(480, 640, CV_32FC1, cv::Scalar(700)));
+  EXPECT_THROW(bad.step(), std::exception);
+}
+
+// A finger the numbering reports hidden (Alg. 6) is fitted to the depth along the line where it
+// was last seen: the open hand first, then the fingers curled towards the camera and hidden.
+TEST(LackDepthAngles, HiddenFingersFromTheDepthAlongTheirLastLine) {
+  const Scene open = render(bent(5, 5, 5));
+  const double cases[][3] = {{40, 20, 20}, {52, 45, 45}, {65, 55, 55}};
+  for (const auto& c : cases) {
+    NodeRunner r("type: lack_depth_angles\nparams: { median_window: 1 }");
+    r.set("fingers", open.fingers);
+    r.set("clusters", open.clusters);
+    r.set("depth", open.depth);
+    r.step();
+    Scene s = render(bent(c[0], c[1], c[2]));
+    for (int f = 1; f < kFingers; ++f) s.fingers.finger[f].visible = false;
+    r.set("fingers", s.fingers);
+    r.set("clusters", FingerClusters{});
+    r.set("depth", s.depth);
+    r.step();
+    const HandAngles a = r.output("angles").get<HandAngles>();
+    for (int f = 1; f < kFingers; ++f) {
+      EXPECT_NEAR(a.finger[f].base, c[0], 4.0) << "finger " << f << " base " << c[0];
+      EXPECT_NEAR(a.finger[f].middle, c[1], 6.0) << "finger " << f << " base " << c[0];
+    }
+    // Without the memory (a fresh node) hidden fingers keep the thesis' 85/75.
+    NodeRunner fresh("type: lack_depth_angles\nparams: { median_window: 1 }");
+    fresh.set("fingers", s.fingers);
+    fresh.set("depth", s.depth);
+    fresh.step();
+    const HandAngles h = fresh.output("angles").get<HandAngles>();
+    EXPECT_DOUBLE_EQ(h.finger[2].base, 85);
+    EXPECT_DOUBLE_EQ(h.finger[2].middle, 75);
+  }
+}
+
+}  // namespace
+}  // namespace hf::lack
