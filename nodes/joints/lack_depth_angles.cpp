@@ -452,22 +452,7 @@ void DepthAngles::process(ProcessContext& ctx) {
     }
   }
 
-  history_.push_back(e.angles);
-  while (static_cast<int>(history_.size()) > p_.median_window) history_.pop_front();
-  if (history_.size() > 1) {
-    std::vector<double> v;
-    for (int f = 0; f < kFingers; ++f) {
-      double hf::synth::FingerAngles::*fields[4] = {
-          &hf::synth::FingerAngles::abduction, &hf::synth::FingerAngles::base,
-          &hf::synth::FingerAngles::middle, &hf::synth::FingerAngles::top};
-      for (auto field : fields) {
-        v.clear();
-        for (const auto& h : history_) v.push_back(h.finger[f].*field);
-        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-        e.angles.finger[f].*field = v[v.size() / 2];
-      }
-    }
-  }
+  median_filter(history_, p_.median_window, e.angles);
   held_ = e.angles;
   ctx.emit("angles", e.angles);
   ctx.emit("estimate", std::move(e));

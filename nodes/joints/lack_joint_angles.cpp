@@ -131,6 +131,24 @@ HandPoseEstimate estimate_pose(const NumberedFingers& nf, const JointAnglesParam
   return e;
 }
 
+void median_filter(std::deque<hf::synth::HandAngles>& history, int window,
+                   hf::synth::HandAngles& angles) {
+  history.push_back(angles);
+  while (static_cast<int>(history.size()) > window) history.pop_front();
+  if (history.size() < 2) return;
+  std::vector<double> v;
+  for (int f = 0; f < kFingers; ++f) {
+    double hf::synth::FingerAngles::*fields[4] = {
+        &hf::synth::FingerAngles::abduction, &hf::synth::FingerAngles::base,
+        &hf::synth::FingerAngles::middle, &hf::synth::FingerAngles::top};
+    for (auto field : fields) {
+      v.clear();
+      for (const auto& h : history) v.push_back(h.finger[f].*field);
+      angles.finger[f].*field = median(v);
+    }
+  }
+}
+
 void JointAngles::process(ProcessContext& ctx) {
   const NumberedFingers* nf = ctx.get<NumberedFingers>("fingers");
   if (!nf || !nf->initialised) {
@@ -139,21 +157,7 @@ void JointAngles::process(ProcessContext& ctx) {
     return;
   }
   HandPoseEstimate e = estimate_pose(*nf, p_);
-  history_.push_back(e.angles);
-  while (static_cast<int>(history_.size()) > p_.median_window) history_.pop_front();
-  if (history_.size() > 1) {
-    std::vector<double> v;
-    for (int f = 0; f < kFingers; ++f) {
-      double hf::synth::FingerAngles::*fields[4] = {
-          &hf::synth::FingerAngles::abduction, &hf::synth::FingerAngles::base,
-          &hf::synth::FingerAngles::middle, &hf::synth::FingerAngles::top};
-      for (auto field : fields) {
-        v.clear();
-        for (const auto& h : history_) v.push_back(h.finger[f].*field);
-        e.angles.finger[f].*field = median(v);
-      }
-    }
-  }
+  median_filter(history_, p_.median_window, e.angles);
   held_ = e.angles;
   ctx.emit("angles", e.angles);
   ctx.emit("estimate", std::move(e));

@@ -61,6 +61,11 @@ class JointAngles final : public Node {
   hf::synth::HandAngles held_ = hf::synth::open_hand();
 };
 
+// The median filter of Sec. 3.5: appends `angles` to `history` (at most `window` frames) and
+// replaces each joint angle by its median over them.
+void median_filter(std::deque<hf::synth::HandAngles>& history, int window,
+                   hf::synth::HandAngles& angles);
+
 // Algorithms 8-10 for one frame, before the median (for tests).
 HandPoseEstimate estimate_pose(const NumberedFingers& f, const JointAnglesParams& p);
 // The base flexion whose model finger (middle = m x base, top = t x middle) has its joint -> tip
