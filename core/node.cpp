@@ -36,6 +36,18 @@ const ParamSpec* NodeSpec::find_param(std::string_view n) const {
   return nullptr;
 }
 
+bool NodeSpec::runs_on_flush(const Packet* const* in) const {
+  if (flush) return true;
+  bool any = false;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    if (!in[i]->empty())
+      any = true;
+    else if (!inputs[i].optional)
+      return false;
+  }
+  return any;
+}
+
 int NodeSpec::input_index(std::string_view n) const {
   for (size_t i = 0; i < inputs.size(); ++i)
     if (inputs[i].name == n) return static_cast<int>(i);

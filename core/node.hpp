@@ -68,6 +68,10 @@ struct NodeSpec {
   std::function<std::unique_ptr<Node>(const ParamSet&)> factory;
 
   bool is_source() const { return inputs.empty(); }
+  // Whether the node is called on the flush frame, given its inputs there (spec order): when it
+  // asked for it (`flush`), or when it has something to work on: every required input non-empty
+  // and at least one input.
+  bool runs_on_flush(const Packet* const* inputs) const;
   const ParamSpec* find_param(std::string_view n) const;
   int input_index(std::string_view n) const;   // -1 when absent
   int output_index(std::string_view n) const;  // -1 when absent

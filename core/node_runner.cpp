@@ -40,12 +40,15 @@ void NodeRunner::set(const std::string& port, Packet p) {
   inputs_[i] = p.with_timestamp(next_ts());
 }
 
+void NodeRunner::open_once() {
+  if (opened_) return;
+  std::filesystem::create_directories(out_dir_);
+  node_->open(NodeEnv{id_, out_dir_});
+  opened_ = true;
+}
+
 bool NodeRunner::step() {
-  if (!opened_) {
-    std::filesystem::create_directories(out_dir_);
-    node_->open(NodeEnv{id_, out_dir_});
-    opened_ = true;
-  }
+  open_once();
   const Timestamp ts = next_ts();
   last_media_time_ = ts.media_time_s;
   std::vector<const Packet*> ins(inputs_.size());
@@ -65,22 +68,22 @@ bool NodeRunner::step() {
 }
 
 void NodeRunner::step_flush() {
-  for (auto& in : inputs_) in = Packet();
+  open_once();
   // The scheduler's flush frame carries the last frame's media time (unless one was set).
   Timestamp ts = next_ts();
   if (media_time_ < 0) ts.media_time_s = last_media_time_;
   ts.end_of_stream = true;
-  std::vector<Packet> empties(inputs_.size(), Packet::empty(ts));
   std::vector<const Packet*> ins(inputs_.size());
-  for (size_t i = 0; i < inputs_.size(); ++i) ins[i] = &empties[i];
-  if (!opened_) {
-    std::filesystem::create_directories(out_dir_);
-    node_->open(NodeEnv{id_, out_dir_});
-    opened_ = true;
+  for (size_t i = 0; i < inputs_.size(); ++i) {
+    inputs_[i] = Packet::empty(ts);
+    ins[i] = &inputs_[i];
   }
   for (auto& o : outputs_) o = Packet();
-  ProcessContext ctx(*spec_, ts, ins.data(), outputs_.data());
-  node_->process(ctx);
+  // As in the scheduler, a node with nothing to work on is not called on the flush frame.
+  if (spec_->runs_on_flush(ins.data())) {
+    ProcessContext ctx(*spec_, ts, ins.data(), outputs_.data());
+    node_->process(ctx);
+  }
   for (auto& o : outputs_)
     if (o.empty()) o = Packet::empty(ts);
   ++frame_;

@@ -44,7 +44,7 @@ class NodeRunner {
   // source ended its stream. Exceptions from the node propagate.
   bool step();
   // Runs the flush frame (Timestamp::end_of_stream, every input empty) as the scheduler does
-  // after the last frame for a node whose spec asks for it.
+  // after the last frame: process() is called only for a node whose spec asks for it.
   void step_flush();
   const Packet& output(const std::string& port) const;
   template <class T>
@@ -60,6 +60,7 @@ class NodeRunner {
 
  private:
   Timestamp next_ts() const;
+  void open_once();
 
   const NodeSpec* spec_;
   std::string id_;

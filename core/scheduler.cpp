@@ -672,24 +672,13 @@ void Scheduler::Impl::capture_loop(RtNode& s) {
   g->release_wait();
 }
 
-// On the flush frame a node runs if it asked for it, or if it has something to work on: every
-// required input non-empty (the flush node's output, say), and at least one input.
-static bool runs_on_flush(const RtNode& n, const FrameState& st) {
-  if (n.cfg->spec->flush) return true;
-  bool any = false;
-  for (size_t i = 0; i < n.input_slots.size(); ++i) {
-    if (n.input_slots[i] >= 0 && !st.slots[n.input_slots[i]].empty())
-      any = true;
-    else if (!n.cfg->spec->inputs[i].optional)
-      return false;
-  }
-  return any;
-}
-
 void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
   const int64_t frame = st->ts.frame;
+  const Packet* ins[kMaxPorts];
+  for (size_t i = 0; i < n.input_slots.size(); ++i)
+    ins[i] = n.input_slots[i] < 0 ? &kEmptyPacket : &st->slots[n.input_slots[i]];
   bool skip = frame >= error_frame.load(std::memory_order_relaxed) ||
-              (st->ts.end_of_stream && !runs_on_flush(n, *st));
+              (st->ts.end_of_stream && !n.cfg->spec->runs_on_flush(ins));
   if (n.gated) {
     const int behind = n.waiting.fetch_sub(1, std::memory_order_relaxed) - 1;
     if (!skip && n.drop_capacity > 0 && behind >= n.drop_capacity) {
@@ -714,9 +703,6 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
   const int64_t t0 = timed ? now_ns() : 0;
   Packet* outs = &st->slots[n.out_base];
   if (!skip) {
-    const Packet* ins[kMaxPorts];
-    for (size_t i = 0; i < n.input_slots.size(); ++i)
-      ins[i] = n.input_slots[i] < 0 ? &kEmptyPacket : &st->slots[n.input_slots[i]];
     ProcessContext ctx(*n.cfg->spec, st->ts, ins, outs);
     try {
       n.node->process(ctx);

@@ -24,7 +24,7 @@ void JsonlWriter::open(const NodeEnv& env) {
 
 void JsonlWriter::process(ProcessContext& ctx) {
   const Packet& p = ctx.input(0);
-  if (p.empty() && (p_.skip_empty || ctx.flushing())) return;  // no line for the flush frame
+  if (p.empty() && p_.skip_empty) return;
   if (!p.empty() && !p.has_json())
     throw RuntimeError(std::string("input 'in': packets of type ") + p.type() +
                        " have no JSON form");

@@ -71,7 +71,6 @@ void HandLandmarksNode::open(const hf::NodeEnv&) {
 }
 
 void HandLandmarksNode::process(hf::ProcessContext& ctx) {
-  if (ctx.flushing()) return;  // the end-of-stream flush frame carries no image
   const cv::Mat& img = hf::require_mat(ctx, "image", CV_8UC3);
   std::optional<HandRect> crop;
   if (const auto* palms = ctx.get<PalmDetections>("palms"); palms && !palms->palms.empty())

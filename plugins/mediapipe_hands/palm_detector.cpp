@@ -80,7 +80,6 @@ void PalmDetectorNode::open(const hf::NodeEnv&) {
 }
 
 void PalmDetectorNode::process(hf::ProcessContext& ctx) {
-  if (ctx.flushing()) return;  // the end-of-stream flush frame carries no image
   if (ctx.get<hf::HandLandmarks>("skip")) return ctx.emit_empty("palms");
   const cv::Mat& img = hf::require_mat(ctx, "image", CV_8UC3);
   ctx.emit("palms", detector_->detect(img));

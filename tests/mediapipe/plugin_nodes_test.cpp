@@ -200,8 +200,8 @@ TEST_F(MediapipePlugin, IndexFingertipIsLandmark8InsideTheRegion) {
 
 TEST_F(MediapipePlugin, FlushFrameWithoutAnImageIsNoError) {
   HANDFLOW_REQUIRE_MODEL(palm_model, "palm_detection_lite.tflite");
-  // A graph with a flush_at_end node (swipe_detector) runs every node once more at the end with
-  // empty inputs; the model nodes then emit nothing instead of failing on the missing image.
+  // A graph with a flush_at_end node (swipe_detector) has one more frame at the end with empty
+  // inputs; the model nodes, with no image to work on, are not called and emit nothing.
   hf::NodeRunner palm("type: mp_palm_detector");
   hf::NodeRunner hand("type: mp_hand_landmarks");
   EXPECT_NO_THROW(palm.step_flush());
