@@ -77,7 +77,7 @@ nodes:
     EXPECT_EQ(rec.frames.back(), 50);
     EXPECT_EQ(rec.empty_frames.size(), 50u);  // the count only on the flush frame
     EXPECT_EQ(r.frames_total, 51u);
-    EXPECT_EQ(r.frames, 50u);      // statistics leave the flush frame out
+    EXPECT_EQ(r.frames, 50u);        // statistics leave the flush frame out
     for (const auto& n : r.nodes) {  // nothing to work on: not called on the flush frame
       if (n.id == "work") {
         EXPECT_EQ(n.calls, 50u);
