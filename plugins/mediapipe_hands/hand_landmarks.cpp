@@ -56,6 +56,11 @@ hf::NodeSpec HandLandmarksNode::spec() {
              "crop from the previous frame's landmarks when no palm arrives")
       .param(&Params::refine, "refine",
              "extra passes on the crop derived from this frame's own landmarks", 0, 3)
+      .param(&Params::palm_candidates, "palm_candidates",
+             "palms tried (best first) until one holds a hand (1 = MediaPipe: the best only)", 1,
+             20)
+      .param(&Params::try_flipped, "try_flipped",
+             "when a palm crop holds no hand, also try that palm turned by 180 degrees")
       .example(
           "plugins: [../build/plugins/mediapipe_hands.so]\nnodes:\n  - id: hand\n    type: "
           "mp_hand_landmarks\n    inputs: { image: camera.image, palms: palm.palms }")
@@ -70,16 +75,48 @@ void HandLandmarksNode::open(const hf::NodeEnv&) {
   }
 }
 
+namespace {
+
+// The palm's hand rectangle with the palm's orientation turned by 180 degrees: as
+// palm_to_hand_rect (2.6x the box, shifted half a box towards the fingers), the other way round.
+HandRect flipped_palm_rect(const PalmDetection& palm) {
+  HandRect r;
+  r.center = {palm.box.x + 0.5f * palm.box.width, palm.box.y + 0.5f * palm.box.height};
+  r.width = palm.box.width;
+  r.height = palm.box.height;
+  r.rotation = palm.rect.rotation + static_cast<float>(CV_PI);
+  if (r.rotation > static_cast<float>(CV_PI)) r.rotation -= static_cast<float>(2 * CV_PI);
+  return transform_rect(r, 2.6f, 0.0f, -0.5f, true);
+}
+
+bool usable(const HandRect& r) {
+  return r.width > 1 && r.height > 1;
+}
+
+}  // namespace
+
 void HandLandmarksNode::process(hf::ProcessContext& ctx) {
   const cv::Mat& img = hf::require_mat(ctx, "image", CV_8UC3);
-  std::optional<HandRect> crop;
-  if (const auto* palms = ctx.get<PalmDetections>("palms"); palms && !palms->palms.empty())
-    crop = palms->palms.front().rect;
-  else if (p_.tracking)
-    crop = track_;
+  std::vector<HandRect> crops;  // in the order they are tried
+  if (const auto* palms = ctx.get<PalmDetections>("palms"); palms && !palms->palms.empty()) {
+    const size_t n = std::min(palms->palms.size(), static_cast<size_t>(p_.palm_candidates));
+    for (size_t i = 0; i < n; ++i) {
+      crops.push_back(palms->palms[i].rect);
+      if (p_.try_flipped) crops.push_back(flipped_palm_rect(palms->palms[i]));
+    }
+  } else if (p_.tracking && track_) {
+    crops.push_back(*track_);
+  }
   track_.reset();
-  if (!crop || !(crop->width > 1 && crop->height > 1)) return;
-  hf::HandLandmarks h = model_->run(img, *crop);
+  std::optional<HandRect> crop;
+  hf::HandLandmarks h;
+  for (const HandRect& c : crops) {
+    if (!usable(c)) continue;
+    crop = c;
+    h = model_->run(img, c);
+    if (h.presence >= p_.presence_threshold) break;
+  }
+  if (!crop) return;
   const auto points2d = [](const hf::HandLandmarks& l) {
     std::array<cv::Point2f, 21> pts;
     for (int i = 0; i < 21; ++i) pts[i] = {l.points[i].x, l.points[i].y};

@@ -10,10 +10,17 @@
 // landmarks (what tracking does on the next frame of a video, applied within one frame: for
 // still images, whose palm crop is coarser than a landmark crop). The model file is checked by
 // sha256 at open.
+// When a palm crop's presence is below the threshold, further crops are tried, in this order,
+// until one holds a hand: with `try_flipped` the same palm turned by 180 degrees (the palm model
+// often takes a pointing fist seen from behind for a hand pointing the other way: the rectangle is
+// then shifted to the wrong side of the palm box and the landmark model sees no hand), then the
+// next palms of `palms` up to `palm_candidates`. Each try costs one model run; the defaults
+// (1 candidate, no flip) are MediaPipe's own behaviour.
 //
 // Inputs: image (Mat 8UC3 BGR), palms (optional MpPalmDetections)
 // Outputs: landmarks (HandLandmarks), rect (MpHandRect: the crop used)
-// Parameters: model, model_dir, threads, presence_threshold, tracking, refine
+// Parameters: model, model_dir, threads, presence_threshold, tracking, refine, palm_candidates,
+//   try_flipped
 //
 //   - id: hand
 //     type: mp_hand_landmarks
@@ -39,6 +46,8 @@ struct HandLandmarksParams {
   double presence_threshold = 0.5;
   bool tracking = true;
   int refine = 0;
+  int palm_candidates = 1;
+  bool try_flipped = false;
 };
 
 // The landmark model without the node.

@@ -1,5 +1,6 @@
 #include "plugins/mediapipe_hands/index_fingertip.hpp"
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -30,6 +31,10 @@ hf::NodeSpec IndexFingertipNode::spec() {
              "7->8 distance, > 0 clockwise of 7->8 on screen for handedness < 0.5 (mirrored "
              "for the other hand)",
              -1.0, 1.0)
+      .param(&Params::min_extension, "min_extension",
+             "no tip unless |tip 8 - knuckle 5| >= this x |wrist 0 - knuckle 9| (the index "
+             "points; 0 = any pose)",
+             0.0, 2.0)
       .parallel()
       .example(
           "- id: tip_raw\n  type: mp_index_fingertip\n  inputs: { landmarks: hand.landmarks, "
@@ -40,6 +45,12 @@ hf::NodeSpec IndexFingertipNode::spec() {
 void IndexFingertipNode::process(hf::ProcessContext& ctx) {
   const auto* h = ctx.get<hf::HandLandmarks>("landmarks");
   if (!h || h->presence < p_.min_presence) return;
+  if (p_.min_extension > 0) {
+    const auto& q = h->points;
+    const double finger = std::hypot(q[8].x - q[5].x, q[8].y - q[5].y);
+    const double palm = std::hypot(q[9].x - q[0].x, q[9].y - q[0].y);
+    if (!(finger >= p_.min_extension * palm)) return;
+  }
   const cv::Point2f p =
       adapt_tip({h->points[7].x, h->points[7].y}, {h->points[8].x, h->points[8].y},
                 h->handedness < 0.5f, p_.tip_along, p_.tip_across);

@@ -13,9 +13,13 @@
 // scale with the hand's size and turn with the finger. The region test uses the adapted point.
 // graphs/egocentric_swipe.mediapipe_real.yaml sets them to TI1K's convention (fitted on its
 // even-numbered images).
+// `min_extension` > 0: a tip only while the index points, i.e. the tip (8) lies at least that
+// many palm lengths (wrist 0 -> middle knuckle 9) from the index knuckle (5); an extended index
+// measures ~0.9-1.0, a curled one < 0.35. On motion-blurred video frames the model sometimes
+// folds the index into the fist for a few frames: the "tip" then jumps to the knuckles.
 //
 // Inputs: landmarks (HandLandmarks), region (optional ScreenQuad)   Outputs: tip (Fingertip)
-// Parameters: min_presence, require_region, tip_along, tip_across
+// Parameters: min_presence, require_region, tip_along, tip_across, min_extension
 //
 //   - id: tip_raw
 //     type: mp_index_fingertip
@@ -32,6 +36,7 @@ struct IndexFingertipParams {
   bool require_region = false;
   double tip_along = 0.0;
   double tip_across = 0.0;
+  double min_extension = 0.0;
 };
 
 class IndexFingertipNode final : public hf::Node {

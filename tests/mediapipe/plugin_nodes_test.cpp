@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/graph_config.hpp"
@@ -157,6 +158,79 @@ TEST_F(MediapipePlugin, TracksWithoutPalmsAndLosesAnEmptyImage) {
   palm.set("skip", a);
   palm.step();
   EXPECT_TRUE(palm.output("palms").empty());
+}
+
+TEST_F(MediapipePlugin, TryFlippedRecoversAPalmDetectedUpsideDown) {
+  HANDFLOW_REQUIRE_MODEL(palm_model, "palm_detection_lite.tflite");
+  const auto dir = testing::data_dir() / "hands" / "ti1k";
+  HANDFLOW_REQUIRE_DATA(dir);
+  const cv::Mat img = cv::imread((dir / "images" / "TI1K_IMAGE_0001.jpg").string());
+  ASSERT_FALSE(img.empty());
+  hf::NodeRunner palm("type: mp_palm_detector\nparams: { score_threshold: 0.1 }");
+  palm.set("image", img);
+  palm.step();
+  const auto* found = palm.get<PalmDetections>("palms");
+  ASSERT_TRUE(found && !found->palms.empty());
+  const PalmDetection right = found->palms.front();
+  // The same palm as if the detector had taken it for a hand pointing the other way: rotation
+  // + 180 degrees, the crop shifted half a box to the other side (palm_to_hand_rect's rule).
+  PalmDetections wrong = *found;
+  PalmDetection& w = wrong.palms.front();
+  HandRect r;
+  r.center = {w.box.x + 0.5f * w.box.width, w.box.y + 0.5f * w.box.height};
+  r.width = w.box.width;
+  r.height = w.box.height;
+  r.rotation = right.rect.rotation + static_cast<float>(CV_PI);
+  w.rect = transform_rect(r, 2.6f, 0.0f, -0.5f, true);
+  // The two crops' centres lie one palm box apart (each shifted half a box, 2.6 boxes wide).
+  ASSERT_NEAR(cv::norm(w.rect.center - right.rect.center), right.rect.width / 2.6, 1.0);
+
+  hf::NodeRunner flip("type: mp_hand_landmarks\nparams: { tracking: false, try_flipped: true }");
+  flip.set("image", img);
+  flip.set("palms", wrong);
+  flip.step();
+  ASSERT_NE(flip.get<hf::HandLandmarks>("landmarks"), nullptr);
+  const auto* used = flip.get<HandRect>("rect");
+  ASSERT_NE(used, nullptr);
+  // The crop that held the hand is the right way up again (to the detector's own rectangle).
+  EXPECT_LT(cv::norm(used->center - right.rect.center), 1.0);
+  EXPECT_NEAR(std::remainder(used->rotation - right.rect.rotation, 2 * CV_PI), 0.0, 1e-3);
+
+  hf::NodeRunner straight("type: mp_hand_landmarks\nparams: { tracking: false }");
+  straight.set("image", img);
+  straight.set("palms", *found);
+  straight.step();
+  const auto* a = straight.get<hf::HandLandmarks>("landmarks");
+  const auto* b = flip.get<hf::HandLandmarks>("landmarks");
+  ASSERT_NE(a, nullptr);
+  EXPECT_LT(cv::norm(cv::Point2f(a->points[8].x, a->points[8].y) -
+                     cv::Point2f(b->points[8].x, b->points[8].y)),
+            2.0)
+      << "the flipped retry runs the model on the detector's own crop";
+}
+
+TEST_F(MediapipePlugin, MinExtensionDropsATipFoldedIntoTheFist) {
+  hf::HandLandmarks h;  // wrist at the origin, middle knuckle (9) 100 px up: palm length 100
+  for (int i = 0; i < 21; ++i) h.points[i] = {0.0f, -5.0f * i, 0.0f};
+  h.points[0] = {0, 0, 0};
+  h.points[9] = {0, -100, 0};
+  h.points[5] = {-20, -95, 0};
+  h.points[7] = {-20, -160, 0};
+  h.points[8] = {-20, -185, 0};  // extended: 0.90 palm lengths from the knuckle
+  h.presence = 0.9f;
+  hf::NodeRunner r("type: mp_index_fingertip\nparams: { min_extension: 0.5 }");
+  r.set("landmarks", h);
+  r.step();
+  EXPECT_NE(r.get<hf::Fingertip>("tip"), nullptr) << "an extended index points";
+  h.points[7] = {-20, -110, 0};
+  h.points[8] = {-20, -125, 0};  // curled: 0.30 palm lengths
+  r.set("landmarks", h);
+  r.step();
+  EXPECT_EQ(r.get<hf::Fingertip>("tip"), nullptr) << "a curled index is no pointing tip";
+  hf::NodeRunner any("type: mp_index_fingertip");
+  any.set("landmarks", h);
+  any.step();
+  EXPECT_NE(any.get<hf::Fingertip>("tip"), nullptr) << "min_extension 0: any pose";
 }
 
 TEST_F(MediapipePlugin, IndexFingertipIsLandmark8InsideTheRegion) {

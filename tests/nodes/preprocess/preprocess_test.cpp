@@ -7,6 +7,7 @@
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
+#include "nodes/preprocess/gamma_lut.hpp"
 
 namespace {
 
@@ -34,6 +35,25 @@ TEST(GammaLut, MatchesThePowerLaw) {
     EXPECT_EQ(out.at<uchar>(i), cv::saturate_cast<uchar>(255 * std::pow(i / 255.0, 1 / 1.25)));
   EXPECT_GT(out.at<uchar>(128), 128);  // mid-tones lifted
   EXPECT_EQ(run("type: gamma_lut\nparams: { gamma: 1.0 }", ramp).at<uchar>(77), 77);
+}
+
+TEST(GammaLut, TargetMeanLiftsADarkFrameToTheTargetAndIsLimited) {
+  // Mean 51/255 = 0.2 -> gamma ln 0.2 / ln 0.5 = 2.32, which maps 51 to 0.5 x 255.
+  cv::Mat dark(40, 60, CV_8UC3, cv::Scalar(51, 51, 51));
+  EXPECT_NEAR(hf::nodes::auto_gamma(dark, 0.5, 3.0), std::log(0.2) / std::log(0.5), 1e-9);
+  const cv::Mat out = run("type: gamma_lut\nparams: { target_mean: 0.5 }", dark);
+  EXPECT_NEAR(out.at<cv::Vec3b>(10, 10)[0], 127.5, 1.0);
+  // Limited to max_gamma: mean 0.02 would want gamma 5.6.
+  cv::Mat black(40, 60, CV_8UC1, cv::Scalar(5));
+  EXPECT_DOUBLE_EQ(hf::nodes::auto_gamma(black, 0.5, 3.0), 3.0);
+  EXPECT_EQ(run("type: gamma_lut\nparams: { target_mean: 0.5, max_gamma: 3 }", black).at<uchar>(0),
+            cv::saturate_cast<uchar>(255 * std::pow(5 / 255.0, 1 / 3.0)));
+  // A bright frame is darkened towards the target; a frame at the target is left alone.
+  cv::Mat mid(10, 10, CV_8UC1, cv::Scalar(128));
+  EXPECT_NEAR(hf::nodes::auto_gamma(mid, 128 / 255.0, 3.0), 1.0, 1e-9);
+  cv::Mat bright(10, 10, CV_8UC1, cv::Scalar(230));
+  EXPECT_LT(hf::nodes::auto_gamma(bright, 0.5, 3.0), 1.0);
+  EXPECT_DOUBLE_EQ(hf::nodes::auto_gamma(cv::Mat(), 0.5, 3.0), 1.0);
 }
 
 TEST(VignetteCorrect, GainIsOneAtTheCentreAndOnePlusKAtTheCorners) {
