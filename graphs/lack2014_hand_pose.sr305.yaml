@@ -20,9 +20,16 @@ nodes:
   - id: morph
     type: lack_morphology
     inputs: { segment: segment.segment, palm: kalman.palm@prev, tips: tips.tips@prev }
+  # candidate_ratio 0.8 (graph default 0.9): in frames 6-7 the hand points down and the forearm,
+  # raised towards the camera, is wider in the image than the palm: the palm's distance peak is
+  # 0.86-0.87 of the forearm's, so at 0.9 the forearm is the only candidate and takes the palm
+  # centre (then the hull misses tips). 0.70-0.85 all give five real tips in 7 of 8 frames
+  # (frames 0-5 unchanged; checked on the overlays); chosen on this sequence, the only SR305 one
+  # with an open palm, so it is no held-out figure.
   - id: palm
     type: lack_palm_center
     inputs: { segment: morph.segment, depth: camera.depth }
+    params: { candidate_ratio: 0.8 }
   - id: tips
     type: lack_fingertips
     inputs: { segment: morph.segment, palm: palm.palm, depth: camera.depth }

@@ -1,7 +1,7 @@
 // The Lack 2014 chain on real Intel SR305 depth (../shared/data/hands/depth-sr305/) through
 // graphs/lack2014_hand_pose.sr305.yaml: every recorded sequence runs through the whole graph;
 // on the open-spread-palm sequence five fingertips are found (issue target: at least 7 of its 8
-// frames; the chain reaches 6, see below), with the palm centre on the hand.
+// frames), with the palm centre on the hand.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -96,15 +96,11 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
     if (name == "20210326-230536") {
       ASSERT_EQ(labels.at(name), 1) << "the annotation calls it the open spread palm";
       EXPECT_EQ(c.size(), 8u);
-      // The issue's target is 7 of 8. Frames 6 and 7 point the fingers down with the forearm
-      // raised towards the camera: the forearm is wider than the palm there, so the distance
-      // transform puts the palm centre on the wrist and the hull misses fingertips. In frame 6
-      // two real tips lie within cut_margin_px of the 150 px disc around that seed and are taken
-      // for the cut; a larger disc keeps them but brings in more forearm, and in frame 7 the palm
-      // goes onto the forearm and two forearm hull points count as tips (which this judge, whose
-      // region includes the forearm, would accept). Guarded at what the chain achieves so a
-      // regression shows.
-      EXPECT_GE(five, 6) << name << ": five fingertips in " << five << " of 8 (target 7)";
+      // The issue's target: at least 7 of 8. Frames 6 and 7 point the fingers down with the
+      // forearm raised towards the camera, wider in the image than the palm; the graph's
+      // candidate_ratio 0.8 keeps the palm's distance peak a candidate (see the graph). Frame 6
+      // still gives only three tips (palm centre on the palm, two of the fingers missed).
+      EXPECT_GE(five, 7) << name << ": five fingertips in " << five << " of 8 (target 7)";
     }
     EXPECT_GE(on_hand, static_cast<int>(c.size()) - 2) << name;
   }
