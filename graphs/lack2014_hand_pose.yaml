@@ -46,14 +46,13 @@ nodes:
   - id: kalman
     type: lack_kalman
     inputs: { fingers: numbering.fingers }
-  # Angles by the thesis' Algorithms 8-10 (depth_fit: false = lack_joint_angles' result, ~3 us).
-  # `--set angles.depth_fit=true` fits the finger model to each finger's depth pixels instead
-  # (lateral_bend angle error base/middle/top 4.7/7.2/6.0 deg against 20.5/24.7/21.3, but ~19 ms
-  # a frame: outside the 2 ms chain budget, hence not the default).
+  # Angles: the finger model fitted to each finger's depth pixels (lateral_bend angle error
+  # base/middle/top 4.2/6.8/6.0 deg against Algorithms 8-10's 20.5/24.7/21.3; ~0.5 ms a frame);
+  # `--set angles.depth_fit=false` gives the thesis' Algorithms 8-10 alone (= lack_joint_angles).
   - id: angles
     type: lack_depth_angles
     inputs: { fingers: kalman.fingers, clusters: clusters.clusters, depth: camera.depth }
-    params: { depth_fit: false }
+    params: { depth_fit: true }
   - id: simulation
     type: hand_model_render
     inputs: { angles: angles.angles }

@@ -13,17 +13,26 @@
 //    numbered tip); a hidden finger's (Alg. 6) pixels within `corridor_mm` of the line it was last
 //    seen on, in front of the palm by `raised_mm` or outside the palm circle;
 //  - per point: height above the mid-plane, distance along the finger (the in-plane PCA axis, or
-//  the
-//    remembered line) from the model's base joint with a searched shift of up to
+//    the remembered line) from the model's base joint with a searched shift of up to
 //    `offset_search_mm` (the palm centre's error) and distance across it; the cost is the truncated
 //    (8 mm) squared distance of the points to the surface of the model's three capsules, plus
 //    `free_space_weight` x the squared amount by which the model's surface lies in front of the
 //    depth seen at its pixels (beyond 3 mm);
-//  - search: grids, coarse on <= 80 points then fine on <= `max_points`: first the thesis'
-//    coupling (middle = middle_factor x base, top = top_factor x middle), then (`fit_middle`) base
-//    and middle independently, top = top_factor x middle (the short last phalanx cannot be told
-//    apart in the depth: `fit_top` fits it too, which measured worse); the middle joint is limited
-//    to 100 degrees.
+//  - prior: `coupling_weight` x (theta3 - middle_factor x theta2)^2 is added to the cost (base and
+//    middle trade against each other along a ridge of nearly equal cost). lateral_bend seeds 1-5
+//    pooled, base/middle/top MAE: 0 -> 5.82/7.29/7.07, 0.1 -> 5.78/7.19/6.93, 0.3
+//    -> 5.72/7.04/6.72; 0.1 is the largest tried that keeps a clean render's uncoupled 55/30 bend
+//    within 5 degrees (0.2 and 0.3 pull its middle joint 5.3-5.6 towards the coupling);
+//  - search (default): the thesis' coupling first (middle = middle_factor x base, top = top_factor
+//    x middle; base every 5 degrees x offset every offset_search_mm/2, then compass search, on
+//    <= 32 points and free-space samples every 8 mm), then (`fit_middle`) base within 15 degrees x
+//    middle every 10 (the same), the best cell refined by compass search on <= `max_points` over
+//    base, middle, their ridge diagonal and the offset
+//    (top = top_factor x middle: the short last phalanx cannot be told apart in the depth;
+//    `fit_top` fits it too, which measured worse); the middle joint is limited to 100 degrees.
+//    `dense_search` runs the previous dense grids instead (coarse on <= 80 points, fine on all;
+//    ~6x the evaluations), the reference the fast search is tested against. The point term runs
+//    on float SIMD (OpenCV universal intrinsics), the free-space look-ups are memoised per fit.
 // Fits with an rms point distance above `max_rms_mm`, at the middle joint's limit, with fewer than
 // `min_points` pixels, or without a remembered line keep Algorithms 8-10: the thumb and abduction
 // always; hidden fingers then 85/75/75 (Alg. 9/10). Then a median over `median_window` frames
@@ -38,7 +47,7 @@
 // Parameters: depth_fit, focal_px, cx, cy, thumb_offset_deg, middle_factor, top_factor, fit_middle,
 //   palm_facing_camera, palm_half_thickness_mm, offset_search_mm, min_points, max_points,
 //   match_px, hidden_from_depth, corridor_mm, raised_mm, free_space_weight, fit_top, max_rms_mm,
-//   median_window
+//   median_window, coupling_weight, dense_search
 //
 //   - id: angles
 //     type: lack_depth_angles
@@ -78,6 +87,8 @@ struct DepthAnglesParams {
   bool fit_top = false;
   double max_rms_mm = 3;
   int median_window = 5;
+  double coupling_weight = 0.1;  // prior: + this x (middle - middle_factor x base)^2 (deg^2)
+  bool dense_search = false;     // the dense grids (the fast search's reference, 5-8x slower)
 };
 
 // A robust plane through 3D points: unit normal towards the camera (-z side) and a point on it.

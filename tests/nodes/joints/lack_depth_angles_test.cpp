@@ -96,6 +96,54 @@ TEST(LackDepthAngles, FlexionOfRenderedFingersBentTowardsTheCamera) {
   }
 }
 
+// The default search (coarse grids on few points + compass search) against the dense grids
+// (`dense_search: true`, the previous search, ~6x the cost evaluations) on the same rendered
+// fingers: coupled and uncoupled bends up to a curled finger, straight and tilted palms. Both see
+// the same cost; the fast search may stop in another point of the base/middle ridge, so the
+// tolerance is 3 degrees for the base and 5 for the middle and top (the grids' own resolution is
+// 0.5; a search stuck on its coarse grid is off by 5-10), and per finger the fast result is no
+// further from the truth than the dense one plus 2.5. Bends up to 55 degrees base, the range the
+// fit is tested for above: at 60/45 and 65/50/53 both searches miss single fingers by 10-30
+// degrees along the ridge (the middle finger at ~97 base for 65/50/53), each differently.
+TEST(LackDepthAngles, FastSearchAgreesWithTheDenseGrids) {
+  const double cases[][4] = {{0, 0, 0, 0},    {20, 18, 18, 0},  {40, 36, 36, 0}, {40, 20, 20, 0},
+                             {55, 30, 30, 0}, {30, 27, 27, 12}, {52, 40, 41, -8}};
+  for (const auto& c : cases) {
+    const Scene s = render(bent(c[0], c[1], c[2]), c[3]);
+    ASSERT_EQ(s.clusters.clusters.size(), 5u) << c[0];
+    const HandAngles fast = run(s);
+    const HandAngles dense = run(s, ", dense_search: true");
+    for (int f = 1; f < kFingers; ++f) {
+      const auto& a = fast.finger[f];
+      const auto& d = dense.finger[f];
+      const std::string what = "finger " + std::to_string(f) + " case " + std::to_string(c[0]) +
+                               "/" + std::to_string(c[1]) + " tilt " + std::to_string(c[3]);
+      EXPECT_NEAR(a.base, d.base, 3.0) << what;
+      EXPECT_NEAR(a.middle, d.middle, 5.0) << what;
+      EXPECT_NEAR(a.top, d.top, 5.0) << what;
+      EXPECT_LE(std::abs(a.base - c[0]), std::abs(d.base - c[0]) + 2.5) << what;
+      EXPECT_LE(std::abs(a.middle - c[1]), std::abs(d.middle - c[1]) + 2.5) << what;
+    }
+  }
+}
+
+// The compass search's result is a local minimum of the cost it is given, and the coupling prior
+// pulls the middle joint towards middle_factor x base: with a large coupling_weight an uncoupled
+// bend (40/20) is fitted nearer the coupling (middle 36) than with the prior off.
+TEST(LackDepthAngles, CouplingPriorPullsTowardsTheCoupling) {
+  const Scene s = render(bent(40, 20, 20));
+  ASSERT_EQ(s.clusters.clusters.size(), 5u);
+  const HandAngles off = run(s, ", coupling_weight: 0");
+  const HandAngles strong = run(s, ", coupling_weight: 50");
+  for (int f = 1; f < kFingers; ++f) {
+    EXPECT_NEAR(off.finger[f].middle, 20, 5.0) << f;
+    EXPECT_LT(std::abs(strong.finger[f].middle - 0.9 * strong.finger[f].base),
+              std::abs(off.finger[f].middle - 0.9 * off.finger[f].base))
+        << f;
+    EXPECT_NEAR(strong.finger[f].middle, 0.9 * strong.finger[f].base, 3.0) << f;
+  }
+}
+
 // The palm plane is measured, not assumed: a palm tilted 12 degrees about the camera x axis
 // leaves the fitted flexion within the same tolerance.
 TEST(LackDepthAngles, TiltedPalmPlane) {
