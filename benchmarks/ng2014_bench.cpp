@@ -12,9 +12,13 @@
 
 #include <filesystem>
 #include <memory>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
+#include "nodes/stereo/hand_features.hpp"
+#include "nodes/stereo/stereo_rectify.hpp"
 #include "nodes/stereo/stereo_types.hpp"
 #include "nodes/synth/sensors.hpp"
 #include "nodes/synth/stereo_rig.hpp"
@@ -56,7 +60,7 @@ struct ViewChain {
       : rect("type: stereo_rectify\nparams: { calibration: stereo_rig.yml, view: " + view + " }"),
         skin(kSkin),
         contour("type: hand_contour\nparams: { min_perimeter: 100, min_area: 300 }"),
-        features("type: hand_features\nparams: { defect_depth_px: 20 }") {
+        features("type: hand_features\nparams: { defect_depth_px: 20, notch_fill_px: 20 }") {
     rect.set_out_dir(frames().dir);
   }
   void run(const cv::Mat& raw) {
@@ -172,6 +176,79 @@ BENCHMARK_CAPTURE(BM_Node, hand_features, Stage::features)->Unit(benchmark::kMic
 BENCHMARK_CAPTURE(BM_Node, stereo_triangulate, Stage::triangulate)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Node, hand_pose, Stage::pose)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Node, ar_render, Stage::render)->Unit(benchmark::kMicrosecond);
+
+// Baselines beside the two hot spots, on the same frames: the rectification as cv::remap (fixed-
+// point maps, INTER_LINEAR) against stereo_rectify's BilinearRemap (the same pixels), and the palm
+// centre's distance peak from the whole in-box transform (box_distance_transform + minMaxLoc +
+// moments) against box_distance_peak (only the rows that can reach the plateau).
+struct RectifyMaps {
+  cv::Mat map1, map2;
+  hf::nodes::BilinearRemap fast;
+  RectifyMaps() {
+    const hf::synth::StereoRig rig =
+        hf::synth::read_stereo_rig((frames().dir / "stereo_rig.yml").string());
+    cv::initUndistortRectifyMap(rig.M1, rig.D1, rig.R1, rig.P1, rig.size, CV_16SC2, map1, map2);
+    fast.build(map1, map2);
+  }
+};
+void BM_Rectify(benchmark::State& state) {
+  const Frames& f = frames();
+  static const RectifyMaps m;
+  const int route = static_cast<int>(state.range(0));
+  size_t i = 0;
+  for (auto _ : state) {
+    cv::Mat out;
+    const cv::Mat& in = f.left[i++ % f.left.size()];
+    if (route == 0) {
+      cv::remap(in, out, m.map1, m.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    } else {
+      m.fast.apply(in, out);
+    }
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.SetLabel(route == 0 ? "cv::remap" : "BilinearRemap");
+}
+BENCHMARK(BM_Rectify)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_PalmPeak(benchmark::State& state) {
+  // The filled hand contours of the frames and their palm boxes, as hand_features builds them.
+  struct Case {
+    cv::Mat fill;
+    cv::Rect box;
+  };
+  static const std::vector<Case> cases = [] {
+    std::vector<Case> out;
+    PairChain c;
+    for (const cv::Mat& img : frames().left) {
+      c.l.run(img);
+      const auto* h = c.l.contour.get<hf::HandContour>("contour");
+      const auto* ft = c.l.features.get<hf::HandFeatures2D>("features");
+      if (!h || !ft) continue;
+      const cv::Rect b = cv::boundingRect(h->points);
+      const cv::Rect roi(b.x - 1, b.y - 1, b.width + 2, b.height + 2);
+      Case k{cv::Mat::zeros(roi.size(), CV_8UC1), (ft->palm_box & roi) - roi.tl()};
+      cv::drawContours(k.fill, std::vector<std::vector<cv::Point>>{h->points}, 0, 255, cv::FILLED,
+                       cv::LINE_8, cv::noArray(), 0, -roi.tl());
+      out.push_back(std::move(k));
+    }
+    return out;
+  }();
+  const bool pruned = state.range(0) == 1;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Case& k = cases[i++ % cases.size()];
+    if (pruned) {
+      benchmark::DoNotOptimize(hf::nodes::box_distance_peak(k.fill, k.box, 1.0));
+    } else {
+      const cv::Mat dist = hf::nodes::box_distance_transform(k.fill, k.box);
+      double max_v = 0;
+      cv::minMaxLoc(dist, nullptr, &max_v);
+      benchmark::DoNotOptimize(cv::moments(dist >= static_cast<float>(max_v - 1.0), true));
+    }
+  }
+  state.SetLabel(pruned ? "box_distance_peak" : "whole box transform");
+}
+BENCHMARK(BM_PalmPeak)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // A whole stereo pair; threads = 1: the views one after the other; threads = 2: the two view
 // chains in parallel (tbb), as the graph's parallel nodes run them.

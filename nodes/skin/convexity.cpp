@@ -5,11 +5,16 @@
 
 namespace hf::nodes {
 
-Convexity convexity(const std::vector<cv::Point>& contour, double min_depth_px) {
+Convexity convexity(const std::vector<cv::Point>& contour, double min_depth_px,
+                    const std::vector<int>* hull) {
   Convexity c;
   if (contour.size() < 4) return c;
-  cv::convexHull(contour, c.hull, false, false);
-  std::sort(c.hull.begin(), c.hull.end());
+  if (hull && !hull->empty()) {
+    c.hull = *hull;
+  } else {
+    cv::convexHull(contour, c.hull, false, false);
+    std::sort(c.hull.begin(), c.hull.end());
+  }
   if (c.hull.size() < 3) return c;
   std::vector<cv::Vec4i> defects;
   try {

@@ -19,6 +19,10 @@ struct Convexity {
   std::vector<Defect> shallow;  // the others (depth > 0), in contour order
 };
 
-Convexity convexity(const std::vector<cv::Point>& contour, double min_depth_px);
+// `hull`: the contour's hull indices, ascending, as a previous call returned them
+// (Convexity::hull), to skip recomputing them (the hull is the costly part); nullptr or empty =
+// compute.
+Convexity convexity(const std::vector<cv::Point>& contour, double min_depth_px,
+                    const std::vector<int>* hull = nullptr);
 
 }  // namespace hf::nodes

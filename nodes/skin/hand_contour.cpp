@@ -38,14 +38,18 @@ void HandContourNode::process(ProcessContext& ctx) {
   const bool by_defects = p_.select == "finger_defects";
   int best = -1, best_defects = -1;
   double best_perimeter = 0;
+  std::vector<int> best_hull;
   for (size_t i = 0; i < contours.size(); ++i) {
     const double perimeter = cv::arcLength(contours[i], true);
     if (perimeter <= p_.min_perimeter) continue;
     if (cv::contourArea(contours[i]) <= p_.min_area) continue;
     int defects = 0;
+    std::vector<int> hull;
     if (by_defects) {
-      defects = static_cast<int>(convexity(contours[i], p_.defect_depth_px).deep.size());
+      Convexity cx = convexity(contours[i], p_.defect_depth_px);
+      defects = static_cast<int>(cx.deep.size());
       if (defects < p_.min_finger_defects) continue;
+      hull = std::move(cx.hull);
     }
     const bool better = by_defects ? (defects > best_defects ||
                                       (defects == best_defects && perimeter > best_perimeter))
@@ -54,6 +58,7 @@ void HandContourNode::process(ProcessContext& ctx) {
       best = static_cast<int>(i);
       best_defects = defects;
       best_perimeter = perimeter;
+      best_hull = std::move(hull);
     }
   }
   if (best < 0) return;
@@ -61,9 +66,14 @@ void HandContourNode::process(ProcessContext& ctx) {
   c.points = std::move(contours[best]);
   c.perimeter = best_perimeter;
   c.area = cv::contourArea(c.points);
-  c.finger_defects = by_defects
-                         ? best_defects
-                         : static_cast<int>(convexity(c.points, p_.defect_depth_px).deep.size());
+  if (by_defects) {
+    c.finger_defects = best_defects;
+    c.hull = std::move(best_hull);
+  } else {
+    Convexity cx = convexity(c.points, p_.defect_depth_px);
+    c.finger_defects = static_cast<int>(cx.deep.size());
+    c.hull = std::move(cx.hull);
+  }
   c.image_size = mask.size();
   ctx.emit("contour", std::move(c));
 }

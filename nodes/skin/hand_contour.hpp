@@ -7,6 +7,8 @@
 //     between spread fingers; a face or arm has none or one), largest perimeter on ties; a
 //     candidate needs at least min_finger_defects of them, else no hand.
 //
+// The chosen contour carries its convex hull (HandContour::hull), which hand_features reuses.
+//
 // Inputs: mask (Mat 8UC1)   Outputs: contour (HandContour)
 // Parameters: min_perimeter, min_area, select, defect_depth_px, min_finger_defects
 //

@@ -8,6 +8,9 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
+#ifdef __x86_64__
+#include <immintrin.h>
+#endif
 
 #include "core/mat.hpp"
 #include "core/registry.hpp"
@@ -18,7 +21,8 @@ NodeSpec SkinMask::spec() {
   return SpecBuilder<SkinMask>("skin_mask", "skin")
       .summary("YCbCr skin threshold (eq. (1)) with morphological opening and closing.")
       .reference("Ng, Tan, Wong, Sec. III-B, eq. (1)")
-      .input<cv::Mat>("image", "8UC3 BGR image")
+      .input<cv::Mat>("image",
+                      "8UC3 BGR image, or an 8UC1 mask thresholded already (clean-up only)")
       .output<cv::Mat>("mask", "8UC1 skin mask (255 = skin)")
       .param(&Params::cb_min, "cb_min", "lowest skin Cb", 0, 255)
       .param(&Params::cb_max, "cb_max", "highest skin Cb", 0, 255)
@@ -67,55 +71,138 @@ std::array<int16_t, 2> diff_range(int lo, int hi, int k) {
 
 }  // namespace
 
-cv::Mat skin_threshold_fused(const cv::Mat& bgr, const SkinMaskParams& p) {
-  CV_Assert(bgr.type() == CV_8UC3);
-  const auto [blo, bhi] = diff_range(p.cb_min, p.cb_max, kCbK);
-  const auto [rlo, rhi] = diff_range(p.cr_min, p.cr_max, kCrK);
-  cv::Mat mask(bgr.size(), CV_8UC1);
-  const int n = bgr.cols;
-  for (int y = 0; y < bgr.rows; ++y) {
-    const uint8_t* s = bgr.ptr<uint8_t>(y);
-    uint8_t* d = mask.ptr<uint8_t>(y);
-    int x = 0;
+namespace {
+
+// Eq. (1) on one row of n BGR pixels into d (0/255), the difference ranges from diff_range.
+void threshold_row(const uint8_t* s, int n, std::array<int16_t, 2> bd, std::array<int16_t, 2> rd,
+                   uint8_t* d) {
+  const int16_t blo = bd[0], bhi = bd[1], rlo = rd[0], rhi = rd[1];
+  int x = 0;
 #if CV_SIMD128
-    const cv::v_int16x8 vblo = cv::v_setall_s16(blo), vbhi = cv::v_setall_s16(bhi),
-                        vrlo = cv::v_setall_s16(rlo), vrhi = cv::v_setall_s16(rhi);
-    // Y by int16 pair dot products: (B, G) . (kB2Y, kG2Y) + (R, 2^13) . (kR2Y, 1).
-    const cv::v_int16x8 k_bg(kB2Y, kG2Y, kB2Y, kG2Y, kB2Y, kG2Y, kB2Y, kG2Y);
-    const cv::v_int16x8 k_r(kR2Y, 1, kR2Y, 1, kR2Y, 1, kR2Y, 1);
-    const cv::v_int16x8 round = cv::v_setall_s16(kRound);
-    for (; x + 16 <= n; x += 16) {
-      cv::v_uint8x16 b8, g8, r8;
-      cv::v_load_deinterleave(s + 3 * x, b8, g8, r8);
-      cv::v_uint16x8 bu[2], gu[2], ru[2];
-      cv::v_expand(b8, bu[0], bu[1]);
-      cv::v_expand(g8, gu[0], gu[1]);
-      cv::v_expand(r8, ru[0], ru[1]);
-      cv::v_uint16x8 skin[2];
-      for (int h = 0; h < 2; ++h) {
-        const cv::v_int16x8 b = cv::v_reinterpret_as_s16(bu[h]),
-                            g = cv::v_reinterpret_as_s16(gu[h]),
-                            r = cv::v_reinterpret_as_s16(ru[h]);
-        cv::v_int16x8 bg0, bg1, rr0, rr1;
-        cv::v_zip(b, g, bg0, bg1);
-        cv::v_zip(r, round, rr0, rr1);
-        const cv::v_int32x4 y0 = cv::v_dotprod(bg0, k_bg) + cv::v_dotprod(rr0, k_r);
-        const cv::v_int32x4 y1 = cv::v_dotprod(bg1, k_bg) + cv::v_dotprod(rr1, k_r);
-        const cv::v_int16x8 luma = cv::v_pack(y0 >> kShift, y1 >> kShift);
-        const cv::v_int16x8 db = b - luma, dr = r - luma;
-        skin[h] =
-            cv::v_reinterpret_as_u16((db >= vblo) & (db <= vbhi) & (dr >= vrlo) & (dr <= vrhi));
-      }
-      // 0xFFFF lanes narrow (saturating) to 0xFF.
-      cv::v_store(d + x, cv::v_pack(skin[0], skin[1]));
+  const cv::v_int16x8 vblo = cv::v_setall_s16(blo), vbhi = cv::v_setall_s16(bhi),
+                      vrlo = cv::v_setall_s16(rlo), vrhi = cv::v_setall_s16(rhi);
+  // Y by int16 pair dot products: (B, G) . (kB2Y, kG2Y) + (R, 2^13) . (kR2Y, 1).
+  const cv::v_int16x8 k_bg(kB2Y, kG2Y, kB2Y, kG2Y, kB2Y, kG2Y, kB2Y, kG2Y);
+  const cv::v_int16x8 k_r(kR2Y, 1, kR2Y, 1, kR2Y, 1, kR2Y, 1);
+  const cv::v_int16x8 round = cv::v_setall_s16(kRound);
+  for (; x + 16 <= n; x += 16) {
+    cv::v_uint8x16 b8, g8, r8;
+    cv::v_load_deinterleave(s + 3 * x, b8, g8, r8);
+    cv::v_uint16x8 bu[2], gu[2], ru[2];
+    cv::v_expand(b8, bu[0], bu[1]);
+    cv::v_expand(g8, gu[0], gu[1]);
+    cv::v_expand(r8, ru[0], ru[1]);
+    cv::v_uint16x8 skin[2];
+    for (int h = 0; h < 2; ++h) {
+      const cv::v_int16x8 b = cv::v_reinterpret_as_s16(bu[h]), g = cv::v_reinterpret_as_s16(gu[h]),
+                          r = cv::v_reinterpret_as_s16(ru[h]);
+      cv::v_int16x8 bg0, bg1, rr0, rr1;
+      cv::v_zip(b, g, bg0, bg1);
+      cv::v_zip(r, round, rr0, rr1);
+      const cv::v_int32x4 y0 = cv::v_dotprod(bg0, k_bg) + cv::v_dotprod(rr0, k_r);
+      const cv::v_int32x4 y1 = cv::v_dotprod(bg1, k_bg) + cv::v_dotprod(rr1, k_r);
+      const cv::v_int16x8 luma = cv::v_pack(y0 >> kShift, y1 >> kShift);
+      const cv::v_int16x8 db = b - luma, dr = r - luma;
+      skin[h] = cv::v_reinterpret_as_u16((db >= vblo) & (db <= vbhi) & (dr >= vrlo) & (dr <= vrhi));
     }
+    // 0xFFFF lanes narrow (saturating) to 0xFF.
+    cv::v_store(d + x, cv::v_pack(skin[0], skin[1]));
+  }
 #endif
-    for (; x < n; ++x) {
-      const int b = s[3 * x], g = s[3 * x + 1], r = s[3 * x + 2];
-      const int luma = (b * kB2Y + g * kG2Y + r * kR2Y + kRound) >> kShift;
-      const int db = b - luma, dr = r - luma;
-      d[x] = db >= blo && db <= bhi && dr >= rlo && dr <= rhi ? 255 : 0;
+  for (; x < n; ++x) {
+    const int b = s[3 * x], g = s[3 * x + 1], r = s[3 * x + 2];
+    const int luma = (b * kB2Y + g * kG2Y + r * kR2Y + kRound) >> kShift;
+    const int db = b - luma, dr = r - luma;
+    d[x] = db >= blo && db <= bhi && dr >= rlo && dr <= rhi ? 255 : 0;
+  }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define HF_SKIN_AVX2 1
+// One channel of 16 BGR pixels (48 bytes in v0..v2) as 16-bit lanes, by the shuffles m0..m2.
+__attribute__((target("avx2"))) inline __m256i gather_channel(__m128i v0, __m128i v1, __m128i v2,
+                                                              __m128i m0, __m128i m1, __m128i m2) {
+  return _mm256_cvtepu8_epi16(_mm_or_si128(
+      _mm_or_si128(_mm_shuffle_epi8(v0, m0), _mm_shuffle_epi8(v1, m1)), _mm_shuffle_epi8(v2, m2)));
+}
+
+// threshold_row with AVX2 (checked at run time; the build targets the baseline): 16 pixels per
+// step, deinterleaved by byte shuffles, and the arithmetic of threshold_row on all 16 at once in
+// 256 bits. In-lane unpacking and packing keep the pixel order (lane 0: pixels 0-7, lane 1: 8-15).
+__attribute__((target("avx2"))) void threshold_row_avx2(const uint8_t* s, int n,
+                                                        std::array<int16_t, 2> bd,
+                                                        std::array<int16_t, 2> rd, uint8_t* d) {
+  const auto shuffle = [](int8_t a0, int8_t a1, int8_t a2, int8_t a3, int8_t a4, int8_t a5,
+                          int8_t a6, int8_t a7, int8_t a8, int8_t a9, int8_t a10, int8_t a11,
+                          int8_t a12, int8_t a13, int8_t a14, int8_t a15) {
+    return _mm_setr_epi8(a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15);
+  };
+  constexpr int8_t z = -1;  // pshufb: zero
+  // Channel c of pixel i sits at byte 3 i + c of the 48 loaded: in the first, second or third
+  // 16 bytes.
+  const __m128i b0 = shuffle(0, 3, 6, 9, 12, 15, z, z, z, z, z, z, z, z, z, z),
+                b1 = shuffle(z, z, z, z, z, z, 2, 5, 8, 11, 14, z, z, z, z, z),
+                b2 = shuffle(z, z, z, z, z, z, z, z, z, z, z, 1, 4, 7, 10, 13),
+                g0 = shuffle(1, 4, 7, 10, 13, z, z, z, z, z, z, z, z, z, z, z),
+                g1 = shuffle(z, z, z, z, z, 0, 3, 6, 9, 12, 15, z, z, z, z, z),
+                g2 = shuffle(z, z, z, z, z, z, z, z, z, z, z, 2, 5, 8, 11, 14),
+                r0 = shuffle(2, 5, 8, 11, 14, z, z, z, z, z, z, z, z, z, z, z),
+                r1 = shuffle(z, z, z, z, z, 1, 4, 7, 10, 13, z, z, z, z, z, z),
+                r2 = shuffle(z, z, z, z, z, z, z, z, z, z, 0, 3, 6, 9, 12, 15);
+  const __m256i k_bg = _mm256_set1_epi32((kG2Y << 16) | kB2Y);
+  const __m256i k_r = _mm256_set1_epi32((1 << 16) | kR2Y);
+  const __m256i round = _mm256_set1_epi16(kRound);
+  // lo <= v <= hi as lo - 1 < v < hi + 1 (the empty range's sentinels stay empty).
+  const __m256i blo = _mm256_set1_epi16(static_cast<int16_t>(bd[0] - 1)),
+                bhi = _mm256_set1_epi16(static_cast<int16_t>(bd[1] + 1)),
+                rlo = _mm256_set1_epi16(static_cast<int16_t>(rd[0] - 1)),
+                rhi = _mm256_set1_epi16(static_cast<int16_t>(rd[1] + 1));
+  int x = 0;
+  for (; x + 16 <= n; x += 16) {
+    const uint8_t* q = s + 3 * x;
+    const __m128i v0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q));
+    const __m128i v1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16));
+    const __m128i v2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 32));
+    const __m256i b = gather_channel(v0, v1, v2, b0, b1, b2),
+                  g = gather_channel(v0, v1, v2, g0, g1, g2),
+                  r = gather_channel(v0, v1, v2, r0, r1, r2);
+    const __m256i y_lo = _mm256_add_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(b, g), k_bg),
+                                          _mm256_madd_epi16(_mm256_unpacklo_epi16(r, round), k_r));
+    const __m256i y_hi = _mm256_add_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(b, g), k_bg),
+                                          _mm256_madd_epi16(_mm256_unpackhi_epi16(r, round), k_r));
+    const __m256i luma =
+        _mm256_packs_epi32(_mm256_srai_epi32(y_lo, kShift), _mm256_srai_epi32(y_hi, kShift));
+    const __m256i db = _mm256_sub_epi16(b, luma), dr = _mm256_sub_epi16(r, luma);
+    const __m256i skin = _mm256_and_si256(
+        _mm256_and_si256(_mm256_cmpgt_epi16(db, blo), _mm256_cmpgt_epi16(bhi, db)),
+        _mm256_and_si256(_mm256_cmpgt_epi16(dr, rlo), _mm256_cmpgt_epi16(rhi, dr)));
+    // 0xFFFF lanes narrow (saturating) to 0xFF; lane 0 holds pixels 0-7, lane 1 pixels 8-15.
+    const __m256i bytes = _mm256_permute4x64_epi64(_mm256_packs_epi16(skin, skin), 0x08);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(d + x), _mm256_castsi256_si128(bytes));
+  }
+  if (x < n) threshold_row(s + 3 * x, n - x, bd, rd, d + x);
+}
+// (cpu_init first: this runs among the static constructors.)
+const bool kSkinAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+#endif
+
+}  // namespace
+
+cv::Mat skin_threshold_fused(const cv::Mat& bgr, const SkinMaskParams& p, bool wide) {
+  CV_Assert(bgr.type() == CV_8UC3);
+  const auto bd = diff_range(p.cb_min, p.cb_max, kCbK);
+  const auto rd = diff_range(p.cr_min, p.cr_max, kCrK);
+  cv::Mat mask(bgr.size(), CV_8UC1);
+  for (int y = 0; y < bgr.rows; ++y) {
+#ifdef HF_SKIN_AVX2
+    if (wide && kSkinAvx2) {
+      threshold_row_avx2(bgr.ptr<uint8_t>(y), bgr.cols, bd, rd, mask.ptr<uint8_t>(y));
+      continue;
     }
+#else
+    (void)wide;
+#endif
+    threshold_row(bgr.ptr<uint8_t>(y), bgr.cols, bd, rd, mask.ptr<uint8_t>(y));
   }
   return mask;
 }
@@ -133,32 +220,32 @@ struct BitImage {
   const uint64_t* row(int y) const { return bits.data() + size_t(y) * stride; }
 };
 
-// Pixel x + dx of the padded row, for the 64 pixels of data word k (|dx| < 64).
-inline uint64_t shifted(const uint64_t* r, int k, int dx) {
-  if (dx == 0) return r[k];
-  if (dx > 0) return (r[k] >> dx) | (r[k + 1] << (64 - dx));
-  return (r[k] << -dx) | (r[k - 1] >> (64 + dx));
+// Row y of b from n bytes (non-zero = set).
+void pack_row(const uint8_t* s, int n, BitImage& b, int y) {
+  constexpr uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL, kHigh = 0x8080808080808080ULL;
+  uint64_t* r = b.row(y);
+  for (int k = 0; k < b.words; ++k) {
+    uint64_t w = 0;
+    const int x0 = 64 * k, x1 = std::min(n, x0 + 64);
+    int x = x0;
+#if CV_SIMD128
+    const cv::v_uint8x16 zero = cv::v_setzero_u8();
+    for (; x + 16 <= x1; x += 16)
+      w |= uint64_t(cv::v_signmask(cv::v_load(s + x) != zero)) << (x - x0);
+#endif
+    for (; x + 8 <= x1; x += 8) {
+      uint64_t v;
+      std::memcpy(&v, s + x, 8);
+      const uint64_t nz = ((((v & kLow7) + kLow7) | v) & kHigh) >> 7;  // 1 per non-zero byte
+      w |= ((nz * 0x0102040810204080ULL) >> 56) << (x - x0);           // byte i -> bit i
+    }
+    for (; x < x1; ++x) w |= uint64_t(s[x] != 0) << (x - x0);
+    r[k + 1] = w;
+  }
 }
 
 void pack(const cv::Mat& m, BitImage& b) {
-  constexpr uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL, kHigh = 0x8080808080808080ULL;
-  for (int y = 0; y < m.rows; ++y) {
-    const uint8_t* s = m.ptr<uint8_t>(y);
-    uint64_t* r = b.row(y);
-    for (int k = 0; k < b.words; ++k) {
-      uint64_t w = 0;
-      const int x0 = 64 * k, x1 = std::min(m.cols, x0 + 64);
-      int x = x0;
-      for (; x + 8 <= x1; x += 8) {
-        uint64_t v;
-        std::memcpy(&v, s + x, 8);
-        const uint64_t nz = ((((v & kLow7) + kLow7) | v) & kHigh) >> 7;  // 1 per non-zero byte
-        w |= ((nz * 0x0102040810204080ULL) >> 56) << (x - x0);           // byte i -> bit i
-      }
-      for (; x < x1; ++x) w |= uint64_t(s[x] != 0) << (x - x0);
-      r[k + 1] = w;
-    }
-  }
+  for (int y = 0; y < m.rows; ++y) pack_row(m.ptr<uint8_t>(y), m.cols, b, y);
 }
 
 void unpack(const BitImage& b, cv::Mat& m) {
@@ -234,9 +321,18 @@ void morph_bits(const BitImage& src, BitImage& dst, const cv::Mat& kernel) {
   const auto hrow = [&](int s, int y) { return h.get() + (size_t(s) * src.rows + y) * nw; };
   for (int y = 0; y < src.rows; ++y) {
     const uint64_t* in = src.row(y);
+    // Pixel x + dx of the row for the 64 pixels of each data word (|dx| < 64; the guard words
+    // hold the border), one branch-free loop per dx.
     for (int dx = dmin; dx <= dmax; ++dx) {
-      uint64_t* o = sh.data() + size_t(dx - dmin) * nw;
-      for (int k = 0; k < nw; ++k) o[k] = shifted(in, k + 1, dx);
+      uint64_t* __restrict o = sh.data() + size_t(dx - dmin) * nw;
+      const uint64_t* __restrict c = in + 1;
+      if (dx > 0) {
+        for (int k = 0; k < nw; ++k) o[k] = (c[k] >> dx) | (c[k + 1] << (64 - dx));
+      } else if (dx < 0) {
+        for (int k = 0; k < nw; ++k) o[k] = (c[k] << -dx) | (c[k - 1] >> (64 + dx));
+      } else {
+        std::copy_n(c, nw, o);
+      }
     }
     for (int s : order) {
       const Span& sp = spans[s];
@@ -267,14 +363,10 @@ void morph_bits(const BitImage& src, BitImage& dst, const cv::Mat& kernel) {
 
 }  // namespace
 
-cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px) {
-  CV_Assert(mask.type() == CV_8UC1);
-  const bool open = open_px > 1, close = close_px > 1;
-  if (!open && !close) return mask != 0;
-  if (std::max(open_px, close_px) > 127)  // the shifts reach one word to either side
-    throw ConfigError("skin_mask: open_px/close_px above 127");
-  BitImage a(mask.rows, mask.cols, 0), b(mask.rows, mask.cols, 0);
-  pack(mask, a);
+namespace {
+
+// The opening and closing of binary_open_close on a packed image, in place (b: scratch).
+void open_close_bits(BitImage& a, BitImage& b, int open_px, int close_px) {
   // Bits beyond the last column and guard words must hold the neutral value of the next
   // operation: all ones before an erosion, zeros before a dilation.
   const auto set_border = [](BitImage& im, bool ones) {
@@ -297,36 +389,72 @@ cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px) {
     }
     std::swap(a, b);
   };
-  if (open) {
+  if (open_px > 1) {
     step(open_px, false);
     step(open_px, true);
   }
-  if (close) {
+  if (close_px > 1) {
     step(close_px, true);
     step(close_px, false);
   }
+}
+
+void check_kernels(int open_px, int close_px) {
+  if (std::max(open_px, close_px) > 127)  // the shifts reach one word to either side
+    throw ConfigError("skin_mask: open_px/close_px above 127");
+}
+
+}  // namespace
+
+cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px) {
+  CV_Assert(mask.type() == CV_8UC1);
+  if (open_px <= 1 && close_px <= 1) return mask != 0;
+  check_kernels(open_px, close_px);
+  BitImage a(mask.rows, mask.cols, 0), b(mask.rows, mask.cols, 0);
+  pack(mask, a);
+  open_close_bits(a, b, open_px, close_px);
   cv::Mat out(mask.size(), CV_8UC1);
   unpack(a, out);
   return out;
 }
 
-cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p) {
-  if (p.route == "fused")
-    return binary_open_close(skin_threshold_fused(bgr, p), p.open_px, p.close_px);
-  cv::Mat ycrcb, mask;
-  cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);  // channel order Y, Cr, Cb
-  cv::inRange(ycrcb, cv::Scalar(0, p.cr_min, p.cb_min), cv::Scalar(255, p.cr_max, p.cb_max), mask);
+cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p) {
+  CV_Assert(mask.type() == CV_8UC1);
+  if (p.route == "fused") return binary_open_close(mask, p.open_px, p.close_px);
+  cv::Mat out = mask != 0;
   if (p.open_px > 1)
-    cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
+    cv::morphologyEx(out, out, cv::MORPH_OPEN,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, {p.open_px, p.open_px}));
   if (p.close_px > 1)
-    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
+    cv::morphologyEx(out, out, cv::MORPH_CLOSE,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, {p.close_px, p.close_px}));
-  return mask;
+  return out;
+}
+
+cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p) {
+  cv::Mat mask;
+  if (p.route == "fused") {
+    mask = skin_threshold_fused(bgr, p);
+    if (p.open_px <= 1 && p.close_px <= 1) return mask;  // 0/255 already
+  } else {
+    cv::Mat ycrcb;
+    cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);  // channel order Y, Cr, Cb
+    cv::inRange(ycrcb, cv::Scalar(0, p.cr_min, p.cb_min), cv::Scalar(255, p.cr_max, p.cb_max),
+                mask);
+  }
+  return skin_clean_up(mask, p);
 }
 
 void SkinMask::process(ProcessContext& ctx) {
-  ctx.emit("mask", skin_mask_ycbcr(require_mat(ctx, "image", CV_8UC3), p_));
+  const cv::Mat& in = require_mat(ctx, "image");
+  if (in.type() == CV_8UC3) {
+    ctx.emit("mask", skin_mask_ycbcr(in, p_));
+  } else if (in.type() == CV_8UC1) {  // thresholded already (e.g. on the raw view): clean-up only
+    ctx.emit("mask", skin_clean_up(in, p_));
+  } else {
+    throw RuntimeError("input 'image': expected an 8UC3 BGR image or an 8UC1 mask, got " +
+                       describe_mat(in));
+  }
 }
 
 HF_REGISTER_NODE(SkinMask)

@@ -5,8 +5,13 @@
 // route: fused (default) computes Cb/Cr and the threshold in one pass over the pixels in OpenCV's
 // fixed point (bit-identical to cvtColor + inRange) and the opening/closing on a bit-packed mask
 // (64 pixels per word; bit-identical to morphologyEx); route: opencv is the plain OpenCV calls.
+// An 8UC1 input is a mask thresholded already and gets the clean-up only: with it a graph can
+// threshold a view before rectifying it (skin_mask with open_px: 0, close_px: 0 on the raw view,
+// stereo_rectify interpolation: nearest on that mask, then this), which keeps the clean-up in
+// rectified geometry but rectifies one byte per pixel instead of three (no colour remap; but see
+// stereo_rectify.hpp for what that costs in skin on noisy views).
 //
-// Inputs: image (Mat 8UC3 BGR)   Outputs: mask (Mat 8UC1, 255 = skin)
+// Inputs: image (Mat 8UC3 BGR, or 8UC1 mask)   Outputs: mask (Mat 8UC1, 255 = skin)
 // Parameters: cb_min, cb_max, cr_min, cr_max, open_px, close_px, route
 //
 //   - id: skin_left
@@ -30,8 +35,12 @@ struct SkinMaskParams {
 
 // Eq. (1) and the clean-up, outside the node for reuse by tests and other graphs.
 cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p);
-// Eq. (1) alone in one pass (the `fused` route's threshold; 8UC3 in, 8UC1 0/255 out).
-cv::Mat skin_threshold_fused(const cv::Mat& bgr, const SkinMaskParams& p);
+// Eq. (1) alone in one pass (the `fused` route's threshold; 8UC3 in, 8UC1 0/255 out). wide: with
+// AVX2 when the CPU has it (16 pixels per step in 256 bits; false = the 128-bit code); the same
+// mask either way.
+cv::Mat skin_threshold_fused(const cv::Mat& bgr, const SkinMaskParams& p, bool wide = true);
+// The clean-up alone (opening, then closing, by `route`) of an 8UC1 mask (non-zero = skin).
+cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p);
 // Opening with an open_px ellipse, then closing with a close_px ellipse (<= 1 = skip), on a
 // bit-packed copy of `mask` (non-zero = set): morphologyEx's result with its default border.
 cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px);

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/registry.hpp"
@@ -41,6 +43,88 @@ NodeSpec HandFeatures::spec() {
       .build();
 }
 
+namespace {
+
+constexpr uint16_t kFar = 65535;  // no background in the column (saturates there)
+
+// g(x, y): the distance from (x, y) to the nearest background pixel of column x (0 on background;
+// outside the image counts as foreground, as in OpenCV; kFar when the column has none), 16 bits
+// (an image is far less than 65535 rows high), 8 columns per vector operation.
+void column_distances(const cv::Mat& fill, cv::Mat& g) {
+  const int w = fill.cols, h = fill.rows;
+  g.create(h, w, CV_16U);
+  for (int y = 0; y < h; ++y) {  // downward: distance to the nearest background above or here
+    const uint8_t* f = fill.ptr<uint8_t>(y);
+    uint16_t* gr = g.ptr<uint16_t>(y);
+    const uint16_t* up = y > 0 ? g.ptr<uint16_t>(y - 1) : nullptr;
+    int x = 0;
+#if CV_SIMD128
+    const cv::v_uint16x8 one = cv::v_setall_u16(1), far = cv::v_setall_u16(kFar),
+                         zero = cv::v_setall_u16(0);
+    for (; x + 8 <= w; x += 8) {
+      const cv::v_uint16x8 fg = cv::v_load_expand(f + x) != zero;
+      // + saturates for 16 bits: kFar stays kFar
+      const cv::v_uint16x8 d = up ? cv::v_load(up + x) + one : far;
+      cv::v_store(gr + x, d & fg);
+    }
+#endif
+    for (; x < w; ++x)
+      gr[x] = f[x] == 0 ? 0 : (up ? static_cast<uint16_t>(std::min(up[x] + 1, int(kFar))) : kFar);
+  }
+  for (int y = h - 2; y >= 0; --y) {  // upward: or below
+    uint16_t* gr = g.ptr<uint16_t>(y);
+    const uint16_t* down = g.ptr<uint16_t>(y + 1);
+    int x = 0;
+#if CV_SIMD128
+    const cv::v_uint16x8 one = cv::v_setall_u16(1);
+    for (; x + 8 <= w; x += 8)
+      cv::v_store(gr + x, cv::v_min(cv::v_load(gr + x), cv::v_load(down + x) + one));
+#endif
+    for (; x < w; ++x)
+      gr[x] = static_cast<uint16_t>(std::min<int>(gr[x], std::min(down[x] + 1, int(kFar))));
+  }
+}
+
+// The lower envelope of the parabolas (x - q)^2 + g(q)^2 along one row (Felzenszwalb and
+// Huttenlocher), evaluated at the columns [x0, x1): the squared Euclidean distances there.
+class RowEnvelope {
+ public:
+  explicit RowEnvelope(int w) : v_(w), z_(w + 1), f2_(w) {}
+  void run(const uint16_t* gr, int x0, int x1, int64_t* out) {
+    const int w = static_cast<int>(f2_.size());
+    for (int x = 0; x < w; ++x) f2_[x] = int64_t(gr[x]) * gr[x];
+    int k = 0;
+    v_[0] = 0;
+    z_[0] = -1e300;
+    z_[1] = 1e300;
+    for (int q = 1; q < w; ++q) {
+      const auto meet = [&](int p) {  // where the parabolas rooted at p and q intersect
+        return static_cast<double>(f2_[q] + int64_t(q) * q - f2_[p] - int64_t(p) * p) /
+               (2.0 * (q - p));
+      };
+      double s = meet(v_[k]);
+      while (s <= z_[k]) s = meet(v_[--k]);  // z[0] = -inf stops it
+      ++k;
+      v_[k] = q;
+      z_[k] = s;
+      z_[k + 1] = 1e300;
+    }
+    k = 0;
+    for (int q = 0; q < x1; ++q) {
+      while (z_[k + 1] < q) ++k;
+      if (q < x0) continue;
+      out[q - x0] = int64_t(q - v_[k]) * (q - v_[k]) + f2_[v_[k]];
+    }
+  }
+
+ private:
+  std::vector<int> v_;
+  std::vector<double> z_;
+  std::vector<int64_t> f2_;
+};
+
+}  // namespace
+
 // The Euclidean distance transform of `fill` (8UC1, 0 = background; outside the image counts as
 // foreground, as in OpenCV) evaluated only at the pixels of `box`, exactly (sqrt of the integer
 // squared distance, as cv::distanceTransform's DIST_MASK_PRECISE): the column distances to the
@@ -48,53 +132,69 @@ NodeSpec HandFeatures::spec() {
 // Huttenlocher) only along the rows of the box. The palm box is a fraction of the contour's
 // bounding box (which holds the arm), so most of the whole-image row pass is saved.
 cv::Mat box_distance_transform(const cv::Mat& fill, cv::Rect box) {
-  const int w = fill.cols, h = fill.rows;
-  constexpr int kFar = 1 << 20;  // no background in the column
-  cv::Mat g(h, w, CV_32S);
-  for (int y = 0; y < h; ++y) {  // downward: distance to the nearest background above or here
-    const uint8_t* f = fill.ptr<uint8_t>(y);
-    int* gr = g.ptr<int>(y);
-    const int* up = y > 0 ? g.ptr<int>(y - 1) : nullptr;
-    for (int x = 0; x < w; ++x) gr[x] = f[x] == 0 ? 0 : (up ? std::min(up[x] + 1, kFar) : kFar);
-  }
-  for (int y = h - 2; y >= 0; --y) {  // upward: or below
-    int* gr = g.ptr<int>(y);
-    const int* down = g.ptr<int>(y + 1);
-    for (int x = 0; x < w; ++x) gr[x] = std::min(gr[x], down[x] + 1);
-  }
+  cv::Mat g;
+  column_distances(fill, g);
   cv::Mat out(box.size(), CV_32F);
-  std::vector<int> v(w);
-  std::vector<double> z(w + 1);
-  std::vector<int64_t> f2(w);
+  RowEnvelope env(fill.cols);
+  std::vector<int64_t> d2(box.width);
   for (int y = box.y; y < box.y + box.height; ++y) {
-    const int* gr = g.ptr<int>(y);
-    for (int x = 0; x < w; ++x) f2[x] = int64_t(gr[x]) * gr[x];
-    int k = 0;
-    v[0] = 0;
-    z[0] = -1e300;
-    z[1] = 1e300;
-    for (int q = 1; q < w; ++q) {
-      const auto meet = [&](int p) {  // where the parabolas rooted at p and q intersect
-        return static_cast<double>(f2[q] + int64_t(q) * q - f2[p] - int64_t(p) * p) /
-               (2.0 * (q - p));
-      };
-      double s = meet(v[k]);
-      while (s <= z[k]) s = meet(v[--k]);  // z[0] = -inf stops it
-      ++k;
-      v[k] = q;
-      z[k] = s;
-      z[k + 1] = 1e300;
-    }
-    k = 0;
+    env.run(g.ptr<uint16_t>(y), box.x, box.x + box.width, d2.data());
     float* o = out.ptr<float>(y - box.y);
-    for (int q = 0; q < box.x + box.width; ++q) {
-      while (z[k + 1] < q) ++k;
-      if (q < box.x) continue;
-      const int64_t d = int64_t(q - v[k]) * (q - v[k]) + f2[v[k]];
-      o[q - box.x] = std::sqrt(static_cast<float>(d));
-    }
+    for (int i = 0; i < box.width; ++i) o[i] = std::sqrt(static_cast<float>(d2[i]));
   }
   return out;
+}
+
+DistancePeak box_distance_peak(const cv::Mat& fill, cv::Rect box, double plateau_px) {
+  DistancePeak peak;
+  if (box.area() <= 0) return peak;
+  cv::Mat g;
+  column_distances(fill, g);
+  RowEnvelope env(fill.cols);
+  std::vector<int64_t> d2(box.width);
+  // rows[y - box.y]: the exact distances of a box row (empty = not computed).
+  std::vector<std::vector<float>> rows(box.height);
+  float max_v = 0;
+  const auto exact = [&](int r) {
+    env.run(g.ptr<uint16_t>(box.y + r), box.x, box.x + box.width, d2.data());
+    std::vector<float>& d = rows[r];
+    d.resize(box.width);
+    for (int i = 0; i < box.width; ++i) {
+      d[i] = std::sqrt(static_cast<float>(d2[i]));
+      max_v = std::max(max_v, d[i]);
+    }
+  };
+  // Every kStride-th row exactly; a row between two such rows a < r < b cannot exceed, at any
+  // column, min(d_a + (r - a), d_b + (b - r)) (the distance changes by at most 1 per pixel of
+  // displacement), so only rows whose bound reaches the plateau are computed.
+  constexpr int kStride = 8;
+  std::vector<int> coarse;
+  for (int r = 0; r < box.height; r += kStride) coarse.push_back(r);
+  if (coarse.back() != box.height - 1) coarse.push_back(box.height - 1);
+  for (int r : coarse) exact(r);
+  constexpr float kSlack = 1e-3f;  // float rounding of the square roots
+  for (size_t k = 0; k + 1 < coarse.size(); ++k) {
+    const int a = coarse[k], b = coarse[k + 1];
+    for (int r = a + 1; r < b; ++r) {
+      float bound = 0;
+      const float *da = rows[a].data(), *db = rows[b].data();
+      const float ua = static_cast<float>(r - a), ub = static_cast<float>(b - r);
+      for (int i = 0; i < box.width; ++i) bound = std::max(bound, std::min(da[i] + ua, db[i] + ub));
+      if (bound + kSlack >= static_cast<float>(static_cast<double>(max_v) - plateau_px)) exact(r);
+    }
+  }
+  peak.max = max_v;
+  const float level = static_cast<float>(static_cast<double>(max_v) - plateau_px);
+  double sx = 0, sy = 0;
+  for (int r = 0; r < box.height; ++r)
+    for (int i = 0; i < static_cast<int>(rows[r].size()); ++i)
+      if (rows[r][i] >= level) {
+        sx += box.x + i;
+        sy += box.y + r;
+        ++peak.count;
+      }
+  if (peak.count > 0) peak.centroid = {sx / peak.count, sy / peak.count};
+  return peak;
 }
 
 namespace {
@@ -121,19 +221,11 @@ void palm_centre(const std::vector<cv::Point>& contour, const std::vector<Defect
                      cv::noArray(), 0, -roi.tl());
   cv::Rect search = (box & roi) - roi.tl();
   if (search.area() == 0) search = cv::Rect(0, 0, roi.width, roi.height);
-  const cv::Mat dist = box_distance_transform(fill, search);
-  double max_v = 0;
-  cv::Point max_p;
-  cv::minMaxLoc(dist, nullptr, &max_v, nullptr, &max_p);
+  const DistancePeak peak = box_distance_peak(fill, search, plateau_px);
   // The maximum is a plateau on a flat palm; its centroid is stable between the two views, where
   // the argmax alone jumps by pixels (= millimetres of depth).
-  cv::Mat plateau = dist >= static_cast<float>(max_v - plateau_px);
-  const cv::Moments mo = cv::moments(plateau, true);
-  const cv::Point2f centre = mo.m00 > 0 ? cv::Point2f(static_cast<float>(mo.m10 / mo.m00),
-                                                      static_cast<float>(mo.m01 / mo.m00))
-                                        : cv::Point2f(max_p);
-  f.palm = centre + cv::Point2f(search.tl() + roi.tl());
-  f.palm_radius = static_cast<float>(max_v);
+  f.palm = cv::Point2f(peak.centroid) + cv::Point2f(roi.tl());
+  f.palm_radius = peak.max;
   f.palm_box = box;
 }
 
@@ -259,10 +351,11 @@ void label_thumb_middle(HandFeatures2D& f) {
 }
 
 HandFeatures2D extract_hand_features(const std::vector<cv::Point>& contour,
-                                     const HandFeaturesParams& p, cv::Size image) {
+                                     const HandFeaturesParams& p, cv::Size image,
+                                     const std::vector<int>* hull) {
   HandFeatures2D f;
   if (contour.size() < 4) return f;
-  const Convexity c = convexity(contour, p.defect_depth_px);
+  const Convexity c = convexity(contour, p.defect_depth_px, hull);
   for (const auto& d : c.deep) f.defects.push_back(contour[d.far]);
   const cv::Rect box = f.defects.size() >= 2 ? cv::boundingRect(f.defects) + cv::Size(1, 1)
                                              : cv::boundingRect(contour);
@@ -304,7 +397,7 @@ HandFeatures2D extract_hand_features(const std::vector<cv::Point>& contour,
 void HandFeatures::process(ProcessContext& ctx) {
   const HandContour* c = ctx.get<HandContour>("contour");
   if (!c) return;
-  ctx.emit("features", extract_hand_features(c->points, p_, c->image_size));
+  ctx.emit("features", extract_hand_features(c->points, p_, c->image_size, &c->hull));
 }
 
 HF_REGISTER_NODE(HandFeatures)

@@ -19,7 +19,8 @@
 //   taken for the palm (Fig. 4c/d). Fewer than two defects: the whole contour. The maximum is a
 //   plateau on a flat palm; its centroid (values within plateau_px of the maximum) is stable
 //   between the two views, where the argmax alone jumps by pixels (= millimetres of depth). The
-//   transform is evaluated only inside that box (exactly: box_distance_transform).
+//   transform is evaluated only inside that box, and there only on the rows that can reach the
+//   plateau (exactly the same maximum and centroid: box_distance_peak).
 // - notch_fill_px (an addition, part of the paper's loosely specified clean-up; 0 = off): before
 //   the transform, convexity defects at most this deep are filled up to their hull chord. Skin
 //   missed in shade (the palm-wrist junction) leaves such shallow notches in the palm's side, and
@@ -87,11 +88,24 @@ void closed_middle_tip(const std::vector<cv::Point>& contour, cv::Size image,
 // (32F, box-sized): cv::distanceTransform(DIST_L2, DIST_MASK_PRECISE)(box), for a fraction of
 // the work when the box is small. `fill` needs a background pixel (else all values are "far").
 cv::Mat box_distance_transform(const cv::Mat& fill, cv::Rect box);
+// The maximum of that transform inside `box` and the centroid (in fill coordinates) of the box
+// pixels within plateau_px of it (and their count), as minMaxLoc and moments of
+// box_distance_transform(fill, box) give them, but with the row envelope run on every 8th box
+// row and on those rows between whose bound (the distance changes by at most one per pixel of
+// displacement) reaches the plateau: a few rows around the palm's peak instead of all.
+struct DistancePeak {
+  float max = 0;
+  cv::Point2d centroid;
+  int count = 0;
+};
+DistancePeak box_distance_peak(const cv::Mat& fill, cv::Rect box, double plateau_px);
 // The features of a contour (exposed for tests and other graphs).
 // `image`: the image size; hull vertices on its border belong to a cut (the arm leaving the
 // image), never to a fingertip ({} = no such check).
+// `hull`: the contour's hull as hand_contour computed it (HandContour::hull), or nullptr.
 HandFeatures2D extract_hand_features(const std::vector<cv::Point>& contour,
-                                     const HandFeaturesParams& p, cv::Size image = {});
+                                     const HandFeaturesParams& p, cv::Size image = {},
+                                     const std::vector<int>* hull = nullptr);
 // The labelling rule above on given tips and palm centre; sets f.thumb and f.middle.
 void label_thumb_middle(HandFeatures2D& f);
 

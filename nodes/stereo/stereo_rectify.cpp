@@ -1,6 +1,14 @@
 #include "nodes/stereo/stereo_rectify.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#ifdef __x86_64__
+#include <immintrin.h>
+#endif
+
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/mat.hpp"
@@ -8,6 +16,116 @@
 #include "nodes/stereo/calibration_file.hpp"
 
 namespace hf::nodes {
+
+namespace {
+
+// Bilinear weights of cv::remap's fixed-point maps (map2 = 32 ty + tx, fractions in 1/32 px) in
+// 14 bits: (32 - tx)(32 - ty) 16 etc. sum to 2^14, and cv::remap's 15-bit table holds exactly
+// twice these values (the products of multiples of 1/32 need no rounding), so rounding
+// (sum + 2^13) >> 14 gives cv::remap's result bit for bit. Per fraction, 16 int16 in the order the
+// vector code multiplies them: (top, bottom) pairs for the bytes B G R of pixel x, then of x + 1.
+struct BilinearTable {
+  alignas(16) int16_t w[1024][16];
+  BilinearTable() {
+    for (int f = 0; f < 1024; ++f) {
+      const int tx = f & 31, ty = f >> 5;
+      const int16_t w00 = static_cast<int16_t>((32 - tx) * (32 - ty) * 16),
+                    w01 = static_cast<int16_t>(tx * (32 - ty) * 16),
+                    w10 = static_cast<int16_t>((32 - tx) * ty * 16),
+                    w11 = static_cast<int16_t>(tx * ty * 16);
+      const int16_t t[16] = {w00, w10, w00, w10, w00, w10, w01, w11,
+                             w01, w11, w01, w11, 0,   0,   0,   0};
+      std::copy(t, t + 16, w[f]);
+    }
+  }
+};
+const BilinearTable& bilinear_table() {
+  static const BilinearTable t;
+  return t;
+}
+
+// One output pixel the general way: taps outside the image count as 0 (BORDER_CONSTANT).
+[[maybe_unused]] void bilinear_pixel_border(const uint8_t* s, cv::Size size, int sx, int sy,
+                                            int frac, uint8_t* d) {
+  const int16_t* w = bilinear_table().w[frac];
+  const int W[4] = {w[0], w[6], w[1], w[7]};  // w00, w01, w10, w11
+  const size_t step = size_t(size.width) * 3;
+  for (int c = 0; c < 3; ++c) {
+    int acc = 0;
+    for (int k = 0; k < 4; ++k) {
+      const int x = sx + (k & 1), y = sy + (k >> 1);
+      if (x >= 0 && y >= 0 && x < size.width && y < size.height)
+        acc += W[k] * s[size_t(y) * step + size_t(x) * 3 + c];
+    }
+    d[c] = static_cast<uint8_t>((acc + (1 << 13)) >> 14);
+  }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define HF_RECTIFY_AVX2 1
+// One output pixel whose four taps are inside (the odd last pixel of a run below) (8 bytes readable
+// at both tap rows). Writes 4 bytes (the 4th is the next pixel's, written after).
+inline void bilinear_pixel(const uint8_t* p, size_t step, int frac, uint8_t* d) {
+  const int16_t* w = bilinear_table().w[frac];
+#if CV_SIMD128
+  cv::v_uint16x8 lo, hi;
+  cv::v_zip(cv::v_expand_low(cv::v_load_low(p)), cv::v_expand_low(cv::v_load_low(p + step)), lo,
+            hi);
+  const cv::v_int32x4 a = cv::v_dotprod(cv::v_reinterpret_as_s16(lo), cv::v_load(w));
+  const cv::v_int32x4 b = cv::v_dotprod(cv::v_reinterpret_as_s16(hi), cv::v_load(w + 8));
+  const cv::v_int32x4 sum = (a + cv::v_extract<3>(a, b) + cv::v_setall_s32(1 << 13)) >> 14;
+  const cv::v_uint16x8 s16 = cv::v_pack_u(sum, sum);
+  const uint32_t px = cv::v_reinterpret_as_u32(cv::v_pack(s16, s16)).get0();
+  std::memcpy(d, &px, 4);
+#else
+  const uint8_t* q = p + step;
+  for (int c = 0; c < 3; ++c)
+    d[c] = static_cast<uint8_t>(
+        (p[c] * w[0] + p[c + 3] * w[6] + q[c] * w[1] + q[c + 3] * w[7] + (1 << 13)) >> 14);
+#endif
+}
+
+// Two output pixels at once in 256 bits (one per 128-bit lane), for CPUs with AVX2 (checked at
+// run time; the build itself targets the baseline). Same arithmetic as bilinear_pixel.
+__attribute__((target("avx2"))) void bilinear_run_avx2(const uint8_t* s, size_t step,
+                                                       const uint32_t* tap, size_t n, uint8_t* d) {
+  const auto& tab = bilinear_table();
+  const __m256i round = _mm256_set1_epi32(1 << 13);
+  size_t i = 0;
+  for (; i + 2 <= n; i += 2, d += 6) {
+    const uint8_t *p = s + (tap[i] >> 10), *q = s + (tap[i + 1] >> 10);
+    const __m128i a =
+        _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)),
+                          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + step)));
+    const __m128i b =
+        _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(q)),
+                          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + step)));
+    const __m256i lo = _mm256_cvtepu8_epi16(_mm_unpacklo_epi64(a, b));
+    const __m256i hi = _mm256_cvtepu8_epi16(_mm_unpackhi_epi64(a, b));
+    const int16_t *wa = tab.w[tap[i] & 1023], *wb = tab.w[tap[i + 1] & 1023];
+    const __m256i wlo = _mm256_inserti128_si256(
+        _mm256_castsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(wa))),
+        _mm_load_si128(reinterpret_cast<const __m128i*>(wb)), 1);
+    const __m256i whi = _mm256_inserti128_si256(
+        _mm256_castsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(wa + 8))),
+        _mm_load_si128(reinterpret_cast<const __m128i*>(wb + 8)), 1);
+    const __m256i x0 = _mm256_madd_epi16(lo, wlo), x1 = _mm256_madd_epi16(hi, whi);
+    const __m256i sum = _mm256_srai_epi32(
+        _mm256_add_epi32(_mm256_add_epi32(x0, _mm256_alignr_epi8(x1, x0, 12)), round), 14);
+    const __m256i p16 = _mm256_packs_epi32(sum, sum);
+    const __m256i p8 = _mm256_packus_epi16(p16, p16);
+    const uint32_t va = static_cast<uint32_t>(_mm256_extract_epi32(p8, 0));
+    const uint32_t vb = static_cast<uint32_t>(_mm256_extract_epi32(p8, 4));
+    std::memcpy(d, &va, 4);
+    std::memcpy(d + 3, &vb, 4);
+  }
+  for (; i < n; ++i, d += 3) bilinear_pixel(s + (tap[i] >> 10), step, tap[i] & 1023, d);
+}
+// (cpu_init first: this runs among the static constructors.)
+const bool kHasAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+#endif
+
+}  // namespace
 
 NodeSpec StereoRectify::spec() {
   return SpecBuilder<StereoRectify>("stereo_rectify", "stereo")
@@ -39,10 +157,82 @@ void StereoRectify::open(const NodeEnv& env) {
                                 left ? rig.R1 : rig.R2, left ? rig.P1 : rig.P2, size_, CV_32FC1, mx,
                                 my);
     cv::convertMaps(mx, my, map1_, map2_, CV_16SC2, true);
+    // The same rounded positions as source offsets (-1 = outside: the constant border, 0), so
+    // process() is one gather per pixel instead of cv::remap's general nearest path.
+    source_.resize(size_t(size_.area()));
+    for (int y = 0; y < size_.height; ++y) {
+      const cv::Vec2s* m = map1_.ptr<cv::Vec2s>(y);
+      int32_t* o = source_.data() + size_t(y) * size_.width;
+      for (int x = 0; x < size_.width; ++x) {
+        const int sx = m[x][0], sy = m[x][1];
+        o[x] = sx >= 0 && sy >= 0 && sx < size_.width && sy < size_.height ? sy * size_.width + sx
+                                                                           : -1;
+      }
+    }
   } else {
     cv::initUndistortRectifyMap(left ? rig.M1 : rig.M2, left ? rig.D1 : rig.D2,
                                 left ? rig.R1 : rig.R2, left ? rig.P1 : rig.P2, size_, CV_16SC2,
                                 map1_, map2_);
+    remap_.build(map1_, map2_);
+  }
+}
+
+void BilinearRemap::build(const cv::Mat& map1, const cv::Mat& map2) {
+  CV_Assert(map1.type() == CV_16SC2 && map2.type() == CV_16UC1 && map1.size() == map2.size());
+  map1_ = map1;
+  map2_ = map2;
+  size_ = map1.size();
+  const size_t n = size_t(size_.area()), step = size_t(size_.width) * 3;
+  packed_ = step * size_.height < kGeneral;
+  if (!packed_) return;
+  tap_.resize(n);
+  for (int y = 0; y < size_.height; ++y) {
+    const cv::Vec2s* m = map1.ptr<cv::Vec2s>(y);
+    const uint16_t* f = map2.ptr<uint16_t>(y);
+    for (int x = 0; x < size_.width; ++x) {
+      const size_t i = size_t(y) * size_.width + x;
+      const int sx = m[x][0], sy = m[x][1];
+      const size_t o = size_t(std::max(sy, 0)) * step + size_t(std::max(sx, 0)) * 3;
+      const bool inside = sx >= 0 && sy >= 0 && sx + 1 < size_.width && sy + 1 < size_.height &&
+                          o + step + 8 <= step * size_.height && i + 2 < n;
+      tap_[i] =
+          static_cast<uint32_t>(inside ? o : kGeneral) << 10 | (f[x] & (cv::INTER_TAB_SIZE2 - 1));
+    }
+  }
+}
+
+void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out) const {
+  CV_Assert(in.type() == CV_8UC3 && in.size() == size_);
+#ifdef HF_RECTIFY_AVX2
+  const bool fast = packed_ && kHasAvx2;
+#else
+  const bool fast = false;
+#endif
+  if (!fast) {  // without AVX2 the per-pixel 128-bit code is no faster than cv::remap
+    cv::remap(in, out, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    return;
+  }
+  out.create(size_, CV_8UC3);
+  const cv::Mat src = in.isContinuous() ? in : in.clone();
+  const uint8_t* s = src.ptr<uint8_t>();
+  const size_t step = size_t(size_.width) * 3, n = tap_.size();
+  uint8_t* d = out.ptr<uint8_t>();
+  const auto general = [](uint32_t t) { return (t >> 10) == kGeneral; };
+  size_t i = 0;
+  while (i < n) {
+    if (general(tap_[i])) {  // a tap outside: the general way
+      const cv::Vec2s m =
+          map1_.at<cv::Vec2s>(static_cast<int>(i / size_.width), static_cast<int>(i % size_.width));
+      bilinear_pixel_border(s, size_, m[0], m[1], tap_[i] & 1023, d + 3 * i);
+      ++i;
+      continue;
+    }
+    size_t j = i;  // a run of pixels with every tap inside
+    while (j < n && !general(tap_[j])) ++j;
+#ifdef HF_RECTIFY_AVX2
+    bilinear_run_avx2(s, step, tap_.data() + i, j - i, d + 3 * i);
+#endif
+    i = j;
   }
 }
 
@@ -56,7 +246,28 @@ void StereoRectify::process(ProcessContext& ctx) {
                        describe_mat(in));
   cv::Mat out;
   if (p_.interpolation == "nearest") {
-    cv::remap(in, out, map1_, cv::noArray(), cv::INTER_NEAREST, cv::BORDER_CONSTANT);
+    out.create(size_, in.type());
+    const cv::Mat src = in.isContinuous() ? in : in.clone();
+    const int32_t* idx = source_.data();
+    const size_t n = source_.size();
+    if (in.type() == CV_8UC1) {
+      const uint8_t* s = src.ptr<uint8_t>();
+      uint8_t* d = out.ptr<uint8_t>();
+      for (size_t i = 0; i < n; ++i) d[i] = idx[i] >= 0 ? s[idx[i]] : 0;
+    } else {
+      const uint8_t* s = src.ptr<uint8_t>();
+      uint8_t* d = out.ptr<uint8_t>();
+      for (size_t i = 0; i < n; ++i, d += 3) {
+        if (idx[i] < 0) {
+          d[0] = d[1] = d[2] = 0;
+          continue;
+        }
+        const uint8_t* q = s + 3 * size_t(idx[i]);
+        d[0] = q[0], d[1] = q[1], d[2] = q[2];
+      }
+    }
+  } else if (in.type() == CV_8UC3) {
+    remap_.apply(in, out);
   } else {
     cv::remap(in, out, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
   }

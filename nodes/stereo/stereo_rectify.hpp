@@ -2,13 +2,18 @@
 // 000_..., Sec. III-A, Fig. 2): remap with maps computed once at open() from the calibration
 // (initUndistortRectifyMap with M/D and R1,P1 for the left or R2,P2 for the right camera). One
 // instance per view, so the two views run in parallel.
-// interpolation: linear (colour images) or nearest (a skin mask thresholded on the raw view: a
-// 1-channel remap with maps rounded to the nearest pixel, so the mask stays binary; cheaper than
-// rectifying the colour view when only the mask is needed).
+// interpolation: linear (colour images; 8UC3 goes through BilinearRemap below, cv::remap's result
+// bit for bit at ~2.5x its speed) or nearest (a 1-channel mask thresholded on the raw view, with
+// the maps rounded to the nearest pixel, so the mask stays binary; one gather per pixel). Note:
+// thresholding the raw view and rectifying the mask is not the same as thresholding the
+// rectified view: bilinear interpolation averages up to four noisy pixels, nearest keeps the
+// noise, so on the synthetic palm_pose views the mask loses shaded skin (about 8% of the hand's
+// pixels, holes across the wrist) and the graph's detection falls from 0.83 to 0.34; the graph
+// rectifies colour.
 //
 // Inputs: image (Mat 8UC3 or 8UC1, the calibrated size)   Outputs: image (Mat, same type,
-// rectified) Parameters: calibration (OpenCV YAML, see calibration_file.hpp for how it is found),
-// view,
+//   rectified)
+// Parameters: calibration (OpenCV YAML, see calibration_file.hpp for how it is found), view,
 //   interpolation
 //
 //   - id: rect_left
@@ -17,12 +22,37 @@
 //     params: { calibration: stereo_rig.yml, view: left }
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "core/node.hpp"
 
 namespace hf::nodes {
+
+// cv::remap(in, out, map1, map2, INTER_LINEAR, BORDER_CONSTANT) of an 8UC3 image with fixed-point
+// maps (CV_16SC2 + CV_16UC1), bit for bit, in a fraction of its time: per output pixel the byte
+// offset of its top-left tap and its fraction are precomputed by build(), the two tap rows are
+// read 8 bytes at a time and weighted in 16-bit vector arithmetic, two pixels per AVX2 instruction;
+// pixels with a tap outside the image take the per-tap path (outside taps = 0). AVX2 is checked
+// at run time (the build targets the baseline); without it, and for images of 4 MB and more,
+// apply() is cv::remap (the 128-bit variant measured no faster than OpenCV's own).
+class BilinearRemap {
+ public:
+  void build(const cv::Mat& map1, const cv::Mat& map2);
+  void apply(const cv::Mat& in, cv::Mat& out) const;
+
+ private:
+  // Per pixel, the top-left tap's byte offset << 10 | the map's fraction index (32 ty + tx):
+  // 4 bytes per pixel to read, not the maps' 6. Offset kGeneral: the per-tap path. Images of
+  // 4 MB and more (offsets beyond 22 bits) go to cv::remap.
+  static constexpr uint32_t kGeneral = (1u << 22) - 1;
+  cv::Mat map1_, map2_;
+  cv::Size size_;
+  bool packed_ = false;
+  std::vector<uint32_t> tap_;
+};
 
 struct StereoRectifyParams {
   std::string calibration = "stereo_rig.yml";
@@ -41,6 +71,8 @@ class StereoRectify final : public Node {
  private:
   Params p_;
   cv::Mat map1_, map2_;
+  std::vector<int32_t> source_;  // nearest: the source pixel of each output pixel, -1 = outside
+  BilinearRemap remap_;          // linear, 8UC3
   cv::Size size_;
 };
 

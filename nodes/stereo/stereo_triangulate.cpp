@@ -56,8 +56,15 @@ double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p
   const cv::Rect strip(xr0 - h, y - h, 2 * range + 2 * h + 1, 2 * h + 1);
   const cv::Rect lb(0, 0, left.cols, left.rows), rb(0, 0, right.cols, right.rows);
   if ((tpl & lb) != tpl || (strip & rb) != strip) return d0;
+  // Colour views: grey of just the patch and the strip (the same pixels as a whole conversion).
+  const auto grey = [](const cv::Mat& m, cv::Rect r) {
+    if (m.type() != CV_8UC3) return m(r);
+    cv::Mat g;
+    cv::cvtColor(m(r), g, cv::COLOR_BGR2GRAY);
+    return g;
+  };
   cv::Mat score;
-  cv::matchTemplate(right(strip), left(tpl), score, cv::TM_CCOEFF_NORMED);
+  cv::matchTemplate(grey(right, strip), grey(left, tpl), score, cv::TM_CCOEFF_NORMED);
   double best = 0;
   cv::Point at;
   cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
@@ -93,8 +100,9 @@ void StereoTriangulate::process(ProcessContext& ctx) {
   const cv::Mat* li = ctx.get<cv::Mat>("left_image");
   const cv::Mat* ri = ctx.get<cv::Mat>("right_image");
   const cv::Mat* raw = ri ? nullptr : ctx.get<cv::Mat>("right_raw");
-  // Grey only in the band of rows the patches use (the features' rows +- the patch), not the
-  // whole frame: the same pixels as a full conversion, for a fraction of the work.
+  // The images the patches are correlated in: the colour views as they are (refine_disparity
+  // converts the patch and the strip to grey), or, with right_raw, grey bands of rows (the
+  // features' rows +- the patch), the right one rectified here.
   cv::Mat lg, rg;
   if (p_.refine_px > 0 && li && (ri || raw)) {
     check_mat(*li, CV_8UC3, "input 'left_image'");
@@ -107,22 +115,23 @@ void StereoTriangulate::process(ProcessContext& ctx) {
       throw RuntimeError("input 'right_raw': expected the calibrated size " +
                          std::to_string(right_map1_.cols) + "x" + std::to_string(right_map1_.rows) +
                          ", got " + describe_mat(*raw));
-    lg = cv::Mat::zeros(li->size(), CV_8UC1);
-    rg = cv::Mat::zeros(li->size(), CV_8UC1);
-    double y0 = 1e9, y1 = -1e9;
-    for (const auto& q : pl) {
-      y0 = std::min(y0, q.y);
-      y1 = std::max(y1, q.y);
-    }
-    const int h = p_.patch_px / 2 + 2;
-    const int r0 = std::max(0, static_cast<int>(std::floor(y0)) - h);
-    const int r1 = std::min(li->rows, static_cast<int>(std::ceil(y1)) + h + 1);
-    if (r1 > r0) {
-      const cv::Range rows(r0, r1);
-      cv::cvtColor((*li)(rows, cv::Range::all()), lg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
-      if (ri) {
-        cv::cvtColor((*ri)(rows, cv::Range::all()), rg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
-      } else {  // rectify just these rows: remap is per output pixel, so the band is exact
+    if (ri) {
+      lg = *li;
+      rg = *ri;
+    } else {
+      lg = cv::Mat::zeros(li->size(), CV_8UC1);
+      rg = cv::Mat::zeros(li->size(), CV_8UC1);
+      double y0 = 1e9, y1 = -1e9;
+      for (const auto& q : pl) {
+        y0 = std::min(y0, q.y);
+        y1 = std::max(y1, q.y);
+      }
+      const int h = p_.patch_px / 2 + 2;
+      const int r0 = std::max(0, static_cast<int>(std::floor(y0)) - h);
+      const int r1 = std::min(li->rows, static_cast<int>(std::ceil(y1)) + h + 1);
+      if (r1 > r0) {  // rectify just these rows: remap is per output pixel, so the band is exact
+        const cv::Range rows(r0, r1);
+        cv::cvtColor((*li)(rows, cv::Range::all()), lg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
         cv::Mat band;
         cv::remap(*raw, band, right_map1_.rowRange(rows), right_map2_.rowRange(rows),
                   cv::INTER_LINEAR, cv::BORDER_CONSTANT);

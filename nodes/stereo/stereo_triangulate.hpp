@@ -49,8 +49,9 @@ struct StereoTriangulateParams {
   double inset_ratio = 0.25;
 };
 
-// The disparity of left point `p` refined by NCC along its row of `right` (grey, 8UC1) within
-// +-range of `d0`; d0 when the patch leaves an image or the correlation is flat.
+// The disparity of left point `p` refined by NCC along its row of `right` within +-range of `d0`;
+// d0 when the patch leaves an image or the correlation is flat. The images are grey (8UC1) or BGR
+// (8UC3: only the patch and the search strip are converted to grey).
 double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p, double d0,
                         int range, int patch);
 

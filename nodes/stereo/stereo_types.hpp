@@ -20,6 +20,8 @@ struct HandContour {
   double perimeter = 0, area = 0;
   int finger_defects = 0;  // defects deeper than the defect threshold (how it was picked)
   cv::Size image_size;
+  std::vector<int> hull;  // convex hull of `points` (indices, ascending), as convexity() gives it
+                          // (empty = not computed; consumers then compute it)
 };
 
 // Sec. III-C features of one view. thumb/middle index into `tips` (-1 = not labelled).

@@ -4,6 +4,7 @@
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
+#include "nodes/skin/convexity.hpp"
 #include "nodes/skin/skin_mask.hpp"
 #include "nodes/stereo/stereo_types.hpp"
 
@@ -55,7 +56,8 @@ TEST(SkinMask, ParametersMoveTheThresholdAndCleanUpRemovesSpecks) {
 }
 
 // The fused threshold against cvtColor + inRange on every 24-bit colour, for the paper's ranges,
-// this graph's, ranges touching 0 and 255 (saturated Cb/Cr) and an empty one: no difference.
+// this graph's, ranges touching 0 and 255 (saturated Cb/Cr) and an empty one: no difference (the
+// 4096-pixel rows also run the vector loops' tails: 4096 = 256 steps of 16).
 TEST(SkinMask, FusedThresholdEqualsOpenCvOnEveryColour) {
   cv::Mat all(4096, 4096, CV_8UC3);
   for (int i = 0; i < (1 << 24); ++i) {
@@ -73,8 +75,10 @@ TEST(SkinMask, FusedThresholdEqualsOpenCvOnEveryColour) {
     p.cb_min = r[0], p.cb_max = r[1], p.cr_min = r[2], p.cr_max = r[3];
     cv::Mat want;
     cv::inRange(ycrcb, cv::Scalar(0, r[2], r[0]), cv::Scalar(255, r[3], r[1]), want);
-    const cv::Mat got = nodes::skin_threshold_fused(all, p);
-    EXPECT_EQ(cv::countNonZero(got != want), 0) << r;
+    for (bool wide : {true, false}) {  // AVX2 (where the CPU has it) and 128-bit code
+      const cv::Mat got = nodes::skin_threshold_fused(all, p, wide);
+      EXPECT_EQ(cv::countNonZero(got != want), 0) << r << " wide " << wide;
+    }
   }
 }
 
@@ -122,10 +126,38 @@ TEST(SkinMask, BitPackedOpenCloseEqualsMorphologyEx) {
   }
 }
 
+// An 8UC1 input is a thresholded mask: the node applies the clean-up alone, by either route,
+// and the result equals eq. (1) + clean-up on the colour image the mask was thresholded from.
+TEST(SkinMask, MaskInputGetsTheCleanUpOnly) {
+  NodeRunner cam("type: synthetic_stereo\nparams: { sequence: palm_pose }");
+  cam.step();
+  const cv::Mat& img = cam.output("left").get<cv::Mat>();
+  nodes::SkinMaskParams th;
+  th.cb_min = 108, th.open_px = 0, th.close_px = 0;
+  const cv::Mat raw = nodes::skin_mask_ycbcr(img, th);
+  for (const std::string route : {"fused", "opencv"}) {
+    NodeRunner whole(
+        "type: skin_mask\nparams: { cb_min: 108, open_px: 11, close_px: 5, route: " + route + " }");
+    whole.set("image", img);
+    whole.step();
+    NodeRunner clean("type: skin_mask\nparams: { open_px: 11, close_px: 5, route: " + route + " }");
+    clean.set("image", raw);
+    clean.step();
+    const cv::Mat& a = whole.output("mask").get<cv::Mat>();
+    const cv::Mat& b = clean.output("mask").get<cv::Mat>();
+    ASSERT_EQ(b.type(), CV_8UC1);
+    EXPECT_GT(cv::countNonZero(a), 1000);
+    EXPECT_EQ(cv::countNonZero(a != b), 0) << route;
+    EXPECT_LT(cv::countNonZero(b), cv::countNonZero(raw)) << "the opening removed specks";
+  }
+}
+
 TEST(SkinMask, WrongTypeEmptyInputAndBadRange) {
   NodeRunner r("type: skin_mask");
   EXPECT_THROW(r.step(), RuntimeError);
-  r.set("image", cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
+  r.set("image", cv::Mat(10, 10, CV_16UC1, cv::Scalar(0)));
+  EXPECT_THROW(r.step(), RuntimeError);
+  r.set("image", cv::Mat(10, 10, CV_8UC4, cv::Scalar(0)));
   EXPECT_THROW(r.step(), RuntimeError);
   EXPECT_ANY_THROW(NodeRunner("type: skin_mask\nparams: { cb_min: 130, cb_max: 120 }"));
 }
@@ -172,6 +204,12 @@ TEST(HandContour, SizeGatesLargestPerimeterAndFingerDefects) {
   EXPECT_LT(h->perimeter, c->perimeter);
   EXPECT_GE(h->finger_defects, 3);
   EXPECT_NEAR(h->area, cv::contourArea(h->points), 1e-9);
+  // Both rules hand on the chosen contour's hull: convexity()'s own.
+  for (const HandContour* k : {c, h}) {
+    const nodes::Convexity want = nodes::convexity(k->points, 20);
+    EXPECT_EQ(k->hull, want.hull);
+    EXPECT_FALSE(k->hull.empty());
+  }
 
   NodeRunner only_disk("type: hand_contour\nparams: { select: finger_defects }");
   cv::Mat disk = cv::Mat::zeros(480, 640, CV_8UC1);

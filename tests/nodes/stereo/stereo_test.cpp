@@ -6,8 +6,10 @@
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
+#include "nodes/skin/convexity.hpp"
 #include "nodes/skin/skin_mask.hpp"
 #include "nodes/stereo/hand_features.hpp"
+#include "nodes/stereo/stereo_rectify.hpp"
 #include "nodes/stereo/stereo_triangulate.hpp"
 #include "nodes/stereo/stereo_types.hpp"
 #include "nodes/synth/stereo_rig.hpp"
@@ -82,6 +84,25 @@ TEST(HandFeatures, DrawnHandTipsDefectsPalmAndLabels) {
 
 // tip: apex finds the capsule ends (the drawn true tips) to sub-pixel accuracy on every finger,
 // also the slanted thumb, where the paper's hull-vertex mean sits several pixels down the finger.
+// hand_features given the contour's hull (as hand_contour hands it on) = computing it itself.
+TEST(HandFeatures, PrecomputedHullGivesTheSameFeatures) {
+  for (bool mirror : {false, true}) {
+    const std::vector<cv::Point> c = contour_of(draw_hand(mirror).mask).points;
+    const nodes::Convexity cx = nodes::convexity(c, 20);
+    nodes::HandFeaturesParams p;
+    p.notch_fill_px = 20;
+    const HandFeatures2D a = nodes::extract_hand_features(c, p, {640, 480});
+    const HandFeatures2D b = nodes::extract_hand_features(c, p, {640, 480}, &cx.hull);
+    ASSERT_EQ(a.tips.size(), b.tips.size());
+    for (size_t i = 0; i < a.tips.size(); ++i) EXPECT_EQ(a.tips[i], b.tips[i]);
+    EXPECT_EQ(a.defects, b.defects);
+    EXPECT_EQ(a.palm, b.palm);
+    EXPECT_EQ(a.thumb, b.thumb);
+    EXPECT_EQ(a.middle, b.middle);
+    EXPECT_EQ(a.tips.size(), 5u);
+  }
+}
+
 TEST(HandFeatures, ApexTipsAreTheFingerEnds) {
   for (bool mirror : {false, true}) {
     const DrawnHand h = draw_hand(mirror);
@@ -144,6 +165,38 @@ TEST(HandFeatures, BoxDistanceTransformEqualsOpenCvs) {
         cv::minMaxLoc(cv::abs(got - want(b)), nullptr, &err);
         EXPECT_LE(err, 1e-4) << s << " level " << level << " box " << b;
       }
+    }
+}
+
+// box_distance_peak (the envelope only on the rows that can reach the plateau) against the maximum
+// and the plateau centroid of the full in-box transform, on the same random masks and boxes, and
+// plateaus of 0, 1 and 3 px.
+TEST(HandFeatures, BoxDistancePeakEqualsTheFullTransformsPeak) {
+  cv::RNG rng(11);
+  const cv::Size sizes[] = {{208, 355}, {1, 1}, {37, 1}, {1, 23}, {64, 64}, {301, 97}};
+  for (const cv::Size s : sizes)
+    for (double level : {0.35, 0.5, 0.62}) {
+      cv::Mat noise(s, CV_32F);
+      rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+      cv::blur(noise, noise, {9, 9});
+      cv::Mat fill = noise < level;
+      fill.at<uchar>(rng.uniform(0, s.height), rng.uniform(0, s.width)) = 0;
+      const cv::Rect boxes[] = {{0, 0, s.width, s.height},
+                                {s.width / 3, s.height / 4, (s.width + 1) / 2, (s.height + 1) / 2},
+                                {s.width - 1, 0, 1, s.height}};
+      for (const cv::Rect& b : boxes)
+        for (double plateau : {0.0, 1.0, 3.0}) {
+          const cv::Mat dist = nodes::box_distance_transform(fill, b);
+          double max_v = 0;
+          cv::minMaxLoc(dist, nullptr, &max_v);
+          const cv::Mat top = dist >= static_cast<float>(max_v - plateau);
+          const cv::Moments mo = cv::moments(top, true);
+          const nodes::DistancePeak got = nodes::box_distance_peak(fill, b, plateau);
+          EXPECT_EQ(got.max, static_cast<float>(max_v)) << s << " box " << b;
+          ASSERT_EQ(got.count, cv::countNonZero(top)) << s << " box " << b;
+          EXPECT_NEAR(got.centroid.x, b.x + mo.m10 / mo.m00, 1e-9) << s << " box " << b;
+          EXPECT_NEAR(got.centroid.y, b.y + mo.m01 / mo.m00, 1e-9) << s << " box " << b;
+        }
     }
 }
 
@@ -287,6 +340,31 @@ TEST(StereoRectify, EqualsDirectRemapAndChecksItsInput) {
   EXPECT_THROW(missing.step(), RuntimeError);
 }
 
+// BilinearRemap (the linear 8UC3 path) against cv::remap with the same fixed-point maps, on random
+// images of odd sizes (odd runs: the single-pixel tail) and maps reaching outside the image
+// (rotation + strong distortion: border pixels take the per-tap path): no difference at all.
+TEST(StereoRectify, BilinearRemapEqualsCvRemapBitForBit) {
+  cv::RNG rng(9);
+  for (const cv::Size s :
+       {cv::Size(640, 480), cv::Size(37, 23), cv::Size(3, 2), cv::Size(101, 7)}) {
+    const cv::Matx33d K(0.9 * s.width, 0, s.width / 2.0, 0, 0.9 * s.width, s.height / 2.0, 0, 0, 1);
+    const cv::Mat D = (cv::Mat_<double>(1, 5) << -0.3, 0.1, 0.002, -0.001, 0.0);
+    cv::Mat R;
+    cv::Rodrigues(cv::Vec3d(0.02, -0.03, 0.05), R);
+    cv::Mat m1, m2;
+    cv::initUndistortRectifyMap(K, D, R, K, s, CV_16SC2, m1, m2);
+    cv::Mat img(s, CV_8UC3);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat want;
+    cv::remap(img, want, m1, m2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    nodes::BilinearRemap r;
+    r.build(m1, m2);
+    cv::Mat got;
+    r.apply(img, got);
+    EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0) << s;
+  }
+}
+
 // interpolation: nearest on a skin mask of the raw view = remap with the maps rounded to the
 // nearest pixel (binary stays binary).
 TEST(StereoRectify, NearestMaskEqualsRoundedRemap) {
@@ -398,6 +476,18 @@ TEST(StereoTriangulate, PatchRefinementRecoversAKnownShift) {
   // sits on the nearest pixel, whose disparity it measures (the fraction must not be added).
   for (const double x : {150.4, 149.6, 150.49})
     EXPECT_NEAR(nodes::refine_disparity(left, right, {x, 100.3}, 33, 8, 15), shift, 0.25) << x;
+  // Colour views (converted to grey only in the patch and strip) = their whole grey images.
+  cv::Mat lc(200, 300, CV_8UC3), rc;
+  cv::RNG(12).fill(lc, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(lc, lc, {5, 5}, 1.5);
+  cv::warpAffine(lc, rc, M, lc.size(), cv::INTER_CUBIC);
+  cv::Mat lg, rg;
+  cv::cvtColor(lc, lg, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(rc, rg, cv::COLOR_BGR2GRAY);
+  for (const cv::Point2d p : {cv::Point2d(150, 100), cv::Point2d(60.4, 30.6), cv::Point2d(3, 9)})
+    EXPECT_EQ(nodes::refine_disparity(lc, rc, p, 33, 8, 15),
+              nodes::refine_disparity(lg, rg, p, 33, 8, 15))
+        << p;
 }
 
 // right_raw (the raw right view, rectified here only in the rows the patches use) gives exactly
