@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 
 #include <opencv2/core/hal/intrin.hpp>
@@ -379,21 +381,17 @@ void fast_search(int f, const DepthAnglesParams& p, double R, const Total& total
 
 }  // namespace
 
-std::optional<Plane3> fit_palm_plane(const std::vector<cv::Vec3d>& pts) {
-  if (pts.size() < 3) return std::nullopt;
-  // Start from the median depth, then trimmed least squares: fingers curled in front of the palm
-  // and the rounded palm edge are dropped as the band narrows.
-  std::vector<double> z;
-  z.reserve(pts.size());
-  for (const auto& p : pts) z.push_back(p[2]);
-  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
-  double a = 0, b = 0, c = z[z.size() / 2];
-  for (double band : {10.0, 6.0, 4.0, 3.0}) {
+namespace {
+// Trimmed least squares z = a x + b y + c from `abc`: the band around the plane narrows through
+// `bands`; a step with fewer than 3 points (or a singular system) keeps the last plane.
+void trimmed_plane(const std::vector<cv::Vec3d>& pts, std::initializer_list<double> bands,
+                   cv::Vec3d& abc) {
+  for (double band : bands) {
     cv::Matx33d ata = cv::Matx33d::zeros();
     cv::Vec3d atb(0, 0, 0);
     int n = 0;
     for (const auto& p : pts) {
-      if (std::abs(p[2] - (a * p[0] + b * p[1] + c)) > band) continue;
+      if (std::abs(p[2] - (abc[0] * p[0] + abc[1] * p[1] + abc[2])) > band) continue;
       const cv::Vec3d r(p[0], p[1], 1);
       ata += r * r.t();
       atb += r * p[2];
@@ -402,13 +400,47 @@ std::optional<Plane3> fit_palm_plane(const std::vector<cv::Vec3d>& pts) {
     if (n < 3) break;
     cv::Vec3d x;
     if (!cv::solve(ata, atb, x, cv::DECOMP_CHOLESKY)) break;
-    a = x[0];
-    b = x[1];
-    c = x[2];
+    abc = x;
+  }
+}
+
+double median_z(const std::vector<cv::Vec3d>& pts) {
+  std::vector<double> z;
+  z.reserve(pts.size());
+  for (const auto& p : pts) z.push_back(p[2]);
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+  return z[z.size() / 2];
+}
+
+}  // namespace
+
+std::optional<Plane3> fit_palm_plane(const std::vector<cv::Vec3d>& pts, double behind_mm) {
+  if (pts.size() < 3) return std::nullopt;
+  // Start from the median depth, then trimmed least squares: fingers curled in front of the palm
+  // and the rounded palm edge are dropped as the band narrows.
+  cv::Vec3d abc(0, 0, median_z(pts));
+  trimmed_plane(pts, {10.0, 6.0, 4.0, 3.0}, abc);
+  // Fingers folded into the palm can cover most of the disc: the median and the plane then lie
+  // on them (lateral_bend's fist, seed 1: the base joints 25 mm behind the mid-plane) and a large
+  // part of the pixels, the palm, lies well behind. The palm is the surface behind: while at
+  // least kBehindShare of the pixels lie more than `behind_mm` behind the plane, the fit restarts
+  // from those alone and is then refined on all pixels (at most 3 times).
+  constexpr double kBehindShare = 0.15;
+  for (int it = 0; behind_mm > 0 && it < 3; ++it) {
+    std::vector<cv::Vec3d> behind;
+    for (const auto& p : pts)
+      if (p[2] - (abc[0] * p[0] + abc[1] * p[1] + abc[2]) > behind_mm) behind.push_back(p);
+    if (behind.size() < 3 ||
+        static_cast<double>(behind.size()) < kBehindShare * static_cast<double>(pts.size()))
+      break;
+    cv::Vec3d back(0, 0, median_z(behind));
+    trimmed_plane(behind, {10.0, 6.0, 4.0}, back);
+    trimmed_plane(pts, {6.0, 4.0, 3.0}, back);
+    abc = back;
   }
   Plane3 pl;
-  pl.normal = cv::normalize(cv::Vec3d(a, b, -1));
-  pl.point = {0, 0, c};
+  pl.normal = cv::normalize(cv::Vec3d(abc[0], abc[1], -1));
+  pl.point = {0, 0, abc[2]};
   return pl;
 }
 
@@ -577,6 +609,14 @@ NodeSpec DepthAngles::spec() {
       .param(&Params::coupling_weight, "coupling_weight",
              "prior towards the coupling: + this x (theta3 - middle_factor x theta2)^2 in the cost",
              0, 1000)
+      .param(&Params::remember_extension, "remember_extension",
+             "a hidden finger's line is remembered from frames where its joint -> tip reaches "
+             "this x the model finger's length (0 = every frame)",
+             0, 1.5)
+      .param(&Params::palm_behind_mm, "palm_behind_mm",
+             "the palm plane restarts from the disc pixels lying more than this behind it while "
+             "they are >= 15 % of the disc (fingers folded over the palm); 0 = off",
+             0, 100)
       .param(&Params::dense_search, "dense_search",
              "dense grid search (5-8x slower; the reference of the default coarse grids + "
              "compass search)")
@@ -657,7 +697,7 @@ void DepthAngles::process(ProcessContext& ctx) {
         if (d == 0 || std::abs(d - zp) > 40) continue;
         disc.push_back(back_project(x, y, d, p_));
       }
-    const std::optional<Plane3> seen = fit_palm_plane(disc);
+    const std::optional<Plane3> seen = fit_palm_plane(disc, p_.palm_behind_mm);
     if (seen && zp > 0) {
       Plane3 mid;
       const cv::Vec3d surface_centre = ray_on_plane(palm.center, *seen, p_);
@@ -683,7 +723,14 @@ void DepthAngles::process(ProcessContext& ctx) {
         }
         const cv::Point2f dir = g.tip - g.joint;
         const float dn = std::hypot(dir.x, dir.y);
-        if (dn > 1) {  // the line a hidden finger is searched along later
+        // The line a hidden finger is searched along later: kept from a finger seen extended
+        // (joint -> tip at least remember_extension x the model finger's length, at the palm's
+        // depth); a bending finger's short, foreshortened chord points elsewhere (the first line
+        // seen is kept until then).
+        const auto& dims = hf::synth::default_dimensions();
+        const double full_mm = dims.length[f][0] + dims.length[f][1] + dims.length[f][2];
+        if (dn > 1 &&
+            (!seen_[f].valid || dn * zp / p_.focal_px >= p_.remember_extension * full_mm)) {
           seen_[f].valid = true;
           seen_[f].offset_mm = (g.joint - palm.center) * static_cast<float>(zp / p_.focal_px);
           seen_[f].dir = dir / dn;

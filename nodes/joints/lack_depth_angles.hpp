@@ -6,12 +6,20 @@
 // finger model of nodes/synth/hand_model.hpp (phalanx lengths and radii, base joint on the palm
 // mid-plane) is fitted to each finger's depth pixels, back-projected with the intrinsics:
 //  - palm plane: trimmed least squares through the palm disc's depth pixels (inner 80 %; fingers
-//    curled in front of the palm are trimmed away); the mid-plane of the base joints lies
+//    curled in front of the palm are trimmed away; while >= 15 % of the pixels lie more than
+//    `palm_behind_mm` behind that plane, as when folded fingers cover most of the disc, it
+//    restarts from those: lateral_bend's fist had the mid-plane 25 mm in front of the base
+//    joints, ~1 mm with it); the mid-plane of the base joints lies
 //    `palm_half_thickness_mm` behind it (12: the model palm's 13 mm capsules seen as a plane ~1 mm
 //    below their tops, calibrated on rendered model hands, see the tests);
 //  - points: a visible finger's cluster pixels (the cluster whose tip is within `match_px` of the
 //    numbered tip); a hidden finger's (Alg. 6) pixels within `corridor_mm` of the line it was last
-//    seen on, in front of the palm by `raised_mm` or outside the palm circle;
+//    seen on, in front of the palm by `raised_mm` or outside the palm circle (the line is kept
+//    from frames where the finger's joint -> tip reaches `remember_extension` x the model
+//    finger's length at the palm depth: a bending finger's chord is short and points elsewhere;
+//    lateral_bend seeds 1-5 pooled, with palm_behind_mm, base/middle/top MAE: 0 -> 6.11/6.68/
+//    6.20, 0.5 -> 4.91/5.02/4.64, 0.6 -> 4.69/4.96/4.73, 0.7 -> 4.61/4.68/4.44, 0.8 ->
+//    4.54/4.73/4.33);
 //  - per point: height above the mid-plane, distance along the finger (the in-plane PCA axis, or
 //    the remembered line) from the model's base joint with a searched shift of up to
 //    `offset_search_mm` (the palm centre's error) and distance across it; the cost is the truncated
@@ -47,7 +55,7 @@
 // Parameters: depth_fit, focal_px, cx, cy, thumb_offset_deg, middle_factor, top_factor, fit_middle,
 //   palm_facing_camera, palm_half_thickness_mm, offset_search_mm, min_points, max_points,
 //   match_px, hidden_from_depth, corridor_mm, raised_mm, free_space_weight, fit_top, max_rms_mm,
-//   median_window, coupling_weight, dense_search
+//   median_window, coupling_weight, dense_search, palm_behind_mm, remember_extension
 //
 //   - id: angles
 //     type: lack_depth_angles
@@ -87,8 +95,10 @@ struct DepthAnglesParams {
   bool fit_top = false;
   double max_rms_mm = 3;
   int median_window = 5;
-  double coupling_weight = 0.1;  // prior: + this x (middle - middle_factor x base)^2 (deg^2)
-  bool dense_search = false;     // the dense grids (the fast search's reference, 5-8x slower)
+  double coupling_weight = 0.1;     // prior: + this x (middle - middle_factor x base)^2 (deg^2)
+  double remember_extension = 0.7;  // hidden lines from chords >= this x the finger length
+  double palm_behind_mm = 10;       // palm plane: the surface behind folded fingers (0 = off)
+  bool dense_search = false;        // the dense grids (the fast search's reference, 5-8x slower)
 };
 
 // A robust plane through 3D points: unit normal towards the camera (-z side) and a point on it.
@@ -96,8 +106,10 @@ struct Plane3 {
   cv::Vec3d normal{0, 0, -1};
   cv::Vec3d point{0, 0, 0};
 };
-// Trimmed least squares z = a x + b y + c; nullopt with fewer than 3 points.
-std::optional<Plane3> fit_palm_plane(const std::vector<cv::Vec3d>& pts);
+// Trimmed least squares z = a x + b y + c; nullopt with fewer than 3 points. behind_mm > 0: while
+// >= 15 % of the points lie more than behind_mm behind the plane (fingers folded over the palm
+// cover the disc), the fit restarts from those and is refined on all (the farther surface).
+std::optional<Plane3> fit_palm_plane(const std::vector<cv::Vec3d>& pts, double behind_mm = 0);
 
 // The flexion (base, middle, top; degrees) of model finger `finger` (1..4) fitted to its surface
 // points (camera mm) given the palm mid-plane (normal towards the palmar side... as seen: see
