@@ -12,6 +12,7 @@
 
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/info.h>
+#include <oneapi/tbb/spin_mutex.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
@@ -59,7 +60,7 @@ class FramePool {
   void recycle(FrameState* s);
 
  private:
-  std::mutex mu_;
+  tbb::spin_mutex mu_;  // held for a push or pop: spinning beats a futex sleep across cores
   std::vector<std::unique_ptr<FrameState>> all_;
   std::vector<FrameState*> free_;
 };
@@ -264,7 +265,9 @@ struct Scheduler::Impl {
   bool flush = false;
   bool opened = false, closed = false;
 
-  std::mutex frames_mu;
+  // Held for a few hundred ns per admission and completion (never across a node call): a spin
+  // lock, so two workers meeting here do not sleep in the kernel.
+  tbb::spin_mutex frames_mu;
   FramePool pool;  // before `frames`: references must die before the pool
   // Frames in flight by index. Credits bound how many are alive, but not their span: a frame can
   // wait in a parallel node while later ones finish, so this is a map, not a ring.
