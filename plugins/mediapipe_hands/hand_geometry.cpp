@@ -188,13 +188,17 @@ HandRect transform_rect(HandRect r, float scale, float shift_x, float shift_y, b
   return r;
 }
 
-HandRect palm_to_hand_rect(const Detection& d) {
+HandRect palm_box_to_hand_rect(const cv::Rect2f& box, float rotation) {
   HandRect r;
-  r.center = {d.box.x + 0.5f * d.box.width, d.box.y + 0.5f * d.box.height};
-  r.width = d.box.width;
-  r.height = d.box.height;
-  r.rotation = rotation_from(d.keypoints[0], d.keypoints[2], 90.0f);
+  r.center = {box.x + 0.5f * box.width, box.y + 0.5f * box.height};
+  r.width = box.width;
+  r.height = box.height;
+  r.rotation = rotation;
   return transform_rect(r, 2.6f, 0.0f, -0.5f, true);
+}
+
+HandRect palm_to_hand_rect(const Detection& d) {
+  return palm_box_to_hand_rect(d.box, rotation_from(d.keypoints[0], d.keypoints[2], 90.0f));
 }
 
 HandRect landmarks_to_hand_rect(const std::array<cv::Point2f, 21>& p) {

@@ -88,6 +88,10 @@ HandRect transform_rect(HandRect r, float scale, float shift_x, float shift_y, b
 
 // The hand crop of a palm detection in image pixels (palm_detection_detection_to_roi).
 HandRect palm_to_hand_rect(const Detection& image_detection);
+// The hand rectangle of a palm box seen with the given rotation (palm_to_hand_rect's rule: 2.6x
+// the box, shifted half a box towards the fingers, square); palm_to_hand_rect takes the rotation
+// from keypoints 0 -> 2, mp_hand_landmarks' try_flipped the same turned by 180 degrees.
+HandRect palm_box_to_hand_rect(const cv::Rect2f& box, float rotation);
 
 // The next frame's crop from 21 landmarks in image pixels (hand_landmarks_to_rect + transform).
 HandRect landmarks_to_hand_rect(const std::array<cv::Point2f, 21>& points);

@@ -77,16 +77,11 @@ void HandLandmarksNode::open(const hf::NodeEnv&) {
 
 namespace {
 
-// The palm's hand rectangle with the palm's orientation turned by 180 degrees: as
-// palm_to_hand_rect (2.6x the box, shifted half a box towards the fingers), the other way round.
+// The palm's hand rectangle with the palm's orientation turned by 180 degrees.
 HandRect flipped_palm_rect(const PalmDetection& palm) {
-  HandRect r;
-  r.center = {palm.box.x + 0.5f * palm.box.width, palm.box.y + 0.5f * palm.box.height};
-  r.width = palm.box.width;
-  r.height = palm.box.height;
-  r.rotation = palm.rect.rotation + static_cast<float>(CV_PI);
-  if (r.rotation > static_cast<float>(CV_PI)) r.rotation -= static_cast<float>(2 * CV_PI);
-  return transform_rect(r, 2.6f, 0.0f, -0.5f, true);
+  float rotation = palm.rect.rotation + static_cast<float>(CV_PI);
+  if (rotation > static_cast<float>(CV_PI)) rotation -= static_cast<float>(2 * CV_PI);
+  return palm_box_to_hand_rect(palm.box, rotation);
 }
 
 bool usable(const HandRect& r) {

@@ -176,12 +176,7 @@ TEST_F(MediapipePlugin, TryFlippedRecoversAPalmDetectedUpsideDown) {
   // + 180 degrees, the crop shifted half a box to the other side (palm_to_hand_rect's rule).
   PalmDetections wrong = *found;
   PalmDetection& w = wrong.palms.front();
-  HandRect r;
-  r.center = {w.box.x + 0.5f * w.box.width, w.box.y + 0.5f * w.box.height};
-  r.width = w.box.width;
-  r.height = w.box.height;
-  r.rotation = right.rect.rotation + static_cast<float>(CV_PI);
-  w.rect = transform_rect(r, 2.6f, 0.0f, -0.5f, true);
+  w.rect = palm_box_to_hand_rect(w.box, right.rect.rotation + static_cast<float>(CV_PI));
   // The two crops' centres lie one palm box apart (each shifted half a box, 2.6 boxes wide).
   ASSERT_NEAR(cv::norm(w.rect.center - right.rect.center), right.rect.width / 2.6, 1.0);
 
