@@ -140,6 +140,17 @@ TEST(HandFeatures, PalmCentreIgnoresAThickArm) {
   EXPECT_TRUE(f.palm_box.contains(cv::Point(f.palm)));
 }
 
+// A random blob mask (blurred uniform noise below `level`) with at least one background pixel
+// (without any, the in-box and OpenCV's transforms both give "far", in different numbers).
+cv::Mat random_blobs(cv::RNG& rng, cv::Size s, double level) {
+  cv::Mat noise(s, CV_32F);
+  rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+  cv::blur(noise, noise, {9, 9});
+  cv::Mat fill = noise < level;
+  fill.at<uchar>(rng.uniform(0, s.height), rng.uniform(0, s.width)) = 0;
+  return fill;
+}
+
 // box_distance_transform against cv::distanceTransform (DIST_MASK_PRECISE) on random blob masks of
 // odd sizes (single rows and columns), boxes inside, on the border and the whole image.
 TEST(HandFeatures, BoxDistanceTransformEqualsOpenCvs) {
@@ -147,12 +158,7 @@ TEST(HandFeatures, BoxDistanceTransformEqualsOpenCvs) {
   const cv::Size sizes[] = {{208, 355}, {1, 1}, {37, 1}, {1, 23}, {64, 64}, {301, 97}};
   for (const cv::Size s : sizes)
     for (double level : {0.35, 0.5, 0.62}) {
-      cv::Mat noise(s, CV_32F);
-      rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
-      cv::blur(noise, noise, {9, 9});
-      cv::Mat fill = noise < level;
-      // At least one background pixel (without any, both give "far", in different numbers).
-      fill.at<uchar>(rng.uniform(0, s.height), rng.uniform(0, s.width)) = 0;
+      const cv::Mat fill = random_blobs(rng, s, level);
       cv::Mat want;
       cv::distanceTransform(fill, want, cv::DIST_L2, cv::DIST_MASK_PRECISE);
       const cv::Rect boxes[] = {{0, 0, s.width, s.height},
@@ -176,11 +182,7 @@ TEST(HandFeatures, BoxDistancePeakEqualsTheFullTransformsPeak) {
   const cv::Size sizes[] = {{208, 355}, {1, 1}, {37, 1}, {1, 23}, {64, 64}, {301, 97}};
   for (const cv::Size s : sizes)
     for (double level : {0.35, 0.5, 0.62}) {
-      cv::Mat noise(s, CV_32F);
-      rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
-      cv::blur(noise, noise, {9, 9});
-      cv::Mat fill = noise < level;
-      fill.at<uchar>(rng.uniform(0, s.height), rng.uniform(0, s.width)) = 0;
+      const cv::Mat fill = random_blobs(rng, s, level);
       const cv::Rect boxes[] = {{0, 0, s.width, s.height},
                                 {s.width / 3, s.height / 4, (s.width + 1) / 2, (s.height + 1) / 2},
                                 {s.width - 1, 0, 1, s.height}};
