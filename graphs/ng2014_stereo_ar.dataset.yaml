@@ -8,7 +8,8 @@
 #   handflow bench graphs/ng2014_stereo_ar.dataset.yaml --frames 2000 --threads 1   (and 2)
 # preload decodes the PNGs into memory in open() (~1.9 MB a pair; bounded by
 # camera.max_preload_mb), its time is printed on stderr, outside the frame timings; loop replays
-# the frames. Not an evaluation graph (no ground truth is scored): its name differs.
+# the frames. The tracking windows (`track` inputs) as in graphs/ng2014_stereo_ar.yaml. Not an
+# evaluation graph (no ground truth is scored): its name differs.
 graph: ng2014_stereo_ar_dataset
 nodes:
   - id: camera
@@ -20,23 +21,23 @@ nodes:
     params: { calibration: out/ng2014_palm_pose/calibration.yml, view: left }
   - id: rect_right
     type: stereo_rectify
-    inputs: { image: camera.right }
+    inputs: { image: camera.right, track: contour_right.contour@prev }
     params: { calibration: out/ng2014_palm_pose/calibration.yml, view: right }
   - id: skin_left
     type: skin_mask
-    inputs: { image: rect_left.image }
+    inputs: { image: rect_left.image, track: contour_left.contour@prev }
     params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5 }
   - id: skin_right
     type: skin_mask
-    inputs: { image: rect_right.image }
+    inputs: { image: rect_right.image, track: contour_right.contour@prev }
     params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5 }
   - id: contour_left
     type: hand_contour
-    inputs: { mask: skin_left.mask }
+    inputs: { mask: skin_left.mask, track: contour_left.contour@prev }
     params: { min_perimeter: 100, min_area: 300 }
   - id: contour_right
     type: hand_contour
-    inputs: { mask: skin_right.mask }
+    inputs: { mask: skin_right.mask, track: contour_right.contour@prev }
     params: { min_perimeter: 100, min_area: 300 }
   - id: features_left
     type: hand_features

@@ -18,6 +18,12 @@
 # ranges: --set skin_left.cb_min=77 --set skin_right.cb_min=77.
 # The two views' chains are independent parallel nodes until stereo_triangulate, so they run
 # concurrently (and so do successive frames).
+# Tracking window: each view's hand_contour.contour@prev feeds the `track` input of that view's
+# skin_mask and hand_contour (and of rect_right): they work only in the previous hand's bounding
+# box grown by track_margin_px (24, twice the opening kernel), the whole view when there was no hand.
+# rect_left stays whole (the overlay is drawn on it). On palm_pose the eval is unchanged (cube
+# 3.73 px either way; detection 0.828 vs 0.832 without); 1-thread sum of node medians ~0.8x. Off:
+# --set X.track_margin_px=-1 for X in rect_right skin_left skin_right contour_left contour_right.
 # Fingertips are the finger ends along their axes (hand_features tip: apex; the paper's hull-vertex
 # mean: --set features_left.tip=hull_mean --set features_right.tip=hull_mean).
 # The palm centre fills the contour's shallow notches (defects up to defect_depth_px deep, i.e.
@@ -40,23 +46,23 @@ nodes:
     params: { calibration: stereo_rig.yml, view: left }
   - id: rect_right
     type: stereo_rectify
-    inputs: { image: camera.right }
+    inputs: { image: camera.right, track: contour_right.contour@prev }
     params: { calibration: stereo_rig.yml, view: right }
   - id: skin_left
     type: skin_mask
-    inputs: { image: rect_left.image }
+    inputs: { image: rect_left.image, track: contour_left.contour@prev }
     params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5 }
   - id: skin_right
     type: skin_mask
-    inputs: { image: rect_right.image }
+    inputs: { image: rect_right.image, track: contour_right.contour@prev }
     params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5 }
   - id: contour_left
     type: hand_contour
-    inputs: { mask: skin_left.mask }
+    inputs: { mask: skin_left.mask, track: contour_left.contour@prev }
     params: { min_perimeter: 100, min_area: 300 }
   - id: contour_right
     type: hand_contour
-    inputs: { mask: skin_right.mask }
+    inputs: { mask: skin_right.mask, track: contour_right.contour@prev }
     params: { min_perimeter: 100, min_area: 300 }
   - id: features_left
     type: hand_features

@@ -27,8 +27,9 @@
 // Diagnostics: with the environment variable HF_NG2014_DUMP=FILE the palm_pose frames with a pose
 // are written to FILE as CSV: the pose errors (translation components dx dy dz in mm), the 2D
 // errors of the palm centre, middle tip and thumb tip in both rectified views (px, against the
-// true points projected with P1/P2) and the disparity errors of the three points (px), so one can
-// see which feature drives the errors. The graph needs the nodes features_left, features_right
+// true points projected with P1/P2), the disparity errors of the three points (px), and the cube
+// error split in two (cube_px_rot: the estimated rotation on the true origin; cube_px_origin: the
+// true rotation on the estimated origin), so one can see which feature drives the errors. The graph needs the nodes features_left, features_right
 // and points then.
 #include "nodes/eval/ng2014_eval.hpp"
 
@@ -196,7 +197,8 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
     P2 = cv::Matx34d(p2.ptr<double>());
     dump << "frame,z_true,t_err,dx,dy,dz,rot_deg,palm_middle,cube_px,"
             "palmL_dx,palmL_dy,palmR_dx,palmR_dy,midL_dx,midL_dy,midR_dx,midR_dy,"
-            "thL_dx,thL_dy,thR_dx,thR_dy,disp_palm_err,disp_mid_err,disp_th_err\n";
+            "thL_dx,thL_dy,thR_dx,thR_dy,disp_palm_err,disp_mid_err,disp_th_err,cube_px_rot,"
+            "cube_px_origin\n";
   }
 
   Metrics m;
@@ -254,6 +256,17 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
           const double dtrue = nodes::project(P1, T3[i]).x - nodes::project(P2, T3[i]).x;
           dump << ',' << dgot[i] - dtrue;
         }
+        // The cube error split: the estimated rotation on the true origin, and the true rotation
+        // on the estimated origin.
+        cv::Matx33d R_true;
+        nodes::hand_axes(R1 * cv::Vec3d(true_palm_centre(truth)), X, A, R_true);
+        double rot_only = 0, origin_only = 0;
+        for (const cv::Vec3d& k : nodes::cube_corners(50)) {
+          const cv::Point2d truth_px = nodes::project(P1, R_true * k + O);
+          rot_only += cv::norm(nodes::project(P1, pose.R * k + O) - truth_px) / 8;
+          origin_only += cv::norm(nodes::project(P1, R_true * k + pose.t) - truth_px) / 8;
+        }
+        dump << ',' << rot_only << ',' << origin_only;
         dump << '\n';
       }
     }

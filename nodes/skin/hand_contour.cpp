@@ -16,6 +16,8 @@ NodeSpec HandContourNode::spec() {
           "among contours with perimeter > 100 px and area > 300 px^2; else no hand.")
       .reference("Ng, Tan, Wong, Sec. III-B")
       .input<cv::Mat>("mask", "8UC1 skin mask")
+      .optional_input<HandContour>(
+          "track", "the previous frame's hand (this node's contour@prev): search only around it")
       .output<HandContour>("contour", "the hand candidate; empty = no hand")
       .param(&Params::min_perimeter, "min_perimeter", "smallest hand perimeter (px)", 0, 1e6)
       .param(&Params::min_area, "min_area", "smallest hand area (px^2)", 0, 1e8)
@@ -24,6 +26,10 @@ NodeSpec HandContourNode::spec() {
       .param(&Params::defect_depth_px, "defect_depth_px", "depth of a finger gap (px)", 0, 1000)
       .param(&Params::min_finger_defects, "min_finger_defects",
              "finger_defects: fewest finger gaps a hand must show", 0, 100)
+      .param(&Params::track_margin_px, "track_margin_px",
+             "track: the window is the previous hand's bounding box grown by this much (-1 = "
+             "no window: the whole image)",
+             -1, 10000)
       .parallel()
       .example(
           "- id: contour_left\n  type: hand_contour\n  inputs: { mask: skin_left.mask }\n"
@@ -33,8 +39,11 @@ NodeSpec HandContourNode::spec() {
 
 void HandContourNode::process(ProcessContext& ctx) {
   const cv::Mat& mask = require_mat(ctx, "mask", CV_8UC1);
+  const cv::Rect all({0, 0}, mask.size());
+  cv::Rect roi = track_window(ctx.get<HandContour>("track"), p_.track_margin_px, mask.size());
+  if (roi.empty()) roi = all;
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  cv::findContours(mask(roi), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
   const bool by_defects = p_.select == "finger_defects";
   int best = -1, best_defects = -1;
   double best_perimeter = 0;

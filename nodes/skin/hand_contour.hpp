@@ -9,8 +9,17 @@
 //
 // The chosen contour carries its convex hull (HandContour::hull), which hand_features reuses.
 //
-// Inputs: mask (Mat 8UC1)   Outputs: contour (HandContour)
-// Parameters: min_perimeter, min_area, select, defect_depth_px, min_finger_defects
+// track (optional, HandContour: this node's own contour@prev): only the window around the hand
+// found in the previous frame (its bounding box + track_margin_px, see track_window()) is
+// searched; no hand there = the whole mask. A hand that moved partly out of the window is cut at
+// its edge for that frame, and the next window (its box + the margin) takes it in again. (Giving
+// no hand for a cut contour instead lost frames: on seed 4's palm_pose the hand is often merged
+// with a skin-coloured background blob that reaches past any window; detection 0.63 -> 0.50.)
+// With skin_mask's (and stereo_rectify's) `track` on the same window.
+//
+// Inputs: mask (Mat 8UC1), track (HandContour, optional)   Outputs: contour (HandContour)
+// Parameters: min_perimeter, min_area, select, defect_depth_px, min_finger_defects,
+//   track_margin_px
 //
 //   - id: contour_left
 //     type: hand_contour
@@ -29,6 +38,7 @@ struct HandContourParams {
   std::string select = "largest_perimeter";
   double defect_depth_px = 20;
   int min_finger_defects = 3;
+  int track_margin_px = 24;
 };
 
 class HandContourNode final : public Node {

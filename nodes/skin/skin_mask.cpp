@@ -14,6 +14,7 @@
 
 #include "core/mat.hpp"
 #include "core/registry.hpp"
+#include "nodes/stereo/stereo_types.hpp"
 
 namespace hf::nodes {
 
@@ -23,7 +24,9 @@ NodeSpec SkinMask::spec() {
       .reference("Ng, Tan, Wong, Sec. III-B, eq. (1)")
       .input<cv::Mat>("image",
                       "8UC3 BGR image, or an 8UC1 mask thresholded already (clean-up only)")
-      .output<cv::Mat>("mask", "8UC1 skin mask (255 = skin)")
+      .optional_input<HandContour>(
+          "track", "the previous frame's hand (hand_contour.contour@prev): segment only around it")
+      .output<cv::Mat>("mask", "8UC1 skin mask (255 = skin; 0 outside the track window)")
       .param(&Params::cb_min, "cb_min", "lowest skin Cb", 0, 255)
       .param(&Params::cb_max, "cb_max", "highest skin Cb", 0, 255)
       .param(&Params::cr_min, "cr_min", "lowest skin Cr", 0, 255)
@@ -34,6 +37,10 @@ NodeSpec SkinMask::spec() {
               "fused (one-pass threshold, bit-packed morphology) or opencv (cvtColor, inRange, "
               "morphologyEx); the same mask",
               {"fused", "opencv"})
+      .param(&Params::track_margin_px, "track_margin_px",
+             "track: the window is the previous hand's bounding box grown by this much (-1 = "
+             "no window: the whole image)",
+             -1, 10000)
       .parallel()
       .example(
           "- id: skin_left\n  type: skin_mask\n  inputs: { image: rect_left.image }\n"
@@ -447,14 +454,19 @@ cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p) {
 
 void SkinMask::process(ProcessContext& ctx) {
   const cv::Mat& in = require_mat(ctx, "image");
-  if (in.type() == CV_8UC3) {
-    ctx.emit("mask", skin_mask_ycbcr(in, p_));
-  } else if (in.type() == CV_8UC1) {  // thresholded already (e.g. on the raw view): clean-up only
-    ctx.emit("mask", skin_clean_up(in, p_));
-  } else {
+  if (in.type() != CV_8UC3 && in.type() != CV_8UC1)
     throw RuntimeError("input 'image': expected an 8UC3 BGR image or an 8UC1 mask, got " +
                        describe_mat(in));
-  }
+  // An 8UC1 input is thresholded already (e.g. on the raw view): clean-up only.
+  const auto segment = [&](const cv::Mat& img) {
+    return img.type() == CV_8UC3 ? skin_mask_ycbcr(img, p_) : skin_clean_up(img, p_);
+  };
+  const cv::Rect roi = track_window(ctx.get<HandContour>("track"), p_.track_margin_px, in.size());
+  if (roi.empty()) return ctx.emit("mask", segment(in));
+  cv::Mat mask(in.size(), CV_8UC1);
+  segment(in(roi)).copyTo(mask(roi));
+  zero_outside(mask, roi);
+  ctx.emit("mask", std::move(mask));
 }
 
 HF_REGISTER_NODE(SkinMask)

@@ -11,8 +11,15 @@
 // rectified geometry but rectifies one byte per pixel instead of three (no colour remap; but see
 // stereo_rectify.hpp for what that costs in skin on noisy views).
 //
-// Inputs: image (Mat 8UC3 BGR, or 8UC1 mask)   Outputs: mask (Mat 8UC1, 255 = skin)
-// Parameters: cb_min, cb_max, cr_min, cr_max, open_px, close_px, route
+// track (optional, HandContour: hand_contour.contour@prev): only the window around the hand found
+// in the previous frame (its bounding box + track_margin_px, see track_window()) is segmented,
+// the rest of the mask is 0; no hand there = the whole image. The window is segmented as an image
+// of its own (its edges are image borders to the clean-up), so the mask equals the full one except
+// within a kernel of the window's edges, which the margin keeps away from the hand.
+//
+// Inputs: image (Mat 8UC3 BGR, or 8UC1 mask), track (HandContour, optional)
+// Outputs: mask (Mat 8UC1, 255 = skin)
+// Parameters: cb_min, cb_max, cr_min, cr_max, open_px, close_px, route, track_margin_px
 //
 //   - id: skin_left
 //     type: skin_mask
@@ -31,6 +38,7 @@ struct SkinMaskParams {
   int cb_min = 77, cb_max = 127, cr_min = 133, cr_max = 173;
   int open_px = 3, close_px = 7;
   std::string route = "fused";
+  int track_margin_px = 24;
 };
 
 // Eq. (1) and the clean-up, outside the node for reuse by tests and other graphs.

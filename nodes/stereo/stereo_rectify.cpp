@@ -14,6 +14,7 @@
 #include "core/mat.hpp"
 #include "core/registry.hpp"
 #include "nodes/stereo/calibration_file.hpp"
+#include "nodes/stereo/stereo_types.hpp"
 
 namespace hf::nodes {
 
@@ -132,13 +133,20 @@ NodeSpec StereoRectify::spec() {
       .summary("Undistorts and rectifies one view of a calibrated stereo pair (maps built once).")
       .reference("Ng, Tan, Wong, Sec. III-A (undistortion and rectification, Fig. 2)")
       .input<cv::Mat>("image", "8UC3 (or 8UC1) raw view of the calibrated size")
-      .output<cv::Mat>("image", "rectified view, the input's type")
+      .optional_input<HandContour>(
+          "track",
+          "the previous frame's hand (contour_<view>.contour@prev): rectify only around it")
+      .output<cv::Mat>("image", "rectified view, the input's type (0 outside the track window)")
       .param(
           &Params::calibration, "calibration",
           "stereo calibration YAML; relative: first under the run's output folder, then as given")
       .choice(&Params::view, "view", "which camera this instance rectifies", {"left", "right"})
       .choice(&Params::interpolation, "interpolation",
               "linear (images) or nearest (masks: stays binary)", {"linear", "nearest"})
+      .param(&Params::track_margin_px, "track_margin_px",
+             "track: the window is the previous hand's bounding box grown by this much (-1 = "
+             "no window: the whole image)",
+             -1, 10000)
       .parallel()
       .example(
           "- id: rect_left\n  type: stereo_rectify\n  inputs: { image: camera.left }\n"
@@ -201,39 +209,53 @@ void BilinearRemap::build(const cv::Mat& map1, const cv::Mat& map2) {
   }
 }
 
-void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out) const {
+void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
   CV_Assert(in.type() == CV_8UC3 && in.size() == size_);
+  const cv::Rect all({0, 0}, size_);
+  if (roi.empty()) roi = all;
+  CV_Assert((roi & all) == roi);
 #ifdef HF_RECTIFY_AVX2
   const bool fast = packed_ && kHasAvx2;
 #else
   const bool fast = false;
 #endif
+  out.create(size_, CV_8UC3);
   if (!fast) {  // without AVX2 the per-pixel 128-bit code is no faster than cv::remap
-    cv::remap(in, out, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    cv::Mat dst = out(roi);
+    cv::remap(in, dst, map1_(roi), map2_(roi), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    if (roi != all) zero_outside(out, roi);
     return;
   }
-  out.create(size_, CV_8UC3);
   const cv::Mat src = in.isContinuous() ? in : in.clone();
   const uint8_t* s = src.ptr<uint8_t>();
-  const size_t step = size_t(size_.width) * 3, n = tap_.size();
+  const size_t step = size_t(size_.width) * 3;
   uint8_t* d = out.ptr<uint8_t>();
   const auto general = [](uint32_t t) { return (t >> 10) == kGeneral; };
-  size_t i = 0;
-  while (i < n) {
-    if (general(tap_[i])) {  // a tap outside: the general way
-      const cv::Vec2s m =
-          map1_.at<cv::Vec2s>(static_cast<int>(i / size_.width), static_cast<int>(i % size_.width));
-      bilinear_pixel_border(s, size_, m[0], m[1], tap_[i] & 1023, d + 3 * i);
-      ++i;
-      continue;
-    }
-    size_t j = i;  // a run of pixels with every tap inside
-    while (j < n && !general(tap_[j])) ++j;
+  // Pixels [i, n) of the row-major image, or [i0, i1) of one row of the window.
+  const auto run = [&](size_t i, size_t n) {
+    while (i < n) {
+      if (general(tap_[i])) {  // a tap outside: the general way
+        const cv::Vec2s m = map1_.at<cv::Vec2s>(static_cast<int>(i / size_.width),
+                                                static_cast<int>(i % size_.width));
+        bilinear_pixel_border(s, size_, m[0], m[1], tap_[i] & 1023, d + 3 * i);
+        ++i;
+        continue;
+      }
+      size_t j = i;  // a run of pixels with every tap inside
+      while (j < n && !general(tap_[j])) ++j;
 #ifdef HF_RECTIFY_AVX2
-    bilinear_run_avx2(s, step, tap_.data() + i, j - i, d + 3 * i);
+      bilinear_run_avx2(s, step, tap_.data() + i, j - i, d + 3 * i);
 #endif
-    i = j;
+      i = j;
+    }
+  };
+  if (roi == all) return run(0, tap_.size());
+  for (int y = roi.y; y < roi.y + roi.height; ++y) {
+    const size_t i0 = size_t(y) * size_.width + roi.x;
+    run(i0, i0 + roi.width);
   }
+  // After the window: a run's last pixel writes 4 bytes, one into the pixel after the window.
+  zero_outside(out, roi);
 }
 
 void StereoRectify::process(ProcessContext& ctx) {
@@ -244,20 +266,24 @@ void StereoRectify::process(ProcessContext& ctx) {
     throw RuntimeError("input 'image': expected " + std::to_string(size_.width) + "x" +
                        std::to_string(size_.height) + " (the calibrated size), got " +
                        describe_mat(in));
+  const cv::Rect all({0, 0}, size_);
+  cv::Rect roi = track_window(ctx.get<HandContour>("track"), p_.track_margin_px, size_);
+  if (roi.empty()) roi = all;
   cv::Mat out;
   if (p_.interpolation == "nearest") {
     out.create(size_, in.type());
     const cv::Mat src = in.isContinuous() ? in : in.clone();
     const int32_t* idx = source_.data();
-    const size_t n = source_.size();
-    if (in.type() == CV_8UC1) {
-      const uint8_t* s = src.ptr<uint8_t>();
-      uint8_t* d = out.ptr<uint8_t>();
-      for (size_t i = 0; i < n; ++i) d[i] = idx[i] >= 0 ? s[idx[i]] : 0;
-    } else {
-      const uint8_t* s = src.ptr<uint8_t>();
-      uint8_t* d = out.ptr<uint8_t>();
-      for (size_t i = 0; i < n; ++i, d += 3) {
+    const size_t w = size_t(size_.width), px = in.elemSize();
+    const uint8_t* s = src.ptr<uint8_t>();
+    for (int y = roi.y; y < roi.y + roi.height; ++y) {
+      const size_t i0 = y * w + roi.x, i1 = i0 + roi.width;
+      uint8_t* d = out.ptr<uint8_t>() + i0 * px;
+      if (px == 1) {
+        for (size_t i = i0; i < i1; ++i) *d++ = idx[i] >= 0 ? s[idx[i]] : 0;
+        continue;
+      }
+      for (size_t i = i0; i < i1; ++i, d += 3) {
         if (idx[i] < 0) {
           d[0] = d[1] = d[2] = 0;
           continue;
@@ -266,10 +292,14 @@ void StereoRectify::process(ProcessContext& ctx) {
         d[0] = q[0], d[1] = q[1], d[2] = q[2];
       }
     }
+    if (roi != all) zero_outside(out, roi);
   } else if (in.type() == CV_8UC3) {
-    remap_.apply(in, out);
+    remap_.apply(in, out, roi);
   } else {
-    cv::remap(in, out, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    out.create(size_, in.type());
+    cv::Mat dst = out(roi);
+    cv::remap(in, dst, map1_(roi), map2_(roi), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    if (roi != all) zero_outside(out, roi);
   }
   ctx.emit("image", std::move(out));
 }

@@ -11,10 +11,17 @@
 // pixels, holes across the wrist) and the graph's detection falls from 0.83 to 0.34; the graph
 // rectifies colour.
 //
-// Inputs: image (Mat 8UC3 or 8UC1, the calibrated size)   Outputs: image (Mat, same type,
-//   rectified)
+// track (optional, HandContour: this view's hand_contour.contour@prev): only the window around
+// the hand found in the previous frame is rectified (its bounding box + track_margin_px, see
+// track_window()), the rest of the output is 0; no hand there = the whole view. The window's
+// pixels are the full rectification's bit for bit. For views whose rectified image is only
+// searched for the hand (the right view of ng2014_stereo_ar.yaml; the left one is also drawn on),
+// with skin_mask's and hand_contour's `track` on the same window.
+//
+// Inputs: image (Mat 8UC3 or 8UC1, the calibrated size), track (HandContour, optional)
+// Outputs: image (Mat, same type, rectified)
 // Parameters: calibration (OpenCV YAML, see calibration_file.hpp for how it is found), view,
-//   interpolation
+//   interpolation, track_margin_px
 //
 //   - id: rect_left
 //     type: stereo_rectify
@@ -41,7 +48,8 @@ namespace hf::nodes {
 class BilinearRemap {
  public:
   void build(const cv::Mat& map1, const cv::Mat& map2);
-  void apply(const cv::Mat& in, cv::Mat& out) const;
+  // roi: only the output pixels inside it (the rest of `out` is 0); empty = all.
+  void apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi = {}) const;
 
  private:
   // Per pixel, the top-left tap's byte offset << 10 | the map's fraction index (32 ty + tx):
@@ -58,6 +66,7 @@ struct StereoRectifyParams {
   std::string calibration = "stereo_rig.yml";
   std::string view = "left";
   std::string interpolation = "linear";
+  int track_margin_px = 24;
 };
 
 class StereoRectify final : public Node {

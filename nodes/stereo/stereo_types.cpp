@@ -1,5 +1,8 @@
 #include "nodes/stereo/stereo_types.hpp"
 
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+
 namespace hf {
 
 namespace {
@@ -10,6 +13,28 @@ nlohmann::json pt(const cv::Point3d& p) {
   return {p.x, p.y, p.z};
 }
 }  // namespace
+
+cv::Rect track_window(const HandContour* c, int margin_px, cv::Size image) {
+  if (!c || c->points.empty() || c->image_size != image || margin_px < 0) return {};
+  const cv::Rect box = cv::boundingRect(c->points);
+  const cv::Rect grown(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px,
+                       box.height + 2 * margin_px);
+  return grown & cv::Rect({0, 0}, image);
+}
+
+void zero_outside(cv::Mat& m, const cv::Rect& r) {
+  CV_Assert((r & cv::Rect({0, 0}, m.size())) == r);
+  const size_t px = m.elemSize();
+  for (int y = 0; y < m.rows; ++y) {
+    uint8_t* row = m.ptr<uint8_t>(y);
+    if (y < r.y || y >= r.y + r.height) {
+      std::memset(row, 0, px * m.cols);
+      continue;
+    }
+    std::memset(row, 0, px * r.x);
+    std::memset(row + px * (r.x + r.width), 0, px * (m.cols - r.x - r.width));
+  }
+}
 
 void to_json(nlohmann::json& j, const HandContour& c) {
   j = {{"points", c.points.size()},

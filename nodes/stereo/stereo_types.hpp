@@ -24,6 +24,14 @@ struct HandContour {
                           // (empty = not computed; consumers then compute it)
 };
 
+// The window a hand found in the previous frame leaves for this one (the `track` inputs of
+// stereo_rectify, skin_mask and hand_contour, fed by hand_contour's contour@prev): the contour's
+// bounding box grown by margin_px on each side, clipped to the image. Empty (= the whole image)
+// when there is no contour, it comes from an image of another size or margin_px < 0.
+cv::Rect track_window(const HandContour* c, int margin_px, cv::Size image);
+// Sets every pixel of m outside r to 0 (r inside m), without touching r.
+void zero_outside(cv::Mat& m, const cv::Rect& r);
+
 // Sec. III-C features of one view. thumb/middle index into `tips` (-1 = not labelled).
 struct HandFeatures2D {
   std::vector<cv::Point2f> tips;   // fingertips, in hull order

@@ -82,10 +82,13 @@ TEST(Ng2014Eval, QuickRunOnSyntheticStereo) {
     std::string line;
     std::getline(in, line);
     EXPECT_EQ(line.rfind("frame,z_true,t_err,", 0), 0u) << line;
+    EXPECT_NE(line.find(",cube_px_rot,cube_px_origin"), std::string::npos) << line;
+    const auto columns = std::count(line.begin(), line.end(), ',');
+    EXPECT_EQ(columns, 25);
     int lines = 0;
     while (std::getline(in, line)) {
       ++lines;
-      EXPECT_EQ(std::count(line.begin(), line.end(), ','), 23) << line;
+      EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << line;
     }
     ASSERT_TRUE(m.count("pose_translation_error_mm.median"));
     EXPECT_EQ(std::to_string(lines) + " frames with a pose",

@@ -219,6 +219,85 @@ TEST(HandContour, SizeGatesLargestPerimeterAndFingerDefects) {
   EXPECT_TRUE(only_disk.output("contour").empty());
 }
 
+// track: with the previous frame's hand as the window, the hand's contour is the same as on the
+// whole mask, and a larger blob outside the window (which largest_perimeter takes otherwise) is
+// not seen; a hand partly outside the window is cut at its edge; no track = the whole mask.
+TEST(HandContour, TrackWindowKeepsTheHandAndIgnoresBlobsOutside) {
+  const cv::Mat m = hand_and_disk(true);
+  const cv::Mat hand_only = hand_and_disk(false);
+  NodeRunner whole("type: hand_contour");
+  whole.set("mask", hand_only);
+  whole.step();
+  const HandContour hand = *whole.get<HandContour>("contour");
+  NodeRunner tracked("type: hand_contour\nparams: { track_margin_px: 24 }");
+  tracked.set("mask", m);
+  tracked.set("track", hand);
+  tracked.step();
+  const auto* got = tracked.get<HandContour>("contour");
+  ASSERT_NE(got, nullptr);
+  EXPECT_EQ(got->points, hand.points);
+  EXPECT_EQ(got->hull, hand.hull);
+  EXPECT_EQ(got->image_size, m.size());
+  // The hand moved 40 px right: the part beyond the window's edge is cut off.
+  cv::Mat moved;
+  cv::warpAffine(hand_only, moved, cv::Matx23d(1, 0, 40, 0, 1, 0), hand_only.size());
+  tracked.set("mask", moved);
+  tracked.set("track", hand);
+  tracked.step();
+  got = tracked.get<HandContour>("contour");
+  ASSERT_NE(got, nullptr);
+  EXPECT_EQ(cv::boundingRect(got->points).br().x,
+            track_window(&hand, 24, m.size()).br().x);  // the window's right edge
+  tracked.set("mask", m);
+  tracked.step();  // no track: the disk wins again
+  EXPECT_GT(cv::boundingRect(tracked.get<HandContour>("contour")->points).x, 320);
+}
+
+// track: the mask is the whole-image mask inside the window, away from its edges by the clean-up's
+// reach (open + close kernels), and 0 outside.
+TEST(SkinMask, TrackWindowEqualsTheWholeMaskInsideAndZeroOutside) {
+  NodeRunner cam("type: synthetic_stereo\nparams: { sequence: palm_pose }");
+  const std::string yaml =
+      "type: skin_mask\nparams: { cb_min: 108, open_px: 11, close_px: 5, track_margin_px: 30 }";
+  NodeRunner whole(yaml), tracked(yaml);
+  for (int f = 0; f < 30; ++f) {
+    cam.step();
+    if (f % 10) continue;
+    const cv::Mat& img = cam.output("left").get<cv::Mat>();
+    whole.set("image", img);
+    whole.step();
+    const cv::Mat want = whole.output("mask").get<cv::Mat>().clone();
+    HandContour hand;
+    hand.image_size = img.size();
+    std::vector<std::vector<cv::Point>> cs;
+    cv::findContours(want, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    for (auto& c : cs)
+      if (c.size() > hand.points.size()) hand.points = c;
+    ASSERT_FALSE(hand.points.empty()) << "frame " << f;
+    const cv::Rect win = track_window(&hand, 30, img.size());
+    tracked.set("image", img);
+    tracked.set("track", hand);
+    tracked.step();
+    const cv::Mat& got = tracked.output("mask").get<cv::Mat>();
+    ASSERT_EQ(got.size(), want.size());
+    const cv::Rect all({0, 0}, img.size());
+    const int reach = 11 + 5;
+    const cv::Rect inner(win.x + (win.x > 0 ? reach : 0), win.y + (win.y > 0 ? reach : 0), 0, 0);
+    const cv::Point br(win.br().x - (win.br().x < all.width ? reach : 0),
+                       win.br().y - (win.br().y < all.height ? reach : 0));
+    const cv::Rect core(inner.tl(), br);
+    EXPECT_EQ(cv::countNonZero(got(core) != want(core)), 0) << "frame " << f;
+    cv::Mat outside = got.clone();
+    outside(win).setTo(0);
+    EXPECT_EQ(cv::countNonZero(outside), 0) << "frame " << f;
+    // The hand itself (the window's reason) is all there.
+    cv::Mat hand_px = cv::Mat::zeros(img.size(), CV_8UC1);
+    cv::drawContours(hand_px, std::vector<std::vector<cv::Point>>{hand.points}, 0, 255,
+                     cv::FILLED);
+    EXPECT_EQ(cv::countNonZero(hand_px & want & ~got), 0) << "frame " << f;
+  }
+}
+
 TEST(HandContour, WrongTypeIsAnError) {
   NodeRunner r("type: hand_contour");
   r.set("mask", cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(0)));

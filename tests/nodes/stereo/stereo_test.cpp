@@ -402,6 +402,81 @@ TEST(StereoRectify, NearestMaskEqualsRoundedRemap) {
   }
 }
 
+// A HandContour of one rectangle (what a previous frame's hand_contour gives the `track` inputs).
+HandContour box_contour(cv::Rect r, cv::Size image) {
+  HandContour c;
+  c.points = {r.tl(), {r.x + r.width - 1, r.y}, r.br() - cv::Point(1, 1), {r.x, r.y + r.height - 1}};
+  c.image_size = image;
+  return c;
+}
+
+// track: the window (the previous hand's box + track_margin_px, clipped) holds the full
+// rectification bit for bit and the rest is 0, for both views, both interpolations, windows inside
+// the image and cut by its edges; a track from another image size (or none) = the whole view.
+TEST(StereoRectify, TrackWindowEqualsTheFullRectificationInsideAndZeroOutside) {
+  const synth::StereoRig rig = synth::make_stereo_rig(60);
+  const fs::path d = rig_dir(rig);
+  cv::Mat colour(480, 640, CV_8UC3), mask(480, 640, CV_8UC1);
+  cv::RNG(5).fill(colour, cv::RNG::UNIFORM, 1, 256);  // no zero pixels inside the image
+  cv::RNG(6).fill(mask, cv::RNG::UNIFORM, 0, 2);
+  mask *= 255;
+  const cv::Size size(640, 480);
+  for (const std::string view : {"left", "right"})
+    for (const std::string interp : {"linear", "nearest"}) {
+      const std::string yaml = "type: stereo_rectify\nparams: { calibration: rig.yml, view: " +
+                               view + ", interpolation: " + interp + ", track_margin_px: 20 }";
+      NodeRunner full(yaml), tracked(yaml);
+      full.set_out_dir(d);
+      tracked.set_out_dir(d);
+      for (const cv::Mat& img : interp == "linear" ? std::vector<cv::Mat>{colour, mask}
+                                                   : std::vector<cv::Mat>{mask, colour}) {
+        full.set("image", img);
+        full.step();
+        const cv::Mat want = full.output("image").get<cv::Mat>().clone();
+        for (const cv::Rect box : {cv::Rect(200, 150, 180, 220), cv::Rect(0, 0, 50, 40),
+                                   cv::Rect(600, 400, 40, 80), cv::Rect(3, 100, 637, 17)}) {
+          const cv::Rect win = cv::Rect(box.x - 20, box.y - 20, box.width + 40, box.height + 40) &
+                               cv::Rect({0, 0}, size);
+          tracked.set("image", img);
+          tracked.set("track", box_contour(box, size));
+          tracked.step();
+          const cv::Mat& got = tracked.output("image").get<cv::Mat>();
+          ASSERT_EQ(got.type(), img.type());
+          const std::string what = view + " " + interp + " " + describe_mat(img);
+          EXPECT_EQ(cv::norm(got(win), want(win), cv::NORM_INF), 0) << what << " " << box;
+          cv::Mat outside = got.clone();
+          outside(win).setTo(cv::Scalar::all(0));
+          EXPECT_EQ(cv::norm(outside, cv::NORM_INF), 0) << what << " " << box;
+          EXPECT_GT(cv::norm(got(win), cv::NORM_INF), 0) << what;
+        }
+        tracked.set("image", img);
+        tracked.set("track", box_contour({10, 10, 50, 50}, {320, 240}));  // another image's hand
+        tracked.step();
+        EXPECT_EQ(cv::norm(tracked.output("image").get<cv::Mat>(), want, cv::NORM_INF), 0);
+        tracked.set("image", img);
+        tracked.step();  // no track: the whole view
+        EXPECT_EQ(cv::norm(tracked.output("image").get<cv::Mat>(), want, cv::NORM_INF), 0);
+      }
+    }
+}
+
+TEST(TrackWindow, BoxPlusMarginClippedEmptyWithoutAHand) {
+  const cv::Size size(640, 480);
+  EXPECT_EQ(track_window(nullptr, 24, size), cv::Rect());
+  HandContour none;
+  none.image_size = size;
+  EXPECT_EQ(track_window(&none, 24, size), cv::Rect());
+  const HandContour c = box_contour({100, 200, 50, 60}, size);
+  EXPECT_EQ(track_window(&c, 24, size), cv::Rect(76, 176, 98, 108));
+  EXPECT_EQ(track_window(&c, 0, size), cv::Rect(100, 200, 50, 60));
+  EXPECT_EQ(track_window(&c, 24, {320, 240}), cv::Rect());
+  EXPECT_EQ(track_window(&c, 300, size), cv::Rect(0, 0, 450, 480));
+  cv::Mat m(4, 5, CV_8UC3, cv::Scalar::all(7));
+  zero_outside(m, {1, 1, 3, 2});
+  EXPECT_EQ(cv::countNonZero(m.reshape(1)), 3 * 2 * 3);
+  EXPECT_EQ(cv::countNonZero(m({1, 1, 3, 2}).clone().reshape(1) == 7), 3 * 2 * 3);
+}
+
 HandFeatures2D features_at(cv::Point2d palm, cv::Point2d middle, cv::Point2d thumb) {
   HandFeatures2D f;
   f.palm = palm;
