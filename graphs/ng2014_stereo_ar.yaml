@@ -2,8 +2,8 @@
 # 10 cm axes registered on the palm by the 6DOF hand pose.
 #   camera (synthetic_stereo, writes its true rig to <out>/stereo_rig.yml at open(), before the
 #   other nodes open) -> per view: stereo_rectify -> skin_mask (eq. (1)) -> hand_contour ->
-#   hand_features; both views -> stereo_triangulate (eq. (2)) -> hand_pose (steps 1-7, eq. (3))
-#   -> ar_render -> video + pose JSONL.
+#   hand_features; both views -> stereo_triangulate (eq. (2)) -> points_filter -> hand_pose
+#   (steps 1-7, eq. (3)) -> ar_render -> video + pose JSONL.
 # Calibration: the nodes' `calibration: stereo_rig.yml` is looked up first under the run's output
 # folder (where camera.calibration_out put it), then as given. With a real rig calibrated by
 # graphs/calibrate_stereo.yaml, set the three calibration params to
@@ -20,9 +20,10 @@
 # concurrently (and so do successive frames).
 # Tracking window: each view's hand_contour.contour@prev feeds the `track` input of that view's
 # skin_mask and hand_contour (and of rect_right): they work only in the previous hand's bounding
-# box grown by track_margin_px (24, twice the opening kernel), the whole view when there was no hand.
-# rect_left stays whole (the overlay is drawn on it). On palm_pose the eval is unchanged (cube
-# 3.73 px either way; detection 0.828 vs 0.832 without); 1-thread sum of node medians ~0.8x. Off:
+# box grown by track_margin_px (32: the opening kernel plus the hand's motion between frames; 24
+# lost 2.6% of the frames of seed 4's palm_pose, 48 0.6%), the whole view when there was no hand.
+# rect_left stays whole (the overlay is drawn on it). On palm_pose (seed 1) the eval is the same
+# (detection 0.830 vs 0.832 without); the 1-thread sum of node medians ~0.8x. Off:
 # --set X.track_margin_px=-1 for X in rect_right skin_left skin_right contour_left contour_right.
 # Fingertips are the finger ends along their axes (hand_features tip: apex; the paper's hull-vertex
 # mean: --set features_left.tip=hull_mean --set features_right.tip=hull_mean).
@@ -77,9 +78,16 @@ nodes:
     inputs: { left: features_left.features, right: features_right.features,
               left_image: rect_left.image, right_image: rect_right.image }
     params: { calibration: stereo_rig.yml, refine_px: 6 }
+  # One-Euro filters of the three 3D points (not in the paper; --set smooth.bypass=true for its
+  # per-frame pose). min_cutoff/beta chosen on palm_pose seed 4 (cube 5.8 -> 5.0 px), then
+  # checked on the evaluated seed 1 (3.73 -> 3.63 px).
+  - id: smooth
+    type: points_filter
+    inputs: { points: points.points }
+    params: { min_cutoff: 1.0, beta: 0.05 }
   - id: pose
     type: hand_pose
-    inputs: { points: points.points }
+    inputs: { points: smooth.points }
     params: { calibration: stereo_rig.yml, cube_mm: 50, axes_mm: 100 }
   - id: render
     type: ar_render

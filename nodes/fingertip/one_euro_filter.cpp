@@ -1,7 +1,5 @@
 #include "nodes/fingertip/one_euro_filter.hpp"
 
-#include <cmath>
-
 #include "core/registry.hpp"
 #include "nodes/types/hand_types.hpp"
 
@@ -26,23 +24,11 @@ NodeSpec OneEuroFilter::spec() {
 void OneEuroFilter::process(ProcessContext& ctx) {
   const auto* in = ctx.get<Fingertip>("tip");
   if (!in) return;
-  const double t = ctx.timestamp().media_time_s;
-  const cv::Point2d z(in->point.x, in->point.y);
-  const double dt = t - last_t_;
-  if (!have_ || dt <= 0 || dt > p_.max_gap_s) {
-    x_ = z;
-    dx_ = {0, 0};
-    have_ = true;
-  } else {
-    auto alpha = [dt](double fc) { return 1.0 / (1.0 + 1.0 / (2 * CV_PI * fc * dt)); };
-    const double ad = alpha(p_.d_cutoff);
-    dx_ = ad * ((z - x_) / dt) + (1 - ad) * dx_;
-    const double a = alpha(p_.min_cutoff + p_.beta * std::hypot(dx_.x, dx_.y));
-    x_ = a * z + (1 - a) * x_;
-  }
-  last_t_ = t;
+  const cv::Point2d x = filter_.step(cv::Point2d(in->point.x, in->point.y),
+                                     ctx.timestamp().media_time_s,
+                                     {p_.min_cutoff, p_.beta, p_.d_cutoff, p_.max_gap_s});
   Fingertip out = *in;
-  out.point = cv::Point2f(static_cast<float>(x_.x), static_cast<float>(x_.y));
+  out.point = cv::Point2f(static_cast<float>(x.x), static_cast<float>(x.y));
   ctx.emit("tip", out);
 }
 

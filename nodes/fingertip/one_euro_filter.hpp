@@ -1,10 +1,9 @@
 // one_euro_filter: temporal smoothing of the fingertip (002_..., Sec. II-F/III-D; the public code
 // uses an EMA of weight 0.3, which lags a fast swipe as much as it steadies a hovering finger).
-// The One-Euro filter (Casiez, Roussel, Vogel, CHI 2012) is a first-order low-pass whose cutoff
-// rises with the speed: fc = min_cutoff + beta |dx/dt| (the derivative itself low-passed at
-// d_cutoff), alpha = 1 / (1 + tau / dt), tau = 1 / (2 pi fc). dt comes from the media time. A
-// gap longer than max_gap_s (or a reset) restarts the filter at the next measurement; frames
-// without a fingertip emit nothing.
+// The One-Euro filter (Casiez, Roussel, Vogel, CHI 2012; nodes/filter/one_euro.hpp) is a
+// first-order low-pass whose cutoff rises with the speed. dt comes from the media time. A gap
+// longer than max_gap_s (or a reset) restarts the filter at the next measurement; frames without
+// a fingertip emit nothing.
 //
 // Inputs: tip (Fingertip)   Outputs: tip (Fingertip, smoothed)
 // Parameters: min_cutoff (Hz), beta (1/px), d_cutoff (Hz), max_gap_s
@@ -18,6 +17,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/node.hpp"
+#include "nodes/filter/one_euro.hpp"
 
 namespace hf::nodes {
 
@@ -32,13 +32,11 @@ class OneEuroFilter final : public Node {
   static NodeSpec spec();
   explicit OneEuroFilter(const Params& p) : p_(p) {}
   void process(ProcessContext& ctx) override;
-  void reset() override { have_ = false; }
+  void reset() override { filter_.reset(); }
 
  private:
   Params p_;
-  bool have_ = false;
-  double last_t_ = 0;
-  cv::Point2d x_, dx_;
+  OneEuro<cv::Point2d> filter_;
 };
 
 }  // namespace hf::nodes

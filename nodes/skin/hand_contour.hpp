@@ -38,7 +38,7 @@ struct HandContourParams {
   std::string select = "largest_perimeter";
   double defect_depth_px = 20;
   int min_finger_defects = 3;
-  int track_margin_px = 24;
+  int track_margin_px = 32;
 };
 
 class HandContourNode final : public Node {

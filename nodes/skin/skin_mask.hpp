@@ -38,7 +38,7 @@ struct SkinMaskParams {
   int cb_min = 77, cb_max = 127, cr_min = 133, cr_max = 173;
   int open_px = 3, close_px = 7;
   std::string route = "fused";
-  int track_margin_px = 24;
+  int track_margin_px = 32;
 };
 
 // Eq. (1) and the clean-up, outside the node for reuse by tests and other graphs.

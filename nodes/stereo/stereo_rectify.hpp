@@ -66,7 +66,7 @@ struct StereoRectifyParams {
   std::string calibration = "stereo_rig.yml";
   std::string view = "left";
   std::string interpolation = "linear";
-  int track_margin_px = 24;
+  int track_margin_px = 32;
 };
 
 class StereoRectify final : public Node {

@@ -1,0 +1,48 @@
+#include "nodes/stereo/points_filter.hpp"
+
+#include "core/registry.hpp"
+#include "nodes/stereo/stereo_types.hpp"
+
+namespace hf::nodes {
+
+NodeSpec PointsFilter::spec() {
+  return SpecBuilder<PointsFilter>("points_filter", "stereo")
+      .summary(
+          "One-Euro filters of the palm centre, middle tip and thumb tip in 3D: a steady pose "
+          "when the hand is still, little lag when it moves.")
+      .reference("Casiez et al., CHI 2012 (not in Ng, Tan, Wong: their pose is per frame)")
+      .input<HandFeatures3D>("points", "the triangulated points (mm)")
+      .output<HandFeatures3D>("points", "the smoothed points")
+      .param(&Params::min_cutoff, "min_cutoff", "cutoff at rest (Hz)", 0.001, 1000)
+      .param(&Params::beta, "beta", "cutoff increase per mm/s of speed", 0, 100)
+      .param(&Params::d_cutoff, "d_cutoff", "cutoff of the speed estimate (Hz)", 0.001, 1000)
+      .param(&Params::max_gap_s, "max_gap_s", "restart after a gap this long (s)", 0, 1000)
+      .param(&Params::bypass, "bypass", "pass the points unchanged (the paper's per-frame pose)")
+      .example(
+          "- id: smooth\n  type: points_filter\n  inputs: { points: points.points }\n"
+          "  params: { min_cutoff: 1.0, beta: 0.05 }")
+      .build();
+}
+
+void PointsFilter::reset() {
+  palm_.reset();
+  middle_.reset();
+  thumb_.reset();
+}
+
+void PointsFilter::process(ProcessContext& ctx) {
+  const auto* in = ctx.get<HandFeatures3D>("points");
+  if (!in) return;
+  if (p_.bypass) return ctx.emit("points", *in);
+  const double t = ctx.timestamp().media_time_s;
+  const OneEuroSettings s{p_.min_cutoff, p_.beta, p_.d_cutoff, p_.max_gap_s};
+  HandFeatures3D out = *in;
+  out.palm = palm_.step(in->palm, t, s);
+  out.middle = middle_.step(in->middle, t, s);
+  out.thumb = thumb_.step(in->thumb, t, s);
+  ctx.emit("points", out);
+}
+
+HF_REGISTER_NODE(PointsFilter)
+
+}  // namespace hf::nodes
