@@ -29,8 +29,8 @@
 // errors of the palm centre, middle tip and thumb tip in both rectified views (px, against the
 // true points projected with P1/P2), the disparity errors of the three points (px), and the cube
 // error split in two (cube_px_rot: the estimated rotation on the true origin; cube_px_origin: the
-// true rotation on the estimated origin), so one can see which feature drives the errors. The graph needs the nodes features_left, features_right
-// and points then.
+// true rotation on the estimated origin), so one can see which feature drives the errors. The
+// graph needs the nodes features_left, features_right and points then.
 #include "nodes/eval/ng2014_eval.hpp"
 
 #include <algorithm>

@@ -24,9 +24,9 @@ NodeSpec OneEuroFilter::spec() {
 void OneEuroFilter::process(ProcessContext& ctx) {
   const auto* in = ctx.get<Fingertip>("tip");
   if (!in) return;
-  const cv::Point2d x = filter_.step(cv::Point2d(in->point.x, in->point.y),
-                                     ctx.timestamp().media_time_s,
-                                     {p_.min_cutoff, p_.beta, p_.d_cutoff, p_.max_gap_s});
+  const cv::Point2d x =
+      filter_.step(cv::Point2d(in->point.x, in->point.y), ctx.timestamp().media_time_s,
+                   {p_.min_cutoff, p_.beta, p_.d_cutoff, p_.max_gap_s});
   Fingertip out = *in;
   out.point = cv::Point2f(static_cast<float>(x.x), static_cast<float>(x.y));
   ctx.emit("tip", out);

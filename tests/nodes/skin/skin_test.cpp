@@ -292,8 +292,7 @@ TEST(SkinMask, TrackWindowEqualsTheWholeMaskInsideAndZeroOutside) {
     EXPECT_EQ(cv::countNonZero(outside), 0) << "frame " << f;
     // The hand itself (the window's reason) is all there.
     cv::Mat hand_px = cv::Mat::zeros(img.size(), CV_8UC1);
-    cv::drawContours(hand_px, std::vector<std::vector<cv::Point>>{hand.points}, 0, 255,
-                     cv::FILLED);
+    cv::drawContours(hand_px, std::vector<std::vector<cv::Point>>{hand.points}, 0, 255, cv::FILLED);
     EXPECT_EQ(cv::countNonZero(hand_px & want & ~got), 0) << "frame " << f;
   }
 }

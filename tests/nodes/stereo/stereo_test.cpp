@@ -405,7 +405,8 @@ TEST(StereoRectify, NearestMaskEqualsRoundedRemap) {
 // A HandContour of one rectangle (what a previous frame's hand_contour gives the `track` inputs).
 HandContour box_contour(cv::Rect r, cv::Size image) {
   HandContour c;
-  c.points = {r.tl(), {r.x + r.width - 1, r.y}, r.br() - cv::Point(1, 1), {r.x, r.y + r.height - 1}};
+  c.points = {
+      r.tl(), {r.x + r.width - 1, r.y}, r.br() - cv::Point(1, 1), {r.x, r.y + r.height - 1}};
   c.image_size = image;
   return c;
 }
@@ -423,8 +424,9 @@ TEST(StereoRectify, TrackWindowEqualsTheFullRectificationInsideAndZeroOutside) {
   const cv::Size size(640, 480);
   for (const std::string view : {"left", "right"})
     for (const std::string interp : {"linear", "nearest"}) {
-      const std::string yaml = "type: stereo_rectify\nparams: { calibration: rig.yml, view: " +
-                               view + ", interpolation: " + interp + ", track_margin_px: 20 }";
+      const std::string yaml =
+          "type: stereo_rectify\nparams: { calibration: rig.yml, view: " + view +
+          ", interpolation: " + interp + ", track_margin_px: 20 }";
       NodeRunner full(yaml), tracked(yaml);
       full.set_out_dir(d);
       tracked.set_out_dir(d);
