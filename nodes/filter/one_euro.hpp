@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <string>
+
+#include "core/node.hpp"
 
 namespace hf::nodes {
 
@@ -41,5 +44,16 @@ class OneEuro {
   double last_t_ = 0;
   Point x_, dx_;
 };
+
+// The four settings as parameters of a node whose Params has fields named like OneEuroSettings';
+// `unit`: what the speed is measured in ("px", "mm").
+template <class N>
+SpecBuilder<N>& one_euro_params(SpecBuilder<N>& b, const std::string& unit) {
+  using P = typename N::Params;
+  return b.param(&P::min_cutoff, "min_cutoff", "cutoff at rest (Hz)", 0.001, 1000)
+      .param(&P::beta, "beta", "cutoff increase per " + unit + "/s of speed", 0, 100)
+      .param(&P::d_cutoff, "d_cutoff", "cutoff of the speed estimate (Hz)", 0.001, 1000)
+      .param(&P::max_gap_s, "max_gap_s", "restart after a gap this long (s)", 0, 1000);
+}
 
 }  // namespace hf::nodes

@@ -6,15 +6,12 @@
 namespace hf::nodes {
 
 NodeSpec OneEuroFilter::spec() {
-  return SpecBuilder<OneEuroFilter>("one_euro_filter", "fingertip")
-      .summary("One-Euro filter of the fingertip: steady when still, little lag when fast.")
+  SpecBuilder<OneEuroFilter> b("one_euro_filter", "fingertip");
+  b.summary("One-Euro filter of the fingertip: steady when still, little lag when fast.")
       .reference("002_... (ESP32 first-person system), Sec. II-F; Casiez et al., CHI 2012")
       .input<Fingertip>("tip", "the measured fingertip")
-      .output<Fingertip>("tip", "the smoothed fingertip")
-      .param(&Params::min_cutoff, "min_cutoff", "cutoff at rest (Hz)", 0.001, 1000)
-      .param(&Params::beta, "beta", "cutoff increase per px/s of speed", 0, 100)
-      .param(&Params::d_cutoff, "d_cutoff", "cutoff of the speed estimate (Hz)", 0.001, 1000)
-      .param(&Params::max_gap_s, "max_gap_s", "restart after a gap this long (s)", 0, 1000)
+      .output<Fingertip>("tip", "the smoothed fingertip");
+  return one_euro_params(b, "px")
       .example(
           "- id: tip\n  type: one_euro_filter\n  inputs: { tip: tip_raw.tip }\n"
           "  params: { min_cutoff: 1.5, beta: 0.02 }")

@@ -6,17 +6,14 @@
 namespace hf::nodes {
 
 NodeSpec PointsFilter::spec() {
-  return SpecBuilder<PointsFilter>("points_filter", "stereo")
-      .summary(
-          "One-Euro filters of the palm centre, middle tip and thumb tip in 3D: a steady pose "
-          "when the hand is still, little lag when it moves.")
+  SpecBuilder<PointsFilter> b("points_filter", "stereo");
+  b.summary(
+       "One-Euro filters of the palm centre, middle tip and thumb tip in 3D: a steady pose when "
+       "the hand is still, little lag when it moves.")
       .reference("Casiez et al., CHI 2012 (not in Ng, Tan, Wong: their pose is per frame)")
       .input<HandFeatures3D>("points", "the triangulated points (mm)")
-      .output<HandFeatures3D>("points", "the smoothed points")
-      .param(&Params::min_cutoff, "min_cutoff", "cutoff at rest (Hz)", 0.001, 1000)
-      .param(&Params::beta, "beta", "cutoff increase per mm/s of speed", 0, 100)
-      .param(&Params::d_cutoff, "d_cutoff", "cutoff of the speed estimate (Hz)", 0.001, 1000)
-      .param(&Params::max_gap_s, "max_gap_s", "restart after a gap this long (s)", 0, 1000)
+      .output<HandFeatures3D>("points", "the smoothed points");
+  return one_euro_params(b, "mm")
       .param(&Params::bypass, "bypass", "pass the points unchanged (the paper's per-frame pose)")
       .example(
           "- id: smooth\n  type: points_filter\n  inputs: { points: points.points }\n"
