@@ -1,5 +1,7 @@
 #include "nodes/stereo/points_filter.hpp"
 
+#include <cmath>
+
 #include "core/registry.hpp"
 #include "nodes/stereo/stereo_types.hpp"
 
@@ -30,6 +32,15 @@ void PointsFilter::reset() {
 void PointsFilter::process(ProcessContext& ctx) {
   const auto* in = ctx.get<HandFeatures3D>("points");
   if (!in) return;
+  const auto finite = [](const cv::Point3d& q) {
+    return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+  };
+  // A point that is not finite would poison the filters' state: pass the frame as it is and
+  // start again at the next one.
+  if (!finite(in->palm) || !finite(in->middle) || !finite(in->thumb)) {
+    reset();
+    return ctx.emit("points", *in);
+  }
   if (p_.bypass) return ctx.emit("points", *in);
   const double t = ctx.timestamp().media_time_s;
   const OneEuroSettings s{p_.min_cutoff, p_.beta, p_.d_cutoff, p_.max_gap_s};

@@ -4,7 +4,8 @@
 // (nodes/filter/one_euro.hpp; beta per mm/s); disparities pass through unfiltered. Not in the
 // paper (which draws each frame's pose as measured): graphs/ng2014_stereo_ar.yaml puts it
 // between stereo_triangulate and hand_pose; `--set smooth.bypass=true` gives the paper's chain.
-// A frame without points emits nothing; a gap longer than max_gap_s restarts the filters.
+// A frame without points emits nothing; a gap longer than max_gap_s restarts the filters, and so
+// does a frame with a non-finite point (passed on unfiltered).
 //
 // Inputs: points (HandFeatures3D)   Outputs: points (HandFeatures3D, smoothed)
 // Parameters: min_cutoff (Hz), beta (1/mm), d_cutoff (Hz), max_gap_s, bypass

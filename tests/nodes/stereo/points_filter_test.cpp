@@ -72,6 +72,15 @@ TEST(PointsFilter, FollowsMotionBypassesAndRestartsAfterAGap) {
   r.set_media_time(60 / 30.0 + 0.6);
   r.step();  // no points: nothing
   EXPECT_TRUE(r.output("points").empty());
+  // A non-finite point passes unfiltered and restarts the filters at the next measurement.
+  r.set_media_time(60 / 30.0 + 0.63);
+  r.set("points", points_at({std::nan(""), 0, 400}));
+  r.step();
+  EXPECT_TRUE(std::isnan(r.get<HandFeatures3D>("points")->palm.x));
+  r.set_media_time(60 / 30.0 + 0.67);
+  r.set("points", points_at({7, 8, 390}));
+  r.step();
+  EXPECT_EQ(r.get<HandFeatures3D>("points")->palm, cv::Point3d(7, 8, 390));
 }
 
 }  // namespace
