@@ -163,10 +163,16 @@ Ng2014Errors ng2014_frame_errors(const HandFramePose& pose, const synth::GroundT
   e.rotation_deg = std::acos(c) * 180 / CV_PI;
   e.palm_middle_mm = std::abs(pose.palm_middle_mm - cv::norm(X - O));
   const auto corners = nodes::cube_corners(cube_mm);
-  double sum = 0;
-  for (int i = 0; i < 8; ++i)
-    sum += cv::norm(pose.cube2d[i] - nodes::project(P1, R_true * corners[i] + O));
+  double sum = 0, rot = 0, origin = 0;
+  for (int i = 0; i < 8; ++i) {
+    const cv::Point2d truth_px = nodes::project(P1, R_true * corners[i] + O);
+    sum += cv::norm(pose.cube2d[i] - truth_px);
+    rot += cv::norm(nodes::project(P1, pose.R * corners[i] + O) - truth_px);
+    origin += cv::norm(nodes::project(P1, R_true * corners[i] + pose.t) - truth_px);
+  }
   e.cube_px = sum / 8;
+  e.cube_px_rot = rot / 8;
+  e.cube_px_origin = origin / 8;
   e.model_origin_mm = cv::norm(pose.t - to_rect(R1, truth.palm_center3d));
   return e;
 }
@@ -256,17 +262,7 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
           const double dtrue = nodes::project(P1, T3[i]).x - nodes::project(P2, T3[i]).x;
           dump << ',' << dgot[i] - dtrue;
         }
-        // The cube error split: the estimated rotation on the true origin, and the true rotation
-        // on the estimated origin.
-        cv::Matx33d R_true;
-        nodes::hand_axes(R1 * cv::Vec3d(true_palm_centre(truth)), X, A, R_true);
-        double rot_only = 0, origin_only = 0;
-        for (const cv::Vec3d& k : nodes::cube_corners(50)) {
-          const cv::Point2d truth_px = nodes::project(P1, R_true * k + O);
-          rot_only += cv::norm(nodes::project(P1, pose.R * k + O) - truth_px) / 8;
-          origin_only += cv::norm(nodes::project(P1, R_true * k + pose.t) - truth_px) / 8;
-        }
-        dump << ',' << rot_only << ',' << origin_only;
+        dump << ',' << e.cube_px_rot << ',' << e.cube_px_origin;
         dump << '\n';
       }
     }

@@ -13,6 +13,9 @@ namespace hf::eval {
 struct Ng2014Errors {
   bool valid = false;
   double translation_mm = 0, rotation_deg = 0, palm_middle_mm = 0, cube_px = 0;
+  // cube_px split in two: the estimated rotation on the true origin, the true rotation on the
+  // estimated origin (diagnostics: which of the two drives the cube error).
+  double cube_px_rot = 0, cube_px_origin = 0;
   double model_origin_mm = 0;  // |t - palm_center3d| (the synthetic hand-frame origin)
 };
 
