@@ -126,6 +126,15 @@ __attribute__((target("avx2"))) void bilinear_run_avx2(const uint8_t* s, size_t 
 const bool kHasAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
 #endif
 
+// cv::remap (linear, constant border) of the pixels of `roi`, the rest of `out` 0.
+void remap_window(const cv::Mat& in, cv::Mat& out, const cv::Mat& map1, const cv::Mat& map2,
+                  const cv::Rect& roi) {
+  out.create(map1.size(), in.type());
+  cv::Mat dst = out(roi);
+  cv::remap(in, dst, map1(roi), map2(roi), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  if (roi.size() != out.size()) zero_outside(out, roi);
+}
+
 }  // namespace
 
 NodeSpec StereoRectify::spec() {
@@ -219,13 +228,9 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
 #else
   const bool fast = false;
 #endif
+  // Without AVX2 the per-pixel 128-bit code is no faster than cv::remap.
+  if (!fast) return remap_window(in, out, map1_, map2_, roi);
   out.create(size_, CV_8UC3);
-  if (!fast) {  // without AVX2 the per-pixel 128-bit code is no faster than cv::remap
-    cv::Mat dst = out(roi);
-    cv::remap(in, dst, map1_(roi), map2_(roi), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-    if (roi != all) zero_outside(out, roi);
-    return;
-  }
   const cv::Mat src = in.isContinuous() ? in : in.clone();
   const uint8_t* s = src.ptr<uint8_t>();
   const size_t step = size_t(size_.width) * 3;
@@ -296,10 +301,7 @@ void StereoRectify::process(ProcessContext& ctx) {
   } else if (in.type() == CV_8UC3) {
     remap_.apply(in, out, roi);
   } else {
-    out.create(size_, in.type());
-    cv::Mat dst = out(roi);
-    cv::remap(in, dst, map1_(roi), map2_(roi), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-    if (roi != all) zero_outside(out, roi);
+    remap_window(in, out, map1_, map2_, roi);
   }
   ctx.emit("image", std::move(out));
 }
