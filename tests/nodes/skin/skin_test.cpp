@@ -7,6 +7,7 @@
 #include "nodes/skin/convexity.hpp"
 #include "nodes/skin/skin_mask.hpp"
 #include "nodes/stereo/stereo_types.hpp"
+#include "tests/common/contours.hpp"
 
 namespace hf {
 namespace {
@@ -267,12 +268,7 @@ TEST(SkinMask, TrackWindowEqualsTheWholeMaskInsideAndZeroOutside) {
     whole.set("image", img);
     whole.step();
     const cv::Mat want = whole.output("mask").get<cv::Mat>().clone();
-    HandContour hand;
-    hand.image_size = img.size();
-    std::vector<std::vector<cv::Point>> cs;
-    cv::findContours(want, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    for (auto& c : cs)
-      if (c.size() > hand.points.size()) hand.points = c;
+    const HandContour hand = largest_contour(want);
     ASSERT_FALSE(hand.points.empty()) << "frame " << f;
     const cv::Rect win = track_window(&hand, 30, img.size());
     tracked.set("image", img);

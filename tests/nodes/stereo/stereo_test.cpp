@@ -13,6 +13,7 @@
 #include "nodes/stereo/stereo_triangulate.hpp"
 #include "nodes/stereo/stereo_types.hpp"
 #include "nodes/synth/stereo_rig.hpp"
+#include "tests/common/contours.hpp"
 
 namespace hf {
 namespace {
@@ -46,21 +47,11 @@ DrawnHand draw_hand(bool mirror = false) {
   return h;
 }
 
-HandContour contour_of(const cv::Mat& mask) {
-  std::vector<std::vector<cv::Point>> cs;
-  cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  HandContour c;
-  for (auto& x : cs)
-    if (x.size() > c.points.size()) c.points = x;
-  c.image_size = mask.size();
-  return c;
-}
-
 TEST(HandFeatures, DrawnHandTipsDefectsPalmAndLabels) {
   for (bool mirror : {false, true}) {
     const DrawnHand h = draw_hand(mirror);
     NodeRunner r("type: hand_features\nparams: { defect_depth_px: 20 }");
-    r.set("contour", contour_of(h.mask));
+    r.set("contour", largest_contour(h.mask));
     r.step();
     const auto* f = r.get<HandFeatures2D>("features");
     ASSERT_NE(f, nullptr);
@@ -87,7 +78,7 @@ TEST(HandFeatures, DrawnHandTipsDefectsPalmAndLabels) {
 // hand_features given the contour's hull (as hand_contour hands it on) = computing it itself.
 TEST(HandFeatures, PrecomputedHullGivesTheSameFeatures) {
   for (bool mirror : {false, true}) {
-    const std::vector<cv::Point> c = contour_of(draw_hand(mirror).mask).points;
+    const std::vector<cv::Point> c = largest_contour(draw_hand(mirror).mask).points;
     const nodes::Convexity cx = nodes::convexity(c, 20);
     nodes::HandFeaturesParams p;
     p.notch_fill_px = 20;
@@ -106,7 +97,7 @@ TEST(HandFeatures, PrecomputedHullGivesTheSameFeatures) {
 TEST(HandFeatures, ApexTipsAreTheFingerEnds) {
   for (bool mirror : {false, true}) {
     const DrawnHand h = draw_hand(mirror);
-    const HandContour c = contour_of(h.mask);
+    const HandContour c = largest_contour(h.mask);
     nodes::HandFeaturesParams apex, mean;
     mean.tip = "hull_mean";
     const HandFeatures2D fa = nodes::extract_hand_features(c.points, apex, c.image_size);
@@ -135,7 +126,7 @@ TEST(HandFeatures, PalmCentreIgnoresAThickArm) {
   cv::minMaxLoc(dist, nullptr, nullptr, nullptr, &global);
   ASSERT_GT(global.y, 380);  // the construction does what the test needs
   const HandFeatures2D f =
-      nodes::extract_hand_features(contour_of(h.mask).points, {}, h.mask.size());
+      nodes::extract_hand_features(largest_contour(h.mask).points, {}, h.mask.size());
   EXPECT_LT(f.palm.y, 370);
   EXPECT_TRUE(f.palm_box.contains(cv::Point(f.palm)));
 }
@@ -216,7 +207,7 @@ TEST(HandFeatures, PalmCentreEqualsTheWholeContoursTransform) {
   cv::rectangle(disk, cv::Point(336, 60), cv::Point(340, 236), 0, cv::FILLED);
   masks.push_back(disk);
   for (size_t i = 0; i < masks.size(); ++i) {
-    const std::vector<cv::Point> c = contour_of(masks[i]).points;
+    const std::vector<cv::Point> c = largest_contour(masks[i]).points;
     const HandFeatures2D f = nodes::extract_hand_features(c, {}, masks[i].size());
     ASSERT_GE(f.defects.size(), 2u) << i;
     cv::Mat fill = cv::Mat::zeros(masks[i].size(), CV_8UC1), dist;
@@ -246,19 +237,19 @@ TEST(HandFeatures, NotchFillUndoesAShallowPalmNotch) {
   cv::Mat notched = clean.clone();
   cv::circle(notched, {240, 240}, 12, 0, cv::FILLED);
   nodes::HandFeaturesParams p;
-  const HandFeatures2D ref = nodes::extract_hand_features(contour_of(clean).points, p, {});
-  const HandFeatures2D bad = nodes::extract_hand_features(contour_of(notched).points, p, {});
+  const HandFeatures2D ref = nodes::extract_hand_features(largest_contour(clean).points, p, {});
+  const HandFeatures2D bad = nodes::extract_hand_features(largest_contour(notched).points, p, {});
   p.notch_fill_px = 20;
-  const HandFeatures2D fixed = nodes::extract_hand_features(contour_of(notched).points, p, {});
+  const HandFeatures2D fixed = nodes::extract_hand_features(largest_contour(notched).points, p, {});
   ASSERT_GT(bad.palm.x - ref.palm.x, 3.0) << "the notch must push the plain palm centre away";
   EXPECT_LT(cv::norm(fixed.palm - ref.palm), 1.0) << fixed.palm << " vs " << ref.palm;
   EXPECT_NEAR(fixed.palm_radius, ref.palm_radius, 1.5);
   // Finger gaps are deeper than notch_fill_px: the drawn hand's features do not change.
   const DrawnHand h = draw_hand();
   const HandFeatures2D a =
-      nodes::extract_hand_features(contour_of(h.mask).points, {}, h.mask.size());
+      nodes::extract_hand_features(largest_contour(h.mask).points, {}, h.mask.size());
   const HandFeatures2D b =
-      nodes::extract_hand_features(contour_of(h.mask).points, p, h.mask.size());
+      nodes::extract_hand_features(largest_contour(h.mask).points, p, h.mask.size());
   EXPECT_EQ(a.defects.size(), b.defects.size());
   EXPECT_EQ(a.tips.size(), b.tips.size());
   EXPECT_LT(cv::norm(a.palm - b.palm), 1.5);
@@ -279,7 +270,7 @@ TEST(HandFeatures, ClosedFingersGiveTheMiddleTipOnly) {
     cv::circle(mask, end, static_cast<int>(w), 255, cv::FILLED);
   }
   const cv::Point2f middle_tip(308, palm.y - 175);
-  const HandContour c = contour_of(mask);
+  const HandContour c = largest_contour(mask);
   nodes::HandFeaturesParams p;
   const HandFeatures2D f = nodes::extract_hand_features(c.points, p, c.image_size);
   EXPECT_LT(f.thumb, 0);
