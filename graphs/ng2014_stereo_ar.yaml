@@ -32,7 +32,12 @@
 # skin missed at the palm-wrist junction otherwise pulls the centre towards the fingers (0 = the
 # paper's plain transform).
 # Disparities are refined by patch correlation (points.refine_px: 6; 0 = the paper's feature
-# disparities only). Scenes where a face is larger than the hand: hand_contour select:
+# disparities only), the palm's patch in Cr (points.palm_channel: cr): in grey the skin's specular
+# highlights, which move between the views, put the palm 0.44 px of disparity (~1.9 mm) too far
+# and tilt the hand by ~1.5 deg about its across axis. Eval on seed 1 (grey -> cr): translation
+# 2.96 -> 2.44 mm, rotation 2.66 -> 2.05 deg, cube 3.63 -> 3.79 px (the grey depth error had
+# partly cancelled the palm centre's image error in the cube's corners); seed 4: 3.23 -> 2.74 mm,
+# 1.80 -> 1.52 deg, 4.86 -> 4.53 px; seed 3: 5.11 -> 4.33 mm, 3.05 -> 2.68 deg, 7.97 -> 7.27 px. Scenes where a face is larger than the hand: hand_contour select:
 # finger_defects (see nodes/skin/hand_contour.hpp).
 # Variant: graphs/ng2014_stereo_ar.dataset.yaml (this chain on pre-rendered, preloaded input, for
 # throughput runs).
@@ -77,7 +82,7 @@ nodes:
     type: stereo_triangulate
     inputs: { left: features_left.features, right: features_right.features,
               left_image: rect_left.image, right_image: rect_right.image }
-    params: { calibration: stereo_rig.yml, refine_px: 6 }
+    params: { calibration: stereo_rig.yml, refine_px: 6, palm_channel: cr }
   # One-Euro filters of the three 3D points (not in the paper; --set smooth.bypass=true for its
   # per-frame pose). min_cutoff/beta chosen on palm_pose seed 4 (cube 5.8 -> 5.0 px), then
   # checked on the evaluated seed 1 (3.73 -> 3.63 px).

@@ -29,7 +29,8 @@
 // errors of the palm centre, middle tip and thumb tip in both rectified views (px, against the
 // true points projected with P1/P2), the disparity errors of the three points (px), and the cube
 // error split in two (cube_px_rot: the estimated rotation on the true origin; cube_px_origin: the
-// true rotation on the estimated origin), so one can see which feature drives the errors. The
+// true rotation on the estimated origin) and the rotation error's components about the hand's
+// axes (rot_x/y/z_deg, see Ng2014Errors), so one can see which feature drives the errors. The
 // graph needs the nodes features_left, features_right and points then.
 #include "nodes/eval/ng2014_eval.hpp"
 
@@ -40,6 +41,7 @@
 #include <ostream>
 
 #include <limits>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
@@ -161,6 +163,9 @@ Ng2014Errors ng2014_frame_errors(const HandFramePose& pose, const synth::GroundT
   const cv::Matx33d d = R_true.t() * pose.R;
   const double c = std::clamp((cv::trace(d) - 1) / 2, -1.0, 1.0);
   e.rotation_deg = std::acos(c) * 180 / CV_PI;
+  cv::Vec3d rv;
+  cv::Rodrigues(d, rv);
+  e.rotation_vec_deg = rv * (180 / CV_PI);
   e.palm_middle_mm = std::abs(pose.palm_middle_mm - cv::norm(X - O));
   const auto corners = nodes::cube_corners(cube_mm);
   double sum = 0, rot = 0, origin = 0;
@@ -204,7 +209,7 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
     dump << "frame,z_true,t_err,dx,dy,dz,rot_deg,palm_middle,cube_px,"
             "palmL_dx,palmL_dy,palmR_dx,palmR_dy,midL_dx,midL_dy,midR_dx,midR_dy,"
             "thL_dx,thL_dy,thR_dx,thR_dy,disp_palm_err,disp_mid_err,disp_th_err,cube_px_rot,"
-            "cube_px_origin\n";
+            "cube_px_origin,rot_x_deg,rot_y_deg,rot_z_deg\n";
   }
 
   Metrics m;
@@ -263,6 +268,7 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
           dump << ',' << dgot[i] - dtrue;
         }
         dump << ',' << e.cube_px_rot << ',' << e.cube_px_origin;
+        for (int i = 0; i < 3; ++i) dump << ',' << e.rotation_vec_deg[i];
         dump << '\n';
       }
     }

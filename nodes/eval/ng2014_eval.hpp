@@ -16,6 +16,10 @@ struct Ng2014Errors {
   // cube_px split in two: the estimated rotation on the true origin, the true rotation on the
   // estimated origin (diagnostics: which of the two drives the cube error).
   double cube_px_rot = 0, cube_px_origin = 0;
+  // The rotation error R_true^T R as a rotation vector in the true hand frame (degrees): x about
+  // the palm-to-middle-tip axis (roll: the thumb's side), y about the palm's across axis (pitch:
+  // the tips' depth against the palm's), z about the palm normal (in the image plane).
+  cv::Vec3d rotation_vec_deg;
   double model_origin_mm = 0;  // |t - palm_center3d| (the synthetic hand-frame origin)
 };
 

@@ -34,6 +34,10 @@ NodeSpec StereoTriangulate::spec() {
       .param(&Params::patch_px, "patch_px", "correlation patch size (odd)", 3, 101)
       .param(&Params::inset_ratio, "inset_ratio",
              "fingertip patches move this many palm radii towards the palm", 0, 5)
+      .choice(&Params::palm_channel, "palm_channel",
+              "channel the palm patch is correlated in: grey, or cr (chroma: steadier under "
+              "specular highlights; needs the colour views)",
+              {"grey", "cr"})
       .parallel()
       .example(
           "- id: points\n  type: stereo_triangulate\n  inputs: { left: "
@@ -48,7 +52,7 @@ cv::Point3d reproject_eq2(const cv::Matx44d& Q, cv::Point2d left, double dispari
 }
 
 double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p, double d0,
-                        int range, int patch) {
+                        int range, int patch, PatchChannel channel) {
   const int h = patch / 2;
   const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
   const int xr0 = static_cast<int>(std::lround(p.x - d0)) - range;  // search start, right image
@@ -56,11 +60,18 @@ double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p
   const cv::Rect strip(xr0 - h, y - h, 2 * range + 2 * h + 1, 2 * h + 1);
   const cv::Rect lb(0, 0, left.cols, left.rows), rb(0, 0, right.cols, right.rows);
   if ((tpl & lb) != tpl || (strip & rb) != strip) return d0;
-  // Colour views: grey of just the patch and the strip (the same pixels as a whole conversion).
-  const auto grey = [](const cv::Mat& m, cv::Rect r) {
+  // Colour views: grey (or Cr) of just the patch and the strip (the same pixels as a whole
+  // conversion).
+  const auto grey = [channel](const cv::Mat& m, cv::Rect r) {
     if (m.type() != CV_8UC3) return m(r);
     cv::Mat g;
-    cv::cvtColor(m(r), g, cv::COLOR_BGR2GRAY);
+    if (channel == PatchChannel::cr) {
+      cv::Mat ycrcb;
+      cv::cvtColor(m(r), ycrcb, cv::COLOR_BGR2YCrCb);
+      cv::extractChannel(ycrcb, g, 1);
+    } else {
+      cv::cvtColor(m(r), g, cv::COLOR_BGR2GRAY);
+    }
     return g;
   };
   cv::Mat score;
@@ -82,6 +93,23 @@ double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p
   return x - xr;
 }
 
+namespace {
+
+// The rows the refinement patches of the three features use (their rows +- half a patch and a
+// margin), clipped to the image.
+cv::Range patch_rows(const cv::Point2d (&pts)[3], int patch_px, int image_rows) {
+  double y0 = 1e9, y1 = -1e9;
+  for (const auto& q : pts) {
+    y0 = std::min(y0, q.y);
+    y1 = std::max(y1, q.y);
+  }
+  const int h = patch_px / 2 + 2;
+  const int r0 = std::max(0, static_cast<int>(std::floor(y0)) - h);
+  return {r0, std::max(r0, std::min(image_rows, static_cast<int>(std::ceil(y1)) + h + 1))};
+}
+
+}  // namespace
+
 void StereoTriangulate::open(const NodeEnv& env) {
   const synth::StereoRig rig = load_calibration(p_.calibration, env);
   cv::Mat q;
@@ -101,9 +129,11 @@ void StereoTriangulate::process(ProcessContext& ctx) {
   const cv::Mat* ri = ctx.get<cv::Mat>("right_image");
   const cv::Mat* raw = ri ? nullptr : ctx.get<cv::Mat>("right_raw");
   // The images the patches are correlated in: the colour views as they are (refine_disparity
-  // converts the patch and the strip to grey), or, with right_raw, grey bands of rows (the
-  // features' rows +- the patch), the right one rectified here.
+  // converts the patch and the strip to grey or Cr), or, with right_raw, bands of rows (the
+  // features' rows +- the patch), the right one rectified here: grey, or colour when the palm
+  // patch is correlated in Cr.
   cv::Mat lg, rg;
+  const bool palm_cr = p_.palm_channel == "cr";
   if (p_.refine_px > 0 && li && (ri || raw)) {
     check_mat(*li, CV_8UC3, "input 'left_image'");
     check_mat(ri ? *ri : *raw, CV_8UC3, ri ? "input 'right_image'" : "input 'right_raw'");
@@ -118,19 +148,20 @@ void StereoTriangulate::process(ProcessContext& ctx) {
     if (ri) {
       lg = *li;
       rg = *ri;
+    } else if (palm_cr) {  // colour bands: refine_disparity converts each patch to its channel
+      lg = cv::Mat::zeros(li->size(), CV_8UC3);
+      rg = cv::Mat::zeros(li->size(), CV_8UC3);
+      const cv::Range rows = patch_rows(pl, p_.patch_px, li->rows);
+      if (rows.size() > 0) {
+        (*li)(rows, cv::Range::all()).copyTo(lg(rows, cv::Range::all()));
+        cv::remap(*raw, rg(rows, cv::Range::all()), right_map1_.rowRange(rows),
+                  right_map2_.rowRange(rows), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+      }
     } else {
       lg = cv::Mat::zeros(li->size(), CV_8UC1);
       rg = cv::Mat::zeros(li->size(), CV_8UC1);
-      double y0 = 1e9, y1 = -1e9;
-      for (const auto& q : pl) {
-        y0 = std::min(y0, q.y);
-        y1 = std::max(y1, q.y);
-      }
-      const int h = p_.patch_px / 2 + 2;
-      const int r0 = std::max(0, static_cast<int>(std::floor(y0)) - h);
-      const int r1 = std::min(li->rows, static_cast<int>(std::ceil(y1)) + h + 1);
-      if (r1 > r0) {  // rectify just these rows: remap is per output pixel, so the band is exact
-        const cv::Range rows(r0, r1);
+      const cv::Range rows = patch_rows(pl, p_.patch_px, li->rows);
+      if (rows.size() > 0) {
         cv::cvtColor((*li)(rows, cv::Range::all()), lg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
         cv::Mat band;
         cv::remap(*raw, band, right_map1_.rowRange(rows), right_map2_.rowRange(rows),
@@ -151,7 +182,8 @@ void StereoTriangulate::process(ProcessContext& ctx) {
         const double len = cv::norm(to_palm);
         if (len > 0) q += to_palm * (p_.inset_ratio * l->palm_radius / len);
       }
-      disp[i] = refine_disparity(lg, rg, q, disp[i], p_.refine_px, p_.patch_px);
+      disp[i] = refine_disparity(lg, rg, q, disp[i], p_.refine_px, p_.patch_px,
+                                 i == 0 && palm_cr ? PatchChannel::cr : PatchChannel::grey);
       if (disp[i] <= 0) return;
     }
     out[i] = reproject_eq2(Q_, pl[i], disp[i]);

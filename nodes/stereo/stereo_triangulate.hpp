@@ -15,6 +15,11 @@
 // grey image along the same row of the right image, within +-refine_px of the feature disparity
 // (sub-pixel by a parabola through the peak). Fingertip patches are moved inset_ratio palm radii
 // towards the palm centre so they lie on the finger, not on the background behind its tip.
+// palm_channel: cr correlates the palm patch in the Cr (chroma) channel instead of grey. The skin's
+// specular highlights move between the two views (a highlight on a convex surface is a virtual
+// image behind it), and a grey-level match follows them: on synthetic_stereo's palm_pose the grey
+// palm disparity is 0.44 px short (~1.9 mm too far), in Cr 0.08 px; the fingertip patches stay
+// grey (their Cr has too little texture: rotation error 2.7 -> 3.3 deg when they use it too).
 // right_raw (instead of right_image): the raw (distorted) right view; only the band of rows the
 // patches use is rectified, with the calibration's maps (the same pixels as stereo_rectify's), so
 // a graph that thresholds the right view's skin before rectifying (stereo_rectify interpolation:
@@ -24,7 +29,7 @@
 //   right_raw (Mat 8UC3 raw right view, optional)
 // Outputs: points (HandFeatures3D)
 // Parameters: calibration, max_row_diff_px, min_hand_mm, max_hand_mm, refine_px, patch_px,
-//   inset_ratio
+//   inset_ratio, palm_channel
 //
 //   - id: points
 //     type: stereo_triangulate
@@ -47,13 +52,18 @@ struct StereoTriangulateParams {
   int refine_px = 0;
   int patch_px = 15;
   double inset_ratio = 0.25;
+  std::string palm_channel = "grey";
 };
+
+// The image channel a refinement patch is correlated in.
+enum class PatchChannel { grey, cr };
 
 // The disparity of left point `p` refined by NCC along its row of `right` within +-range of `d0`;
 // d0 when the patch leaves an image or the correlation is flat. The images are grey (8UC1) or BGR
-// (8UC3: only the patch and the search strip are converted to grey).
+// (8UC3: only the patch and the search strip are converted, to grey or to Cr by `channel`; an
+// 8UC1 pair is correlated as it is).
 double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p, double d0,
-                        int range, int patch);
+                        int range, int patch, PatchChannel channel = PatchChannel::grey);
 
 // Eq. (2).
 cv::Point3d reproject_eq2(const cv::Matx44d& Q, cv::Point2d left, double disparity);

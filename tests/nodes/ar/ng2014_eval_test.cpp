@@ -6,8 +6,10 @@
 #include <fstream>
 #include <string>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "nodes/ar/hand_pose.hpp"
 #include "nodes/eval/ng2014_eval.hpp"
 #include "nodes/synth/hand_model.hpp"
 
@@ -62,6 +64,38 @@ TEST(Ng2014Eval, TruePalmCentreIsTheInscribedCircleCentre) {
   EXPECT_LT(mid[2] - o.z, 13 * 1.1 + 0.5);
 }
 
+// A pose off the true hand frame by a known rotation about the hand's own x axis (palm to middle
+// tip): rotation_vec_deg is that rotation, about x only, and the rotation error its angle.
+TEST(Ng2014Eval, RotationErrorSplitsIntoTheHandAxes) {
+  const synth::HandModel model;
+  synth::GroundTruth t;
+  t.pose.R = cv::Matx33d(1, 0, 0, 0, -1, 0, 0, 0, -1);
+  t.pose.t = {10, 20, 400};
+  t.hand_scale = 1.0;
+  t.angles = synth::open_hand();
+  const synth::HandSkeleton sk = model.skeleton(t.angles, t.pose, t.hand_scale);
+  for (int f = 0; f < synth::kFingers; ++f) t.fingers[f].joints3d = sk.joints[f];
+  const cv::Vec3d O(true_palm_centre(t)), X(sk.joints[2][3]), A(sk.joints[0][3]);
+  cv::Matx33d R_true;
+  ASSERT_TRUE(nodes::hand_axes(O, X, A, R_true));
+  for (const int axis : {0, 1, 2}) {
+    cv::Vec3d rv(0, 0, 0);
+    rv[axis] = 4 * CV_PI / 180;  // 4 degrees about the hand's axis
+    cv::Matx33d Rk;
+    cv::Rodrigues(rv, Rk);
+    HandFramePose pose;
+    pose.R = R_true * Rk;
+    pose.t = O;
+    const cv::Matx34d P1(500, 0, 320, 0, 0, 500, 240, 0, 0, 0, 1, 0);
+    const Ng2014Errors e = ng2014_frame_errors(pose, t, cv::Matx33d::eye(), P1, 50);
+    ASSERT_TRUE(e.valid);
+    EXPECT_NEAR(e.rotation_deg, 4, 1e-6) << axis;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(e.rotation_vec_deg[i], i == axis ? 4 : 0, 1e-6) << axis << ' ' << i;
+    EXPECT_NEAR(e.translation_mm, 0, 1e-9);
+  }
+}
+
 // The whole graph on short sequences (quick): conservative bounds, well above the issue's
 // targets, which the full evaluation reports against.
 TEST(Ng2014Eval, QuickRunOnSyntheticStereo) {
@@ -82,9 +116,11 @@ TEST(Ng2014Eval, QuickRunOnSyntheticStereo) {
     std::string line;
     std::getline(in, line);
     EXPECT_EQ(line.rfind("frame,z_true,t_err,", 0), 0u) << line;
-    EXPECT_NE(line.find(",cube_px_rot,cube_px_origin"), std::string::npos) << line;
+    EXPECT_NE(line.find(",cube_px_rot,cube_px_origin,rot_x_deg,rot_y_deg,rot_z_deg"),
+              std::string::npos)
+        << line;
     const auto columns = std::count(line.begin(), line.end(), ',');
-    EXPECT_EQ(columns, 25);
+    EXPECT_EQ(columns, 28);
     int lines = 0;
     while (std::getline(in, line)) {
       ++lines;

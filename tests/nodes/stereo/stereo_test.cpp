@@ -530,6 +530,45 @@ TEST(StereoTriangulate, KnownDisparityGivesKnownPoint) {
   EXPECT_TRUE(r.output("points").empty());
 }
 
+// palm_channel: cr. A view pair whose grey-level texture and chroma texture move by different
+// disparities (as a specular highlight and the skin under it): grey correlation follows the
+// first, Cr the second.
+TEST(StereoTriangulate, CrPatchFollowsTheChromaTextureNotTheGreyLevels) {
+  const auto texture = [](uint64_t seed) {
+    cv::Mat t(200, 300, CV_32F);
+    cv::RNG(seed).fill(t, cv::RNG::UNIFORM, -1.0, 1.0);
+    cv::GaussianBlur(t, t, {7, 7}, 2.0);
+    return t;
+  };
+  const cv::Mat lum = texture(21), chroma = texture(22);
+  const auto shifted = [](const cv::Mat& t, double d) {
+    const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, -d, 0, 1, 0);
+    cv::Mat out;
+    cv::warpAffine(t, out, M, t.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    return out;
+  };
+  // Neutral luma (the same on B, G, R: Cr unchanged) plus R - Y varied at constant luma (G
+  // compensates R: grey unchanged up to rounding).
+  const auto compose = [](const cv::Mat& l, const cv::Mat& c) {
+    cv::Mat bgr(l.size(), CV_8UC3);
+    for (int y = 0; y < l.rows; ++y)
+      for (int x = 0; x < l.cols; ++x) {
+        const float n = 60 * l.at<float>(y, x), r = 40 * c.at<float>(y, x);
+        bgr.at<cv::Vec3b>(y, x) = {cv::saturate_cast<uint8_t>(110 + n),
+                                   cv::saturate_cast<uint8_t>(120 + n - r * 0.299f / 0.587f),
+                                   cv::saturate_cast<uint8_t>(150 + n + r)};
+      }
+    return bgr;
+  };
+  const double d_lum = 36.0, d_chroma = 39.0;
+  const cv::Mat left = compose(lum, chroma);
+  const cv::Mat right = compose(shifted(lum, d_lum), shifted(chroma, d_chroma));
+  const cv::Point2d p(150, 100);
+  EXPECT_NEAR(nodes::refine_disparity(left, right, p, 37, 6, 15), d_lum, 0.3);
+  EXPECT_NEAR(nodes::refine_disparity(left, right, p, 37, 6, 15, nodes::PatchChannel::cr),
+              d_chroma, 0.3);
+}
+
 TEST(StereoTriangulate, PatchRefinementRecoversAKnownShift) {
   cv::Mat left(200, 300, CV_8UC1);
   cv::RNG(11).fill(left, cv::RNG::UNIFORM, 0, 256);
@@ -574,37 +613,49 @@ TEST(StereoTriangulate, RawRightViewEqualsRectifiedRightImage) {
   cv::remap(raw_l, rect_l, m1, m2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
   cv::initUndistortRectifyMap(rig.M2, rig.D2, rig.R2, rig.P2, rig.size, CV_16SC2, m1, m2);
   cv::remap(raw_r, rect_r, m1, m2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  // Feature positions on textured image areas: the refinement then moves them.
-  const HandFeatures2D l = features_at({300, 250}, {310, 150}, {380, 260});
-  const HandFeatures2D r = features_at({270, 251}, {281, 150}, {349, 259});
+  // Both palm channels: grey bands, or colour bands for the Cr palm patch.
+  for (const std::string channel : {"grey", "cr"}) {
+    // Feature positions on textured image areas: the refinement then moves them (the Cr palm
+    // patch on coloured book spines, where Cr has texture too).
+    const cv::Point2d palm = channel == "cr" ? cv::Point2d(450, 150) : cv::Point2d(300, 250);
+    const HandFeatures2D l = features_at(palm, {310, 150}, {380, 260});
+    const HandFeatures2D r = features_at(palm + cv::Point2d(-30, 1), {281, 150}, {349, 259});
+    const std::string cfg =
+        "type: stereo_triangulate\nparams: { calibration: rig.yml, refine_px: 6, min_hand_mm: 0, "
+        "max_hand_mm: 10000, palm_channel: " +
+        channel + " }";
+    NodeRunner a(cfg), b(cfg);
+    a.set_out_dir(d);
+    b.set_out_dir(d);
+    a.set("left", l);
+    a.set("right", r);
+    a.set("left_image", rect_l);
+    a.set("right_image", rect_r);
+    a.step();
+    b.set("left", l);
+    b.set("right", r);
+    b.set("left_image", rect_l);
+    b.set("right_raw", raw_r);
+    b.step();
+    const auto* pa = a.get<HandFeatures3D>("points");
+    const auto* pb = b.get<HandFeatures3D>("points");
+    ASSERT_NE(pa, nullptr) << channel;
+    ASSERT_NE(pb, nullptr) << channel;
+    EXPECT_EQ(pa->disparity_palm, pb->disparity_palm) << channel;
+    EXPECT_EQ(pa->disparity_middle, pb->disparity_middle) << channel;
+    EXPECT_EQ(pa->disparity_thumb, pb->disparity_thumb) << channel;
+    EXPECT_EQ(cv::norm(pa->palm - pb->palm), 0) << channel;
+    // The refinement did run (moved the palm's disparity off the features' own), so the rows
+    // mattered.
+    EXPECT_NE(pa->disparity_palm, 30) << channel;
+  }
   const std::string cfg =
       "type: stereo_triangulate\nparams: { calibration: rig.yml, refine_px: 6, min_hand_mm: 0, "
       "max_hand_mm: 10000 }";
-  NodeRunner a(cfg), b(cfg);
-  a.set_out_dir(d);
+  NodeRunner b(cfg);
   b.set_out_dir(d);
-  a.set("left", l);
-  a.set("right", r);
-  a.set("left_image", rect_l);
-  a.set("right_image", rect_r);
-  a.step();
-  b.set("left", l);
-  b.set("right", r);
-  b.set("left_image", rect_l);
-  b.set("right_raw", raw_r);
-  b.step();
-  const auto* pa = a.get<HandFeatures3D>("points");
-  const auto* pb = b.get<HandFeatures3D>("points");
-  ASSERT_NE(pa, nullptr);
-  ASSERT_NE(pb, nullptr);
-  EXPECT_EQ(pa->disparity_palm, pb->disparity_palm);
-  EXPECT_EQ(pa->disparity_middle, pb->disparity_middle);
-  EXPECT_EQ(pa->disparity_thumb, pb->disparity_thumb);
-  EXPECT_EQ(cv::norm(pa->palm - pb->palm), 0);
-  // The refinement did run (moved some disparity off the features' own), so the rows mattered.
-  EXPECT_TRUE(pa->disparity_palm != 30 || pa->disparity_middle != 29 || pa->disparity_thumb != 31);
-  b.set("left", l);
-  b.set("right", r);
+  b.set("left", features_at({300, 250}, {310, 150}, {380, 260}));
+  b.set("right", features_at({270, 251}, {281, 150}, {349, 259}));
   b.set("left_image", rect_l);
   b.set("right_raw", cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(0)));
   EXPECT_THROW(b.step(), RuntimeError);
