@@ -565,8 +565,8 @@ TEST(StereoTriangulate, CrPatchFollowsTheChromaTextureNotTheGreyLevels) {
   const cv::Mat right = compose(shifted(lum, d_lum), shifted(chroma, d_chroma));
   const cv::Point2d p(150, 100);
   EXPECT_NEAR(nodes::refine_disparity(left, right, p, 37, 6, 15), d_lum, 0.3);
-  EXPECT_NEAR(nodes::refine_disparity(left, right, p, 37, 6, 15, nodes::PatchChannel::cr),
-              d_chroma, 0.3);
+  EXPECT_NEAR(nodes::refine_disparity(left, right, p, 37, 6, 15, nodes::PatchChannel::cr), d_chroma,
+              0.3);
 }
 
 TEST(StereoTriangulate, PatchRefinementRecoversAKnownShift) {
