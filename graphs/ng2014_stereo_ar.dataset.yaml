@@ -51,7 +51,8 @@ nodes:
     type: stereo_triangulate
     inputs: { left: features_left.features, right: features_right.features,
               left_image: rect_left.image, right_image: rect_right.image }
-    params: { calibration: out/ng2014_palm_pose/calibration.yml, refine_px: 6, palm_channel: cr }
+    params: { calibration: out/ng2014_palm_pose/calibration.yml, refine_px: 6, palm_channel: cr,
+              image_point: mean }
   # One-Euro filters of the three 3D points (not in the paper; --set smooth.bypass=true for its
   # per-frame pose). min_cutoff/beta chosen on palm_pose seed 4 (cube 5.8 -> 5.0 px), then
   # checked on the evaluated seed 1 (3.73 -> 3.63 px).

@@ -37,7 +37,13 @@
 # and tilt the hand by ~1.5 deg about its across axis. Eval on seed 1 (grey -> cr): translation
 # 2.96 -> 2.44 mm, rotation 2.66 -> 2.05 deg, cube 3.63 -> 3.79 px (the grey depth error had
 # partly cancelled the palm centre's image error in the cube's corners); seed 4: 3.23 -> 2.74 mm,
-# 1.80 -> 1.52 deg, 4.86 -> 4.53 px; seed 3: 5.11 -> 4.33 mm, 3.05 -> 2.68 deg, 7.97 -> 7.27 px. Scenes where a face is larger than the hand: hand_contour select:
+# 1.80 -> 1.52 deg, 4.86 -> 4.53 px; seed 3: 5.11 -> 4.33 mm, 3.05 -> 2.68 deg, 7.97 -> 7.27 px.
+# Each feature's 3D point is reprojected from the mean of the two views' features (points.image_point:
+# mean; left = the paper's left-view feature): the views' contours are segmented apart and their
+# errors partly average out. Eval (left -> mean): cube seed 1 3.79 -> 3.91 px (both views' palm
+# centres err the same way there), seed 4 4.53 -> 2.98, seed 3 7.27 -> 6.82; translation seed 1
+# 2.44 -> 2.55 mm, seed 4 2.74 -> 1.92; rotation 2.05 -> 2.02, 1.52 -> 1.41 deg. `handflow eval`
+# reports seeds 3 and 4 beside the default scene (*_seed3, *_seed4). Scenes where a face is larger than the hand: hand_contour select:
 # finger_defects (see nodes/skin/hand_contour.hpp).
 # Variant: graphs/ng2014_stereo_ar.dataset.yaml (this chain on pre-rendered, preloaded input, for
 # throughput runs).
@@ -82,7 +88,8 @@ nodes:
     type: stereo_triangulate
     inputs: { left: features_left.features, right: features_right.features,
               left_image: rect_left.image, right_image: rect_right.image }
-    params: { calibration: stereo_rig.yml, refine_px: 6, palm_channel: cr }
+    params: { calibration: stereo_rig.yml, refine_px: 6, palm_channel: cr,
+              image_point: mean }
   # One-Euro filters of the three 3D points (not in the paper; --set smooth.bypass=true for its
   # per-frame pose). min_cutoff/beta chosen on palm_pose seed 4 (cube 5.8 -> 5.0 px), then
   # checked on the evaluated seed 1 (3.73 -> 3.63 px).

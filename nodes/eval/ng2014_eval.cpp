@@ -24,6 +24,9 @@
 //   palm_to_model_origin_mm.median     |t - palm_center3d| (reported only)
 //   detection_rate.palm_pose           frames with a pose / frames with a hand (reported only)
 //   false_hand_rate.no_hand / .distractors  frames with a pose / frames (no hand in the scene)
+//   *_seed3, *_seed4                   translation, rotation, cube and detection on palm_pose in
+//   two
+//                                      other scenes (camera.seed; reported only, not in --quick)
 // Diagnostics: with the environment variable HF_NG2014_DUMP=FILE the palm_pose frames with a pose
 // are written to FILE as CSV: the pose errors (translation components dx dy dz in mm), the 2D
 // errors of the palm centre, middle tip and thumb tip in both rectified views (px, against the
@@ -38,6 +41,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <ostream>
 
 #include <limits>
@@ -182,6 +186,43 @@ Ng2014Errors ng2014_frame_errors(const HandFramePose& pose, const synth::GroundT
   return e;
 }
 
+namespace {
+
+using Frame = Collected::value_type;
+
+// The per-frame errors of the palm_pose frames with a hand and a pose.
+struct PoseErrors {
+  std::vector<double> t, r, d, c, o;  // translation, rotation, palm-middle, cube, model origin
+  int present = 0, found = 0;         // frames with a hand; of them, frames with a pose
+};
+
+void collect_pose_errors(
+    const Collected& frames, const cv::Matx33d& R1, const cv::Matx34d& P1, PoseErrors& pe,
+    const std::function<void(const Frame&, const synth::GroundTruth&, const HandFramePose&,
+                             const Ng2014Errors&)>& per_frame) {
+  for (const auto& f : frames) {
+    const auto t = f.find("camera.truth");
+    if (t == f.end() || !t->second.holds<synth::GroundTruth>()) continue;
+    const auto& truth = t->second.get<synth::GroundTruth>();
+    if (!truth.hand_present) continue;
+    ++pe.present;
+    const auto p = f.find("pose.pose");
+    if (p == f.end() || !p->second.holds<HandFramePose>()) continue;
+    ++pe.found;
+    const auto& pose = p->second.get<HandFramePose>();
+    const Ng2014Errors e = ng2014_frame_errors(pose, truth, R1, P1, 50);
+    if (!e.valid) continue;
+    pe.t.push_back(e.translation_mm);
+    pe.r.push_back(e.rotation_deg);
+    pe.d.push_back(e.palm_middle_mm);
+    pe.c.push_back(e.cube_px);
+    pe.o.push_back(e.model_origin_mm);
+    if (per_frame) per_frame(f, truth, pose, e);
+  }
+}
+
+}  // namespace
+
 Metrics ng2014_evaluate(const EvalOptions& opts) {
   std::ostream* log = opts.log;
   const synth::StereoRig rig = synth::make_stereo_rig(camera_param(opts, "baseline_mm", 60),
@@ -213,8 +254,7 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
   }
 
   Metrics m;
-  std::vector<double> et, er, ed, ec, eo;
-  int present = 0, found = 0;
+  PoseErrors pe;
   {
     if (log) *log << "ng2014: palm_pose\n";
     std::vector<std::string> ports{"camera.truth", "pose.pose"};
@@ -222,65 +262,71 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
       for (const char* q : {"features_left.features", "features_right.features", "points.points"})
         ports.push_back(q);
     const Collected c = run_collect(opts, {"camera.sequence=palm_pose"}, ports, pose_frames);
-    for (const auto& f : c) {
-      const auto t = f.find("camera.truth");
-      if (t == f.end() || !t->second.holds<synth::GroundTruth>()) continue;
-      const auto& truth = t->second.get<synth::GroundTruth>();
-      if (!truth.hand_present) continue;
-      ++present;
-      const auto p = f.find("pose.pose");
-      if (p == f.end() || !p->second.holds<HandFramePose>()) continue;
-      ++found;
-      const Ng2014Errors e = ng2014_frame_errors(p->second.get<HandFramePose>(), truth, R1, P1, 50);
-      if (!e.valid) continue;
-      et.push_back(e.translation_mm);
-      er.push_back(e.rotation_deg);
-      ed.push_back(e.palm_middle_mm);
-      ec.push_back(e.cube_px);
-      eo.push_back(e.model_origin_mm);
-      if (dump.is_open()) {
-        const auto fl = f.find("features_left.features"), fr = f.find("features_right.features");
-        const auto pp = f.find("points.points");
-        if (fl == f.end() || fr == f.end() || pp == f.end()) continue;
-        const auto& L = fl->second.get<HandFeatures2D>();
-        const auto& Rv = fr->second.get<HandFeatures2D>();
-        const auto& P3 = pp->second.get<HandFeatures3D>();
-        const auto& pose = p->second.get<HandFramePose>();
-        const cv::Vec3d O = R1 * cv::Vec3d(true_palm_centre(truth));
-        const cv::Vec3d X = R1 * cv::Vec3d(truth.fingers[2].joints3d[3]);
-        const cv::Vec3d A = R1 * cv::Vec3d(truth.fingers[0].joints3d[3]);
-        const auto err = [&](const cv::Point2f& got, const cv::Matx34d& P, const cv::Vec3d& X3) {
-          return cv::Point2d(got) - nodes::project(P, X3);
-        };
-        const cv::Point2d el[3] = {err(L.palm, P1, O), err(L.tips[L.middle], P1, X),
-                                   err(L.tips[L.thumb], P1, A)};
-        const cv::Point2d erv[3] = {err(Rv.palm, P2, O), err(Rv.tips[Rv.middle], P2, X),
-                                    err(Rv.tips[Rv.thumb], P2, A)};
-        const cv::Vec3d T3[3] = {O, X, A};
-        const double dgot[3] = {P3.disparity_palm, P3.disparity_middle, P3.disparity_thumb};
-        dump << truth.frame << ',' << O[2] << ',' << e.translation_mm << ',' << pose.t[0] - O[0]
-             << ',' << pose.t[1] - O[1] << ',' << pose.t[2] - O[2] << ',' << e.rotation_deg << ','
-             << e.palm_middle_mm << ',' << e.cube_px;
-        for (int i = 0; i < 3; ++i)
-          dump << ',' << el[i].x << ',' << el[i].y << ',' << erv[i].x << ',' << erv[i].y;
-        for (int i = 0; i < 3; ++i) {
-          const double dtrue = nodes::project(P1, T3[i]).x - nodes::project(P2, T3[i]).x;
-          dump << ',' << dgot[i] - dtrue;
-        }
-        dump << ',' << e.cube_px_rot << ',' << e.cube_px_origin;
-        for (int i = 0; i < 3; ++i) dump << ',' << e.rotation_vec_deg[i];
-        dump << '\n';
-      }
-    }
+    collect_pose_errors(
+        c, R1, P1, pe,
+        [&](const Frame& f, const synth::GroundTruth& truth, const HandFramePose& pose,
+            const Ng2014Errors& e) {
+          if (!dump.is_open()) return;
+          const auto fl = f.find("features_left.features"), fr = f.find("features_right.features");
+          const auto pp = f.find("points.points");
+          if (fl == f.end() || fr == f.end() || pp == f.end()) return;
+          const auto& L = fl->second.get<HandFeatures2D>();
+          const auto& Rv = fr->second.get<HandFeatures2D>();
+          const auto& P3 = pp->second.get<HandFeatures3D>();
+          const cv::Vec3d O = R1 * cv::Vec3d(true_palm_centre(truth));
+          const cv::Vec3d X = R1 * cv::Vec3d(truth.fingers[2].joints3d[3]);
+          const cv::Vec3d A = R1 * cv::Vec3d(truth.fingers[0].joints3d[3]);
+          const auto err = [&](const cv::Point2f& got, const cv::Matx34d& P, const cv::Vec3d& X3) {
+            return cv::Point2d(got) - nodes::project(P, X3);
+          };
+          const cv::Point2d el[3] = {err(L.palm, P1, O), err(L.tips[L.middle], P1, X),
+                                     err(L.tips[L.thumb], P1, A)};
+          const cv::Point2d erv[3] = {err(Rv.palm, P2, O), err(Rv.tips[Rv.middle], P2, X),
+                                      err(Rv.tips[Rv.thumb], P2, A)};
+          const cv::Vec3d T3[3] = {O, X, A};
+          const double dgot[3] = {P3.disparity_palm, P3.disparity_middle, P3.disparity_thumb};
+          dump << truth.frame << ',' << O[2] << ',' << e.translation_mm << ',' << pose.t[0] - O[0]
+               << ',' << pose.t[1] - O[1] << ',' << pose.t[2] - O[2] << ',' << e.rotation_deg << ','
+               << e.palm_middle_mm << ',' << e.cube_px;
+          for (int i = 0; i < 3; ++i)
+            dump << ',' << el[i].x << ',' << el[i].y << ',' << erv[i].x << ',' << erv[i].y;
+          for (int i = 0; i < 3; ++i) {
+            const double dtrue = nodes::project(P1, T3[i]).x - nodes::project(P2, T3[i]).x;
+            dump << ',' << dgot[i] - dtrue;
+          }
+          dump << ',' << e.cube_px_rot << ',' << e.cube_px_origin;
+          for (int i = 0; i < 3; ++i) dump << ',' << e.rotation_vec_deg[i];
+          dump << '\n';
+        });
   }
-  const std::string n = std::to_string(et.size()) + " frames with a pose";
-  m["pose_translation_error_mm.median"] = {median(et), "<= 5", n};
-  m["pose_rotation_error_deg.median"] = {median(er), "<= 3", n};
-  m["palm_middle_distance_error_mm.median"] = {median(ed), "<= 5", "paper: 10 cm checked by eye"};
-  m["cube_reprojection_error_px.median"] = {median(ec), "<= 3", n};
-  m["palm_to_model_origin_mm.median"] = {median(eo), "", "|t - palm_center3d|, reported only"};
-  m["detection_rate.palm_pose"] = {present ? static_cast<double>(found) / present : 0.0, "",
-                                   std::to_string(present) + " frames with a hand"};
+  const std::string n = std::to_string(pe.t.size()) + " frames with a pose";
+  m["pose_translation_error_mm.median"] = {median(pe.t), "<= 5", n};
+  m["pose_rotation_error_deg.median"] = {median(pe.r), "<= 3", n};
+  m["palm_middle_distance_error_mm.median"] = {median(pe.d), "<= 5", "paper: 10 cm checked by eye"};
+  m["cube_reprojection_error_px.median"] = {median(pe.c), "<= 3", n};
+  m["palm_to_model_origin_mm.median"] = {median(pe.o), "", "|t - palm_center3d|, reported only"};
+  m["detection_rate.palm_pose"] = {pe.present ? static_cast<double>(pe.found) / pe.present : 0.0,
+                                   "", std::to_string(pe.present) + " frames with a hand"};
+  // Other scenes (reported only): the graph's skin thresholds are set on the default scene
+  // (camera.seed 1); seeds 3 and 4 (other skin tones, rooms and lighting) show what a change does
+  // beyond it. Seeds 2, 5 and 6 defeat the thresholds altogether (README).
+  if (!opts.quick)
+    for (const int seed : {3, 4}) {
+      const std::string tag = "_seed" + std::to_string(seed);
+      if (log) *log << "ng2014: palm_pose, camera.seed=" << seed << " (reported only)\n";
+      const Collected c =
+          run_collect(opts, {"camera.sequence=palm_pose", "camera.seed=" + std::to_string(seed)},
+                      {"camera.truth", "pose.pose"}, pose_frames);
+      PoseErrors ps;
+      collect_pose_errors(c, R1, P1, ps, nullptr);
+      const std::string ns = std::to_string(ps.t.size()) + " frames with a pose, reported only";
+      m["pose_translation_error_mm.median" + tag] = {median(ps.t), "", ns};
+      m["pose_rotation_error_deg.median" + tag] = {median(ps.r), "", ns};
+      m["cube_reprojection_error_px.median" + tag] = {median(ps.c), "", ns};
+      m["detection_rate.palm_pose" + tag] = {
+          ps.present ? static_cast<double>(ps.found) / ps.present : 0.0, "",
+          std::to_string(ps.present) + " frames with a hand"};
+    }
   for (const std::string seq : {"no_hand", "distractors"}) {
     if (log) *log << "ng2014: " << seq << "\n";
     const Collected c = run_collect(opts, {"camera.sequence=" + seq}, {"pose.pose"}, empty_frames);

@@ -38,6 +38,10 @@ NodeSpec StereoTriangulate::spec() {
               "channel the palm patch is correlated in: grey, or cr (chroma: steadier under "
               "specular highlights; needs the colour views)",
               {"grey", "cr"})
+      .choice(&Params::image_point, "image_point",
+              "the left-image point of each feature eq. (2) reprojects: left (the left view's "
+              "feature) or mean (of it and the right view's feature moved by the disparity)",
+              {"left", "mean"})
       .parallel()
       .example(
           "- id: points\n  type: stereo_triangulate\n  inputs: { left: "
@@ -134,6 +138,7 @@ void StereoTriangulate::process(ProcessContext& ctx) {
   // patch is correlated in Cr.
   cv::Mat lg, rg;
   const bool palm_cr = p_.palm_channel == "cr";
+  const bool views_mean = p_.image_point == "mean";
   if (p_.refine_px > 0 && li && (ri || raw)) {
     check_mat(*li, CV_8UC3, "input 'left_image'");
     check_mat(ri ? *ri : *raw, CV_8UC3, ri ? "input 'right_image'" : "input 'right_raw'");
@@ -186,7 +191,12 @@ void StereoTriangulate::process(ProcessContext& ctx) {
                                  i == 0 && palm_cr ? PatchChannel::cr : PatchChannel::grey);
       if (disp[i] <= 0) return;
     }
-    out[i] = reproject_eq2(Q_, pl[i], disp[i]);
+    // The left-image point eq. (2) reprojects: the left feature, or the mean of it and the right
+    // feature moved into the left view by the disparity.
+    const cv::Point2d at =
+        views_mean ? cv::Point2d((pl[i].x + pr[i].x + disp[i]) / 2, (pl[i].y + pr[i].y) / 2)
+                   : pl[i];
+    out[i] = reproject_eq2(Q_, at, disp[i]);
   }
   const double hand = cv::norm(out[1] - out[0]);
   if (hand < p_.min_hand_mm || hand > p_.max_hand_mm) return;

@@ -20,6 +20,13 @@
 // image behind it), and a grey-level match follows them: on synthetic_stereo's palm_pose the grey
 // palm disparity is 0.44 px short (~1.9 mm too far), in Cr 0.08 px; the fingertip patches stay
 // grey (their Cr has too little texture: rotation error 2.7 -> 3.3 deg when they use it too).
+// image_point: mean reprojects, for each feature, the mean of the left feature and the right one
+// moved into the left view by the (refined) disparity, (x_l + x_r + d) / 2 and (y_l + y_r) / 2,
+// instead of the left feature alone: each view's contour is segmented on its own, and the views
+// see the hand's shading from 60 mm apart, so their errors partly differ and average out (on
+// synthetic_stereo's palm_pose the cube error of seed 4 drops from 4.5 to 3.0 px, of seed 3 from
+// 7.3 to 6.8 px; of seed 1, where both views' palm centres err the same way, it rises from 3.8 to
+// 3.9 px).
 // right_raw (instead of right_image): the raw (distorted) right view; only the band of rows the
 // patches use is rectified, with the calibration's maps (the same pixels as stereo_rectify's), so
 // a graph that thresholds the right view's skin before rectifying (stereo_rectify interpolation:
@@ -29,7 +36,7 @@
 //   right_raw (Mat 8UC3 raw right view, optional)
 // Outputs: points (HandFeatures3D)
 // Parameters: calibration, max_row_diff_px, min_hand_mm, max_hand_mm, refine_px, patch_px,
-//   inset_ratio, palm_channel
+//   inset_ratio, palm_channel, image_point
 //
 //   - id: points
 //     type: stereo_triangulate
@@ -53,6 +60,7 @@ struct StereoTriangulateParams {
   int patch_px = 15;
   double inset_ratio = 0.25;
   std::string palm_channel = "grey";
+  std::string image_point = "left";
 };
 
 // The image channel a refinement patch is correlated in.

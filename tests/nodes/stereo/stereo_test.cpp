@@ -530,6 +530,41 @@ TEST(StereoTriangulate, KnownDisparityGivesKnownPoint) {
   EXPECT_TRUE(r.output("points").empty());
 }
 
+// image_point: mean. A textured plane at one disparity, the palm found 3 px right and 2 px low in
+// the left view and 3 px left and 2 px high in the right one: the refined disparity is the true
+// one, and the mean of the two views' features (the right one moved by it) is the true palm pixel,
+// where the left feature alone keeps its error.
+TEST(StereoTriangulate, MeanOfTheViewsAveragesOppositeFeatureErrors) {
+  const synth::StereoRig rig = synth::make_stereo_rig(60);
+  const fs::path d = rig_dir(rig);
+  const cv::Matx34d P1(rig.P1.ptr<double>());
+  cv::Mat left(480, 640, CV_8UC3), right;
+  cv::RNG(31).fill(left, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(left, left, {5, 5}, 1.5);
+  const double D = 40;  // right(x) = left(x + D)
+  const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, -D, 0, 1, 0);
+  cv::warpAffine(left, right, M, left.size(), cv::INTER_CUBIC);
+  const cv::Point2d palm(300, 240), mid(320, 150), thumb(380, 250), err(3, 2), shift(D, 0);
+  for (const std::string mode : {"left", "mean"}) {
+    NodeRunner r(
+        "type: stereo_triangulate\nparams: { calibration: rig.yml, refine_px: 6, min_hand_mm: 0, "
+        "max_hand_mm: 10000, image_point: " +
+        mode + " }");
+    r.set_out_dir(d);
+    r.set("left", features_at(palm + err, mid, thumb));
+    r.set("right", features_at(palm - shift - err, mid - shift, thumb - shift));
+    r.set("left_image", left);
+    r.set("right_image", right);
+    r.step();
+    const auto* p = r.get<HandFeatures3D>("points");
+    ASSERT_NE(p, nullptr) << mode;
+    EXPECT_NEAR(p->disparity_palm, D, 0.2) << mode;
+    const cv::Vec3d h = P1 * cv::Vec4d(p->palm.x, p->palm.y, p->palm.z, 1);
+    const cv::Point2d px(h[0] / h[2], h[1] / h[2]);
+    EXPECT_LT(cv::norm(px - (mode == "mean" ? palm : palm + err)), 0.15) << mode << ' ' << px;
+  }
+}
+
 // palm_channel: cr. A view pair whose grey-level texture and chroma texture move by different
 // disparities (as a specular highlight and the skin under it): grey correlation follows the
 // first, Cr the second.
