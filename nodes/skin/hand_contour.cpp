@@ -22,7 +22,7 @@ NodeSpec HandContourNode::spec() {
       .param(&Params::min_perimeter, "min_perimeter", "smallest hand perimeter (px)", 0, 1e6)
       .param(&Params::min_area, "min_area", "smallest hand area (px^2)", 0, 1e8)
       .choice(&Params::select, "select", "how the hand is chosen among the candidates",
-              {"largest_perimeter", "finger_defects"})
+              {"largest_perimeter", "finger_defects", "largest_area"})
       .param(&Params::defect_depth_px, "defect_depth_px", "depth of a finger gap (px)", 0, 1000)
       .param(&Params::min_finger_defects, "min_finger_defects",
              "finger_defects: fewest finger gaps a hand must show", 0, 100)
@@ -45,13 +45,15 @@ void HandContourNode::process(ProcessContext& ctx) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask(roi), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
   const bool by_defects = p_.select == "finger_defects";
+  const bool by_area = p_.select == "largest_area";
   int best = -1, best_defects = -1;
-  double best_perimeter = 0;
+  double best_perimeter = 0, best_area = 0;
   std::vector<int> best_hull;
   for (size_t i = 0; i < contours.size(); ++i) {
     const double perimeter = cv::arcLength(contours[i], true);
     if (perimeter <= p_.min_perimeter) continue;
-    if (cv::contourArea(contours[i]) <= p_.min_area) continue;
+    const double area = cv::contourArea(contours[i]);
+    if (area <= p_.min_area) continue;
     int defects = 0;
     std::vector<int> hull;
     if (by_defects) {
@@ -62,11 +64,13 @@ void HandContourNode::process(ProcessContext& ctx) {
     }
     const bool better = by_defects ? (defects > best_defects ||
                                       (defects == best_defects && perimeter > best_perimeter))
+                        : by_area  ? area > best_area
                                    : perimeter > best_perimeter;
     if (better) {
       best = static_cast<int>(i);
       best_defects = defects;
       best_perimeter = perimeter;
+      best_area = area;
       best_hull = std::move(hull);
     }
   }

@@ -6,6 +6,8 @@
 //     hand: the candidate with the most convexity defects deeper than defect_depth_px (the gaps
 //     between spread fingers; a face or arm has none or one), largest perimeter on ties; a
 //     candidate needs at least min_finger_defects of them, else no hand.
+//   select: largest_area — the candidate with the largest area (a motion-gated mask, where
+//     the long thin streaks of a moving background edge outdo the hand in perimeter).
 //
 // The chosen contour carries its convex hull (HandContour::hull), which hand_features reuses.
 //

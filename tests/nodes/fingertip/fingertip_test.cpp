@@ -127,4 +127,85 @@ TEST(OneEuroFilter, LagsLessWhenFastWithBeta) {
   EXPECT_LT(lag_after_ramp(0.05), 0.5 * lag_after_ramp(0.0));
 }
 
+TEST(OneEuroFilter, MaxJumpDropsAOneFrameOutlierAndRestartsOnAConfirmedJump) {
+  hf::NodeRunner r("type: one_euro_filter\nparams: { max_jump_px: 100 }");
+  int frame = 0;
+  auto feed = [&](float x) {
+    r.set_media_time(frame++ / 30.0);
+    r.set("tip", hf::Fingertip{{x, 100}, 1, 1});
+    r.step();
+    return r.get<hf::Fingertip>("tip");
+  };
+  ASSERT_NE(feed(100), nullptr);
+  ASSERT_NE(feed(102), nullptr);
+  EXPECT_EQ(feed(400), nullptr);  // a jump: held back
+  const auto* back = feed(104);   // back near the track: the jump was an outlier
+  ASSERT_NE(back, nullptr);
+  EXPECT_LT(back->point.x, 110);
+  EXPECT_EQ(feed(400), nullptr);  // a jump again...
+  const auto* moved = feed(402);  // ...confirmed: the filter restarts there, unsmoothed
+  ASSERT_NE(moved, nullptr);
+  EXPECT_EQ(moved->point, cv::Point2f(402, 100));
+}
+
+// compensate: a textured background that moves as a whole (the camera turned) is warped back and
+// not marked, the blob moving on its own is; match_gain: a frame brighter as a whole (automatic
+// exposure) is not motion.
+TEST(MotionMask, CompensatesTheCameraMotionAndTheExposure) {
+  cv::Mat tex(300, 400, CV_8UC3);
+  cv::RNG(5).fill(tex, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(tex, tex, {9, 9}, 3);
+  cv::normalize(tex, tex, 0, 255, cv::NORM_MINMAX);
+  const auto frame = [&](int shift, cv::Point blob, double gain) {
+    cv::Mat f;
+    const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, shift, 0, 1, 0);
+    cv::warpAffine(tex, f, M, tex.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    cv::circle(f, blob, 25, cv::Scalar(40, 60, 200), cv::FILLED);
+    f.convertTo(f, CV_8U, gain);
+    return f;
+  };
+  const auto run = [&](const std::string& params, const cv::Mat& a, const cv::Mat& b) {
+    hf::NodeRunner r("type: motion_mask\nparams: { frame_gap: 1, dilate_px: 0, " + params + " }");
+    r.set("image", a);
+    r.step();
+    r.set("image", b);
+    r.step();
+    return r.get<cv::Mat>("mask")->clone();
+  };
+  const cv::Rect background(10, 10, 120, 280);  // far from the blob
+  const cv::Mat a = frame(0, {250, 150}, 1.0), b = frame(6, {300, 150}, 1.0);
+  const cv::Mat off = run("compensate: false", a, b), on = run("compensate: true", a, b);
+  EXPECT_GT(cv::countNonZero(off(background)), background.area() / 10);
+  EXPECT_LT(cv::countNonZero(on(background)), background.area() / 100);
+  EXPECT_GT(on.at<uchar>(150, 315), 0);  // where the blob is now and was not
+  const cv::Mat bright = frame(0, {250, 150}, 1.25);
+  const cv::Mat no_gain = run("compensate: false", a, bright);
+  const cv::Mat gain = run("compensate: false, match_gain: true", a, bright);
+  EXPECT_GT(cv::countNonZero(no_gain(background)), background.area() / 2);
+  EXPECT_LT(cv::countNonZero(gain(background)), background.area() / 20);
+}
+
+TEST(MotionMask, MarksWhatMovedAndNotTheStillBackground) {
+  hf::NodeRunner r(
+      "type: motion_mask\nparams: { frame_gap: 1, diff_thr: 15, dilate_px: 0, open_px: 0, "
+      "compensate: false }");
+  cv::Mat a(240, 320, CV_8UC3, cv::Scalar(200, 200, 200));
+  cv::rectangle(a, {20, 20, 60, 60}, cv::Scalar(30, 30, 30), cv::FILLED);  // still
+  cv::Mat b = a.clone();
+  cv::circle(a, {200, 120}, 20, cv::Scalar(60, 80, 120), cv::FILLED);  // the moving blob
+  cv::circle(b, {230, 120}, 20, cv::Scalar(60, 80, 120), cv::FILLED);
+  r.set("image", a);
+  r.step();
+  EXPECT_EQ(cv::countNonZero(r.get<cv::Mat>("mask")->clone()), 0);  // no older frame yet
+  r.set("image", b);
+  r.step();
+  const cv::Mat m = r.get<cv::Mat>("mask")->clone();
+  EXPECT_GT(m.at<uchar>(120, 185), 0);  // left behind
+  EXPECT_GT(m.at<uchar>(120, 245), 0);  // newly covered
+  EXPECT_EQ(cv::countNonZero(m(cv::Rect(0, 0, 120, 240))), 0);
+  // A wrongly typed image is an error naming the port.
+  r.set("image", cv::Mat(240, 320, CV_16UC1, cv::Scalar(0)));
+  EXPECT_THROW(r.step(), hf::RuntimeError);
+}
+
 }  // namespace

@@ -48,7 +48,9 @@ TEST(EgocentricEval, VideoGraphIsUsedOnlyWhereOneExists) {
   EXPECT_EQ(hf::eval::video_graph_path(g + "egocentric_swipe.mediapipe_real.yaml"),
             g + "egocentric_swipe.mediapipe_real_video.yaml");
   EXPECT_EQ(hf::eval::video_graph_path(g + "egocentric_swipe_real.yaml"),
-            g + "egocentric_swipe_real.yaml");
+            g + "egocentric_swipe_real_video.yaml");
+  EXPECT_EQ(hf::eval::video_graph_path(g + "no_such_graph_real.yaml"),
+            g + "no_such_graph_real.yaml");
 }
 
 TEST(EgocentricEval, EgoGestARTuningSplit) {

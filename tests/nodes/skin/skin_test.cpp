@@ -220,6 +220,24 @@ TEST(HandContour, SizeGatesLargestPerimeterAndFingerDefects) {
   EXPECT_TRUE(only_disk.output("contour").empty());
 }
 
+TEST(HandContour, LargestAreaPrefersTheBlobOverALongThinStreak) {
+  cv::Mat m = cv::Mat::zeros(480, 640, CV_8UC1);
+  cv::rectangle(m, {20, 0, 24, 480}, 255, cv::FILLED);  // perimeter ~1000, area ~11500
+  cv::circle(m, {400, 300}, 80, 255, cv::FILLED);       // perimeter ~500, area ~20000
+  NodeRunner by_perimeter("type: hand_contour");
+  by_perimeter.set("mask", m);
+  by_perimeter.step();
+  ASSERT_NE(by_perimeter.get<HandContour>("contour"), nullptr);
+  EXPECT_LT(cv::boundingRect(by_perimeter.get<HandContour>("contour")->points).x, 100);
+  NodeRunner by_area("type: hand_contour\nparams: { select: largest_area }");
+  by_area.set("mask", m);
+  by_area.step();
+  const auto* c = by_area.get<HandContour>("contour");
+  ASSERT_NE(c, nullptr);
+  EXPECT_GT(cv::boundingRect(c->points).x, 300);
+  EXPECT_NEAR(c->area, cv::contourArea(c->points), 1e-9);
+}
+
 // track: with the previous frame's hand as the window, the hand's contour is the same as on the
 // whole mask, and a larger blob outside the window (which largest_perimeter takes otherwise) is
 // not seen; a hand partly outside the window is cut at its edge; no track = the whole mask.

@@ -1,0 +1,56 @@
+graph: egocentric_swipe_real_video
+description: >
+  graphs/egocentric_swipe_real.yaml for video (EgoGestAR): the classical fingertip of the moving
+  hand. Used by `handflow eval graphs/egocentric_swipe.yaml` for swipe_accuracy.egogestar and
+  swipe_false_alarm_rate.egogestar (the TI1K still images keep running egocentric_swipe_real.yaml).
+  On these clips the skin colour mask fails: curtains, corridor walls and bed sheets share the
+  skin's chroma, and facing a window the hand is a dark silhouette (darker than the background,
+  so the brighter Otsu class drops it, or with no skin chroma at all). What tells the hand here
+  is that it moves: the mask is the frame difference after the camera's own motion is taken out
+  (motion_mask), its largest blob the hand, the hull vertex farthest from where it enters the
+  view the fingertip, as before.
+scheduler: { threads: 0, max_in_flight: 4 }
+nodes:
+  - id: camera
+    type: video_source
+    params: { uri: "${HANDFLOW_DATA:-../shared/data}/hands/egogestar/testvideo_left_1.mp4" }
+  # |grey(t) - grey(t-3)| > 15 after warping grey(t-3) by the homography of tracked corners
+  # (the head-worn camera turns; without it the textured curtains move everywhere) and scaling it
+  # to the current mean (automatic exposure: the far window of the corridor clips flickers).
+  # Dilated by 25 px so that the hand whose outline moved is one blob.
+  - id: motion
+    type: motion_mask
+    inputs: { image: camera.image }
+    params: { frame_gap: 3, diff_thr: 15, dilate_px: 25, compensate: true, match_gain: true }
+  # The largest moving blob (by area: the streaks of a background edge moving with the camera are
+  # long and thin). A moving hand makes a blob of 20000-80000 px^2; once it stops only slivers
+  # (the arm's edge, < 13000) are left, and min_area 15000 turns them into "no hand", which ends
+  # the stroke for swipe_detector's settle_s (else the tip wanders over the slivers and the
+  # stroke never comes to rest).
+  - id: hand
+    type: hand_contour
+    inputs: { mask: motion.mask }
+    params: { min_perimeter: 100, min_area: 15000, select: largest_area }
+  - id: tip_raw
+    type: pointing_fingertip
+    inputs: { contour: hand.contour }
+    params: { cap_arc_px: 22 }
+  # max_jump_px: a tip 100 px away from the track is held for one frame: confirmed by the next
+  # one it restarts the filter (a lost track), else it is dropped (a one-frame switch to another
+  # blob, which the filter would smear over several frames).
+  - id: tip
+    type: one_euro_filter
+    inputs: { tip: tip_raw.tip }
+    params: { min_cutoff: 1.5, beta: 0.02, max_jump_px: 100 }
+  # The swipe settings of graphs/egocentric_swipe.mediapipe_real_video.yaml (slow strokes judged
+  # once over), with max_step 0.25 (0.15 cut a fast real swipe, left_2's 109 px step).
+  - id: swipe
+    type: swipe_detector
+    inputs: { tip: tip.tip }
+    params: { window_s: 1.5, min_displacement: 0.25, dominance: 3.0, straightness: 0.8,
+              refractory_s: 1.0, max_gap_s: 0.15, settle_s: 0.3, rest: 0.03, max_step: 0.25,
+              ref_width: 640, ref_height: 480 }
+  - id: events
+    type: jsonl_writer
+    inputs: { in: swipe.event }
+    params: { path: swipes.jsonl, skip_empty: true }
