@@ -253,6 +253,7 @@ void Sequence::build_pointer(Random& rng) {
       wander(6);
     }
   }
+  rep_ = opt_.repeat - 1;  // the closing hover belongs to the last repetition (its scale, tone)
   hold(0.5, "hover");
 }
 

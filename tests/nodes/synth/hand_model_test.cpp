@@ -99,6 +99,25 @@ TEST(Sequences, LateralBendHoldsTheTableAngles) {
   for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(base[i], want[i], 1e-9);
 }
 
+// Every frame of every sequence, the last ones included (the pointer sequences end on a hover
+// after their repetitions), belongs to one of the repetitions and has its hand size.
+TEST(Sequences, EveryFrameBelongsToARepetition) {
+  for (const char* name : {"palm_pose", "occlusion_1", "lateral_bend", "swipe_left", "swipe_up",
+                           "gestures", "hover", "wander", "no_hand", "distractors"}) {
+    SequenceOptions o;
+    o.name = name;
+    o.repeat = 2;
+    const Sequence seq(o);
+    for (int64_t f = 0; f < seq.frames() + 5; ++f) {
+      const HandFrame h = seq.at(f);
+      ASSERT_GE(h.repetition, 0) << name << ' ' << f;
+      ASSERT_LT(h.repetition, 2) << name << ' ' << f;
+      ASSERT_GE(h.scale, 0.94) << name << ' ' << f;
+      ASSERT_LE(h.scale, 1.06) << name << ' ' << f;
+    }
+  }
+}
+
 TEST(Sequences, SameSeedSameTimelineOtherSeedOther) {
   SequenceOptions o;
   o.name = "occlusion_1";
