@@ -24,9 +24,9 @@
 //   palm_to_model_origin_mm.median     |t - palm_center3d| (reported only)
 //   detection_rate.palm_pose           frames with a pose / frames with a hand (reported only)
 //   false_hand_rate.no_hand / .distractors  frames with a pose / frames (no hand in the scene)
-//   *_seed3, *_seed4                   translation, rotation, cube and detection on palm_pose in
-//   two
-//                                      other scenes (camera.seed; reported only, not in --quick)
+//   *_seed3, *_seed4                   translation, rotation, cube and detection on palm_pose
+//                                      in two other scenes (camera.seed; reported only, not in
+//                                      --quick)
 // Diagnostics: with the environment variable HF_NG2014_DUMP=FILE the palm_pose frames with a pose
 // are written to FILE as CSV: the pose errors (translation components dx dy dz in mm), the 2D
 // errors of the palm centre, middle tip and thumb tip in both rectified views (px, against the
@@ -160,6 +160,9 @@ Ng2014Errors ng2014_frame_errors(const HandFramePose& pose, const synth::GroundT
   const cv::Vec3d O = to_rect(R1, true_palm_centre(truth));
   const cv::Vec3d X = to_rect(R1, truth.fingers[2].joints3d[3]);
   const cv::Vec3d A = to_rect(R1, truth.fingers[0].joints3d[3]);
+  e.O = O;
+  e.X = X;
+  e.A = A;
   cv::Matx33d R_true;
   if (!nodes::hand_axes(O, X, A, R_true)) return e;
   e.valid = true;
@@ -194,6 +197,7 @@ using Frame = Collected::value_type;
 struct PoseErrors {
   std::vector<double> t, r, d, c, o;  // translation, rotation, palm-middle, cube, model origin
   int present = 0, found = 0;         // frames with a hand; of them, frames with a pose
+  double detection_rate() const { return present ? static_cast<double>(found) / present : 0.0; }
 };
 
 void collect_pose_errors(
@@ -273,9 +277,7 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
           const auto& L = fl->second.get<HandFeatures2D>();
           const auto& Rv = fr->second.get<HandFeatures2D>();
           const auto& P3 = pp->second.get<HandFeatures3D>();
-          const cv::Vec3d O = R1 * cv::Vec3d(true_palm_centre(truth));
-          const cv::Vec3d X = R1 * cv::Vec3d(truth.fingers[2].joints3d[3]);
-          const cv::Vec3d A = R1 * cv::Vec3d(truth.fingers[0].joints3d[3]);
+          const cv::Vec3d &O = e.O, &X = e.X, &A = e.A;
           const auto err = [&](const cv::Point2f& got, const cv::Matx34d& P, const cv::Vec3d& X3) {
             return cv::Point2d(got) - nodes::project(P, X3);
           };
@@ -305,8 +307,8 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
   m["palm_middle_distance_error_mm.median"] = {median(pe.d), "<= 5", "paper: 10 cm checked by eye"};
   m["cube_reprojection_error_px.median"] = {median(pe.c), "<= 3", n};
   m["palm_to_model_origin_mm.median"] = {median(pe.o), "", "|t - palm_center3d|, reported only"};
-  m["detection_rate.palm_pose"] = {pe.present ? static_cast<double>(pe.found) / pe.present : 0.0,
-                                   "", std::to_string(pe.present) + " frames with a hand"};
+  m["detection_rate.palm_pose"] = {pe.detection_rate(), "",
+                                   std::to_string(pe.present) + " frames with a hand"};
   // Other scenes (reported only): the graph's skin thresholds are set on the default scene
   // (camera.seed 1); seeds 3 and 4 (other skin tones, rooms and lighting) show what a change does
   // beyond it. Seeds 2, 5 and 6 defeat the thresholds altogether (README).
@@ -323,9 +325,8 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
       m["pose_translation_error_mm.median" + tag] = {median(ps.t), "", ns};
       m["pose_rotation_error_deg.median" + tag] = {median(ps.r), "", ns};
       m["cube_reprojection_error_px.median" + tag] = {median(ps.c), "", ns};
-      m["detection_rate.palm_pose" + tag] = {
-          ps.present ? static_cast<double>(ps.found) / ps.present : 0.0, "",
-          std::to_string(ps.present) + " frames with a hand"};
+      m["detection_rate.palm_pose" + tag] = {ps.detection_rate(), "",
+                                             std::to_string(ps.present) + " frames with a hand"};
     }
   for (const std::string seq : {"no_hand", "distractors"}) {
     if (log) *log << "ng2014: " << seq << "\n";

@@ -21,6 +21,9 @@ struct Ng2014Errors {
   // the tips' depth against the palm's), z about the palm normal (in the image plane).
   cv::Vec3d rotation_vec_deg;
   double model_origin_mm = 0;  // |t - palm_center3d| (the synthetic hand-frame origin)
+  // The true points measured against (rectified left camera frame, mm): palm centre O, middle
+  // fingertip X, thumb tip A.
+  cv::Vec3d O, X, A;
 };
 
 // The palm centre of the hand model in model coordinates (mm, palm plane z = 0): the centre of the

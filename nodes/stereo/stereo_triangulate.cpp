@@ -66,7 +66,7 @@ double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p
   if ((tpl & lb) != tpl || (strip & rb) != strip) return d0;
   // Colour views: grey (or Cr) of just the patch and the strip (the same pixels as a whole
   // conversion).
-  const auto grey = [channel](const cv::Mat& m, cv::Rect r) {
+  const auto in_channel = [channel](const cv::Mat& m, cv::Rect r) {
     if (m.type() != CV_8UC3) return m(r);
     cv::Mat g;
     if (channel == PatchChannel::cr) {
@@ -79,7 +79,7 @@ double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p
     return g;
   };
   cv::Mat score;
-  cv::matchTemplate(grey(right, strip), grey(left, tpl), score, cv::TM_CCOEFF_NORMED);
+  cv::matchTemplate(in_channel(right, strip), in_channel(left, tpl), score, cv::TM_CCOEFF_NORMED);
   double best = 0;
   cv::Point at;
   cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
@@ -153,25 +153,23 @@ void StereoTriangulate::process(ProcessContext& ctx) {
     if (ri) {
       lg = *li;
       rg = *ri;
-    } else if (palm_cr) {  // colour bands: refine_disparity converts each patch to its channel
-      lg = cv::Mat::zeros(li->size(), CV_8UC3);
-      rg = cv::Mat::zeros(li->size(), CV_8UC3);
+    } else {  // bands of rows: in colour for a Cr palm patch (refine_disparity converts each
+              // patch), else grey
+      const auto into = [palm_cr](const cv::Mat& bgr, cv::Mat dst) {
+        if (palm_cr)
+          bgr.copyTo(dst);
+        else
+          cv::cvtColor(bgr, dst, cv::COLOR_BGR2GRAY);
+      };
+      lg = cv::Mat::zeros(li->size(), palm_cr ? CV_8UC3 : CV_8UC1);
+      rg = cv::Mat::zeros(li->size(), lg.type());
       const cv::Range rows = patch_rows(pl, p_.patch_px, li->rows);
-      if (rows.size() > 0) {
-        (*li)(rows, cv::Range::all()).copyTo(lg(rows, cv::Range::all()));
-        cv::remap(*raw, rg(rows, cv::Range::all()), right_map1_.rowRange(rows),
-                  right_map2_.rowRange(rows), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-      }
-    } else {
-      lg = cv::Mat::zeros(li->size(), CV_8UC1);
-      rg = cv::Mat::zeros(li->size(), CV_8UC1);
-      const cv::Range rows = patch_rows(pl, p_.patch_px, li->rows);
-      if (rows.size() > 0) {
-        cv::cvtColor((*li)(rows, cv::Range::all()), lg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
+      if (rows.size() > 0) {  // rectify just these rows: remap is per output pixel, so exact
+        into((*li)(rows, cv::Range::all()), lg(rows, cv::Range::all()));
         cv::Mat band;
         cv::remap(*raw, band, right_map1_.rowRange(rows), right_map2_.rowRange(rows),
                   cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-        cv::cvtColor(band, rg(rows, cv::Range::all()), cv::COLOR_BGR2GRAY);
+        into(band, rg(rows, cv::Range::all()));
       }
     }
   }
