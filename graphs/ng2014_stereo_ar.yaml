@@ -43,8 +43,20 @@
 # errors partly average out. Eval (left -> mean): cube seed 1 3.79 -> 3.91 px (both views' palm
 # centres err the same way there), seed 4 4.53 -> 2.98, seed 3 7.27 -> 6.82; translation seed 1
 # 2.44 -> 2.55 mm, seed 4 2.74 -> 1.92; rotation 2.05 -> 2.02, 1.52 -> 1.41 deg. `handflow eval`
-# reports seeds 3 and 4 beside the default scene (*_seed3, *_seed4). Scenes where a face is larger than the hand: hand_contour select:
-# finger_defects (see nodes/skin/hand_contour.hpp).
+# reports seeds 3 and 4 beside the default scene (*_seed3, *_seed4).
+# What is left of the cube error is the left view's skin mask: with the true silhouette in its
+# place (graphs/ng2014_stereo_ar.true_silhouette.yaml), image_point: left and hand_features
+# distal_ratio: 0.9 the cube error is 2.33 / 2.20 / 2.30 px on seeds 1 / 3 / 4. With the skin
+# mask the left palm centre lies (+2.5, -1.4) px off (median; (+0.8, -0.9) with the silhouette):
+# bright, warm-lit skin below cb_min 108 and shaded skin at the palm-wrist junction are missing,
+# the inscribed circle shrinks (3.8 px in radius) and slides along the palm. Growing the mask back
+# into the thresholded pixels next to it after the opening (1-8 px) or into the pixels with Cb
+# down to 95 also refills the finger gaps, lifting the palm centre 2.5-4 px towards the fingers
+# (cube 6-10 px); a least-squares circle through the palm's contour (with image_point: left and
+# distal_ratio: 0.9) is a narrow optimum (contour points out to 1.3 palm radii: 3.57 px, 1.15 or
+# 1.4: 4.3-4.9) and worse than the distance maximum on the true silhouette (5.5 against 2.3).
+# Scenes where a face is larger than the hand: hand_contour select: finger_defects (see
+# nodes/skin/hand_contour.hpp).
 # Variant: graphs/ng2014_stereo_ar.dataset.yaml (this chain on pre-rendered, preloaded input, for
 # throughput runs).
 graph: ng2014_stereo_ar

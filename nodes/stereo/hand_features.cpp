@@ -31,6 +31,10 @@ NodeSpec HandFeatures::spec() {
              "palm centre: centroid of the distance values within this of the maximum (px)", 0, 100)
       .param(&Params::notch_fill_px, "notch_fill_px",
              "palm centre: fill convexity defects up to this deep (px; 0 = none) first", 0, 1000)
+      .param(&Params::distal_ratio, "distal_ratio",
+             "tip: apex: re-aim the finger axis at the contour points within this many palm radii "
+             "of the apex (a bent finger's end; 0 = the whole finger's axis)",
+             0, 10)
       .param(&Params::closed_middle, "closed_middle",
              "fewer than 3 tips (closed fingers): middle = the finger end farthest from the palm")
       .choice(&Params::tip, "tip",
@@ -231,31 +235,15 @@ void palm_centre(const std::vector<cv::Point>& contour, const std::vector<Defect
 
 }  // namespace
 
-cv::Point2f finger_apex(const std::vector<cv::Point>& contour, int from, int to, cv::Point2f palm,
-                        float palm_radius, cv::Point2f initial, bool radial_axis) {
-  const int n = static_cast<int>(contour.size());
-  // The finger's own contour points: those of the segment outside the palm circle.
-  std::vector<cv::Point2f> pts;
-  const int len = ((to - from) % n + n) % n + 1;
-  for (int k = 0; k < len; ++k) {
-    const cv::Point2f q(contour[(from + k) % n]);
-    if (cv::norm(q - palm) > kApexPalmRatio * palm_radius) pts.push_back(q);
-  }
-  if (pts.size() < 5) return initial;
-  // Finger axis: the major axis of those points (or the palm-to-initial direction), oriented
-  // away from the palm.
-  cv::Point2f axis = initial - palm;
-  if (radial_axis) {
-    axis *= 1.0f / std::max(1e-6f, static_cast<float>(cv::norm(axis)));
-  } else {
-    const cv::PCA pca(cv::Mat(pts).reshape(1), cv::noArray(), cv::PCA::DATA_AS_ROW);
-    const cv::Point2f major(pca.eigenvectors.at<float>(0, 0), pca.eigenvectors.at<float>(0, 1));
-    axis = major.dot(axis) < 0 ? -major : major;
-  }
+namespace {
+
+// The extreme of `pts` along `axis` (from `palm`), refined by a parabola t(s) through the points
+// near it (the rounded finger end), plus half a pixel (contour pixels lie inside the silhouette
+// edge).
+cv::Point2f apex_along(const std::vector<cv::Point2f>& pts, cv::Point2f palm, cv::Point2f axis) {
   const cv::Point2f across(-axis.y, axis.x);
   float t_max = -1e9f;
   for (const auto& q : pts) t_max = std::max(t_max, (q - palm).dot(axis));
-  // Sub-pixel: a parabola t(s) through the points near the extreme (the rounded finger end).
   cv::Mat A(0, 3, CV_64F), b(0, 1, CV_64F);
   for (const auto& q : pts) {
     const double t = (q - palm).dot(axis), u = (q - palm).dot(across);
@@ -278,9 +266,56 @@ cv::Point2f finger_apex(const std::vector<cv::Point>& contour, int from, int to,
       }
   }
   if (!(std::abs(t_apex - t_max) < kApexBandPx)) t_apex = t_max;  // a flat fit
-  // Contour pixels lie inside the silhouette edge, half a pixel on average.
   t_apex += 0.5;
   return palm + axis * static_cast<float>(t_apex) + across * static_cast<float>(s_apex);
+}
+
+constexpr double kDistalMaxTurnDeg = 30;
+
+// The major axis of `pts`, oriented along `towards`.
+cv::Point2f major_axis(const std::vector<cv::Point2f>& pts, cv::Point2f towards) {
+  const cv::PCA pca(cv::Mat(pts).reshape(1), cv::noArray(), cv::PCA::DATA_AS_ROW);
+  const cv::Point2f major(pca.eigenvectors.at<float>(0, 0), pca.eigenvectors.at<float>(0, 1));
+  return major.dot(towards) < 0 ? -major : major;
+}
+
+}  // namespace
+
+cv::Point2f finger_apex(const std::vector<cv::Point>& contour, int from, int to, cv::Point2f palm,
+                        float palm_radius, cv::Point2f initial, bool radial_axis,
+                        double distal_ratio) {
+  const int n = static_cast<int>(contour.size());
+  // The finger's own contour points: those of the segment outside the palm circle.
+  std::vector<cv::Point2f> pts;
+  const int len = ((to - from) % n + n) % n + 1;
+  for (int k = 0; k < len; ++k) {
+    const cv::Point2f q(contour[(from + k) % n]);
+    if (cv::norm(q - palm) > kApexPalmRatio * palm_radius) pts.push_back(q);
+  }
+  if (pts.size() < 5) return initial;
+  // Finger axis: the major axis of those points (or the palm-to-initial direction), oriented
+  // away from the palm.
+  cv::Point2f axis = initial - palm;
+  if (radial_axis)
+    axis *= 1.0f / std::max(1e-6f, static_cast<float>(cv::norm(axis)));
+  else
+    axis = major_axis(pts, axis);
+  cv::Point2f apex = apex_along(pts, palm, axis);
+  // The distal axis: the major axis of the points near the apex (a bent finger's end).
+  const double reach = distal_ratio * palm_radius;
+  for (int it = 0; reach > 0 && it < 2; ++it) {
+    std::vector<cv::Point2f> near;
+    for (const auto& q : pts)
+      if (cv::norm(q - apex) <= reach) near.push_back(q);
+    if (near.size() < 5) break;
+    const cv::Point2f distal = major_axis(near, axis);
+    // Near the end cap alone the points' major axis can run across the finger: keep the axis
+    // within kDistalMaxTurnDeg of the finger's.
+    if (distal.dot(axis) < std::cos(kDistalMaxTurnDeg * CV_PI / 180)) break;
+    axis = distal;
+    apex = apex_along(pts, palm, axis);
+  }
+  return apex;
 }
 
 void closed_middle_tip(const std::vector<cv::Point>& contour, cv::Size image,
@@ -319,7 +354,8 @@ void closed_middle_tip(const std::vector<cv::Point>& contour, cv::Size image,
     from = (far - k + n) % n;
   for (int k = 1; k < n / 2 && cv::norm(cv::Point2f(contour[(far + k) % n]) - at) < reach; ++k)
     to = (far + k) % n;
-  f.tips.push_back(p.tip == "apex" ? finger_apex(contour, from, to, f.palm, f.palm_radius, at, true)
+  f.tips.push_back(p.tip == "apex" ? finger_apex(contour, from, to, f.palm, f.palm_radius, at, true,
+                                                 p.distal_ratio)
                                    : at);
   f.middle = static_cast<int>(f.tips.size()) - 1;
 }
@@ -385,9 +421,10 @@ HandFeatures2D extract_hand_features(const std::vector<cv::Point>& contour,
     for (const auto& v : verts) spread = std::max(spread, cv::norm(v - mean));
     if (spread > p.tip_spread_ratio * f.palm_radius) continue;
     if (cv::norm(mean - f.palm) <= p.tip_distance_ratio * f.palm_radius) continue;
-    f.tips.push_back(p.tip == "apex" ? finger_apex(contour, c.deep[k].far, c.deep[(k + 1) % nd].far,
-                                                   f.palm, f.palm_radius, mean)
-                                     : mean);
+    f.tips.push_back(p.tip == "apex"
+                         ? finger_apex(contour, c.deep[k].far, c.deep[(k + 1) % nd].far, f.palm,
+                                       f.palm_radius, mean, false, p.distal_ratio)
+                         : mean);
   }
   label_thumb_middle(f);
   if (f.middle < 0 && p.closed_middle) closed_middle_tip(contour, image, p, f);

@@ -14,6 +14,16 @@
 //   palm radii, their major axis (PCA) oriented away from the palm, the extreme point along it
 //   refined by a parabola t(s) through the points within 4 px of the extreme, plus half a pixel
 //   (contour pixels lie inside the silhouette edge). The hull mean still decides what is a tip.
+// - distal_ratio (an addition; 0 = off): the axis is then re-aimed at the finger's end: the major
+//   axis of the finger's contour points within distal_ratio palm radii of the apex (twice; not
+//   when it turns by more than 30 deg, as it can when only the rounded end is that near), and the
+//   apex found again along it. A bent finger's major axis runs between its segments, and the
+//   extreme point along it lies on the side of the rounded end: on the synthetic hand's thumb,
+//   with its true silhouette, 4.2 px across the finger (0.57 px with distal_ratio 0.9; 0.6 leaves
+//   it, 1.2 gives 1.96). graphs/ng2014_stereo_ar.yaml leaves it off: with the skin mask the
+//   thumb's shaded side is missing, which had hidden most of that error (thumb tip (-0.94, -0.92)
+//   -> (-0.38, -0.44) px), and the rotation error (2.02 -> 2.10 deg) and cube (3.91 -> 3.98 px)
+//   get no better; see graphs/ng2014_stereo_ar.true_silhouette.yaml for where it pays.
 // - Palm centre: the maximum of the distance transform of the filled contour, searched only inside
 //   the box spanned by the convexity points (the defects' farthest points), so the arm is not
 //   taken for the palm (Fig. 4c/d). Fewer than two defects: the whole contour. The maximum is a
@@ -43,7 +53,7 @@
 //
 // Inputs: contour (HandContour)   Outputs: features (HandFeatures2D; empty when contour is empty)
 // Parameters: defect_depth_px, tip_spread_ratio, tip_distance_ratio, tip, plateau_px,
-//   closed_middle, notch_fill_px
+//   closed_middle, notch_fill_px, distal_ratio
 //
 //   - id: features_left
 //     type: hand_features
@@ -66,6 +76,9 @@ struct HandFeaturesParams {
   double plateau_px = 1.0;
   bool closed_middle = true;
   double notch_fill_px = 0;
+  double centroid_ratio = 0;
+  double distal_ratio = 0;
+  int centroid_iterations = 2;
 };
 
 // The finger contour points outside kApexPalmRatio palm radii from the palm centre define the
@@ -78,8 +91,10 @@ inline constexpr double kApexBandPx = 4.0;
 // the axis and is returned when the finger has too few contour points. radial_axis: the axis is
 // the direction from the palm centre to `initial` instead of the points' major axis (for a
 // contour piece spanning the ends of several touching fingers, whose major axis runs across).
+// distal_ratio > 0: the axis re-aimed at the finger's end (see the header block).
 cv::Point2f finger_apex(const std::vector<cv::Point>& contour, int from, int to, cv::Point2f palm,
-                        float palm_radius, cv::Point2f initial, bool radial_axis = false);
+                        float palm_radius, cv::Point2f initial, bool radial_axis = false,
+                        double distal_ratio = 0);
 
 // closed_middle: the middle fingertip of a hand whose fingers touch (see the header block).
 void closed_middle_tip(const std::vector<cv::Point>& contour, cv::Size image,

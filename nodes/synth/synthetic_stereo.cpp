@@ -17,6 +17,7 @@ NodeSpec SyntheticStereo::spec() {
       .output<cv::Mat>("left", "8UC3 BGR left image (distorted)")
       .output<cv::Mat>("right", "8UC3 BGR right image (distorted)")
       .output<cv::Mat>("mask", "8UC1 true hand silhouette in the left image")
+      .output<cv::Mat>("mask_right", "8UC1 true hand silhouette in the right image")
       .output<GroundTruth>("truth", "ground truth, 3D in the left camera frame, 2D in both views");
   add_sensor_params<SpecBuilder<SyntheticStereo>, Params>(b, SensorKind::stereo, 3);
   return b
@@ -59,6 +60,7 @@ void SyntheticStereo::process(ProcessContext& ctx) {
   ctx.emit("left", std::move(f.color));
   ctx.emit("right", std::move(f.right));
   ctx.emit("mask", std::move(f.mask));
+  ctx.emit("mask_right", std::move(f.mask_right));
   ctx.emit("truth", std::move(f.truth));
   ++next_;
 }

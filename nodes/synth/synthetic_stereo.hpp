@@ -12,8 +12,9 @@
 //
 // Sequences: as synthetic_rgbd (nodes/synth/sequences.hpp); the default is palm_pose.
 //
-// Outputs: left, right (Mat 8UC3 BGR, distorted), mask (Mat 8UC1, left view, 255 = hand),
-//   truth (GroundTruth with the 2D points in both views)
+// Outputs: left, right (Mat 8UC3 BGR, distorted), mask, mask_right (Mat 8UC1, the true hand
+//   silhouette of each view, distorted like it, 255 = hand), truth (GroundTruth with the 2D
+//   points in both views)
 // Parameters: sequence, seed, repeat, frames, fps, clutter, hand_scale, skin_tone, forearm,
 //   color_noise, motion_blur, baseline_mm, distortion (scales the lens distortion, 0 = none),
 //   calibration_out

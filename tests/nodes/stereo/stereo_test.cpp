@@ -116,6 +116,49 @@ TEST(HandFeatures, ApexTipsAreTheFingerEnds) {
   }
 }
 
+// distal_ratio: a bent finger's end lies along its last segment, not along the whole finger's
+// major axis; the extreme point along that axis sits on the side of the rounded end (on the
+// synthetic hand's bent thumb by ~4 px across the finger, with its true silhouette). Here the
+// drawn thumb bends by 40 deg 105 px from the palm centre (1.75 palm radii); the true tip is the
+// end of the bent segment's capsule.
+TEST(HandFeatures, DistalAxisFindsTheEndOfABentFinger) {
+  for (bool mirror : {false, true}) {
+    DrawnHand h = draw_hand(mirror);
+    const float w = 11, sign = mirror ? -1.0f : 1.0f;
+    const auto dir = [&](double deg) {
+      const double a = sign * deg * CV_PI / 180;
+      return cv::Point2f(static_cast<float>(std::sin(a)), static_cast<float>(-std::cos(a)));
+    };
+    // Redraw the thumb (angle 70, length 125 in draw_hand): straight to 105 px, then 40 deg up.
+    cv::Mat erase = cv::Mat::zeros(h.mask.size(), CV_8UC1);
+    cv::line(erase, h.palm, h.palm + dir(70) * 114.0f, 255, static_cast<int>(2 * w) + 4);
+    cv::circle(erase, h.palm + dir(70) * 114.0f, static_cast<int>(w) + 2, 255, cv::FILLED);
+    cv::circle(erase, h.palm, 62, 0, cv::FILLED);
+    h.mask.setTo(0, erase);
+    cv::circle(h.mask, h.palm, 60, 255, cv::FILLED);
+    const cv::Point2f knuckle = h.palm + dir(70) * 105.0f, end = knuckle + dir(30) * 36.0f;
+    cv::line(h.mask, h.palm, knuckle, 255, static_cast<int>(2 * w));
+    cv::circle(h.mask, knuckle, static_cast<int>(w), 255, cv::FILLED);
+    cv::line(h.mask, knuckle, end, 255, static_cast<int>(2 * w));
+    cv::circle(h.mask, end, static_cast<int>(w), 255, cv::FILLED);
+    const cv::Point2f true_tip = end + dir(30) * w;
+    const HandContour c = largest_contour(h.mask);
+    nodes::HandFeaturesParams whole, distal;
+    distal.distal_ratio = 0.9;
+    const HandFeatures2D fw = nodes::extract_hand_features(c.points, whole, c.image_size);
+    const HandFeatures2D fd = nodes::extract_hand_features(c.points, distal, c.image_size);
+    ASSERT_TRUE(fw.labelled() && fd.labelled()) << "mirror " << mirror;
+    EXPECT_GT(cv::norm(fw.tips[fw.thumb] - true_tip), 2) << "mirror " << mirror;  // 2.8 px
+    EXPECT_LT(cv::norm(fd.tips[fd.thumb] - true_tip), 1.5) << "mirror " << mirror;
+    // The straight fingers keep their tips.
+    for (int i = 1; i < 5; ++i) {
+      double best = 1e9;
+      for (const auto& t : fd.tips) best = std::min(best, cv::norm(t - h.tips[i]));
+      EXPECT_LT(best, 1.5) << "finger " << i << " mirror " << mirror;
+    }
+  }
+}
+
 TEST(HandFeatures, PalmCentreIgnoresAThickArm) {
   // Fig. 4c/d: an arm wider than the palm would hold the global distance maximum.
   DrawnHand h = draw_hand();
