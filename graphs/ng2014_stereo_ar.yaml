@@ -55,6 +55,10 @@
 # (cube 6-10 px); a least-squares circle through the palm's contour (with image_point: left and
 # distal_ratio: 0.9) is a narrow optimum (contour points out to 1.3 palm radii: 3.57 px, 1.15 or
 # 1.4: 4.3-4.9) and worse than the distance maximum on the true silhouette (5.5 against 2.3).
+# A wider plateau (hand_features plateau_px) trades the biases instead: cube seeds 1 / 3 / 4 with
+# 1 (this graph) 3.91 / 6.82 / 2.98 px, 6: 3.77 / 4.31 / 3.55, 9: 3.68 / 3.80 / 3.64, 12: 3.56 /
+# 3.33 / 3.80, 20: 3.26 / 3.95 / 4.82; on the true silhouette 12 moves the centre 2.2 px towards
+# the wrist (cube 2.33 -> 3.41), where with the skin mask it moves it 1.4 px towards the fingers.
 # Scenes where a face is larger than the hand: hand_contour select: finger_defects (see
 # nodes/skin/hand_contour.hpp).
 # Variant: graphs/ng2014_stereo_ar.dataset.yaml (this chain on pre-rendered, preloaded input, for
