@@ -52,7 +52,10 @@
 # the inscribed circle shrinks (3.8 px in radius) and slides along the palm. Growing the mask back
 # into the thresholded pixels next to it after the opening (1-8 px) or into the pixels with Cb
 # down to 95 also refills the finger gaps, lifting the palm centre 2.5-4 px towards the fingers
-# (cube 6-10 px); a least-squares circle through the palm's contour (with image_point: left and
+# (cube 6-10 px); kept out of the opened mask's convexity defects deeper than 20 px (the finger
+# gaps), 4 px of regrowth leaves the palm's height (dy -1.35 px) and puts the middle tip right
+# ((-0.26, 0.14) px against (-1.09, 2.16)), but the palm stays 2.2 px off in x and the rotation
+# worsens (cube 4.66 / 11.18 / 3.21 px); a least-squares circle through the palm's contour (with image_point: left and
 # distal_ratio: 0.9) is a narrow optimum (contour points out to 1.3 palm radii: 3.57 px, 1.15 or
 # 1.4: 4.3-4.9) and worse than the distance maximum on the true silhouette (5.5 against 2.3).
 # A wider plateau (hand_features plateau_px) trades the biases instead: cube seeds 1 / 3 / 4 with
