@@ -157,6 +157,14 @@ TEST(SyntheticStereo, NodeWritesTheRigFile) {
   EXPECT_EQ(left.size(), cv::Size(640, 480));
   EXPECT_EQ(right.type(), CV_8UC3);
   EXPECT_TRUE(r.output("truth").get<GroundTruth>().stereo);
+  // Both views' true silhouettes: the hand, seen from the two cameras (the right one shifted by
+  // the disparity, so they differ).
+  const cv::Mat& mask = r.output("mask").get<cv::Mat>();
+  const cv::Mat& mask_right = r.output("mask_right").get<cv::Mat>();
+  ASSERT_EQ(mask_right.type(), CV_8UC1);
+  ASSERT_EQ(mask_right.size(), cv::Size(640, 480));
+  EXPECT_GT(cv::countNonZero(mask_right), 5000);
+  EXPECT_GT(cv::countNonZero(mask != mask_right), 1000);
 }
 
 }  // namespace
