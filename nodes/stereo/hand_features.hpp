@@ -76,9 +76,7 @@ struct HandFeaturesParams {
   double plateau_px = 1.0;
   bool closed_middle = true;
   double notch_fill_px = 0;
-  double centroid_ratio = 0;
   double distal_ratio = 0;
-  int centroid_iterations = 2;
 };
 
 // The finger contour points outside kApexPalmRatio palm radii from the palm centre define the

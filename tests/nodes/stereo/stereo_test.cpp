@@ -22,14 +22,16 @@ namespace fs = std::filesystem;
 
 // A drawn right hand, palm towards the viewer, fingers up: a palm disk, five capsule fingers at
 // known angles and lengths (the thumb low on the image right, apart from the others), and a
-// forearm down to the image border. The true tips are the capsule ends.
+// forearm down to the image border. The true tips are the capsule ends. thumb_bend_deg != 0: the
+// thumb runs straight to a knuckle 105 px from the palm centre and bends there by that much
+// towards the fingers, its last segment 36 px long.
 struct DrawnHand {
   cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
   cv::Point2f palm{320, 300};
   std::vector<cv::Point2f> tips;  // thumb, index, middle, ring, little
 };
 
-DrawnHand draw_hand(bool mirror = false) {
+DrawnHand draw_hand(bool mirror = false, double thumb_bend_deg = 0) {
   DrawnHand h;
   const float r = 60, w = 11;  // palm radius, finger half-width
   cv::circle(h.mask, h.palm, static_cast<int>(r), 255, cv::FILLED);
@@ -39,6 +41,17 @@ DrawnHand draw_hand(bool mirror = false) {
   for (int i = 0; i < 5; ++i) {
     const double a = (mirror ? -angle[i] : angle[i]) * CV_PI / 180;
     const cv::Point2f dir(static_cast<float>(std::sin(a)), static_cast<float>(-std::cos(a)));
+    if (i == 0 && thumb_bend_deg != 0) {
+      const double b = (mirror ? -1 : 1) * (angle[0] - thumb_bend_deg) * CV_PI / 180;
+      const cv::Point2f last(static_cast<float>(std::sin(b)), static_cast<float>(-std::cos(b)));
+      const cv::Point2f knuckle = h.palm + dir * 105.0f, end = knuckle + last * 36.0f;
+      cv::line(h.mask, h.palm, knuckle, 255, static_cast<int>(2 * w), cv::LINE_8);
+      cv::circle(h.mask, knuckle, static_cast<int>(w), 255, cv::FILLED);
+      cv::line(h.mask, knuckle, end, 255, static_cast<int>(2 * w), cv::LINE_8);
+      cv::circle(h.mask, end, static_cast<int>(w), 255, cv::FILLED);
+      h.tips.push_back(end + last * w);
+      continue;
+    }
     const cv::Point2f end = h.palm + dir * static_cast<float>(length[i] - w);
     cv::line(h.mask, h.palm, end, 255, static_cast<int>(2 * w), cv::LINE_8);
     cv::circle(h.mask, end, static_cast<int>(w), 255, cv::FILLED);
@@ -119,37 +132,18 @@ TEST(HandFeatures, ApexTipsAreTheFingerEnds) {
 // distal_ratio: a bent finger's end lies along its last segment, not along the whole finger's
 // major axis; the extreme point along that axis sits on the side of the rounded end (on the
 // synthetic hand's bent thumb by ~4 px across the finger, with its true silhouette). Here the
-// drawn thumb bends by 40 deg 105 px from the palm centre (1.75 palm radii); the true tip is the
-// end of the bent segment's capsule.
+// drawn thumb bends by 40 deg 105 px from the palm centre (1.75 palm radii).
 TEST(HandFeatures, DistalAxisFindsTheEndOfABentFinger) {
   for (bool mirror : {false, true}) {
-    DrawnHand h = draw_hand(mirror);
-    const float w = 11, sign = mirror ? -1.0f : 1.0f;
-    const auto dir = [&](double deg) {
-      const double a = sign * deg * CV_PI / 180;
-      return cv::Point2f(static_cast<float>(std::sin(a)), static_cast<float>(-std::cos(a)));
-    };
-    // Redraw the thumb (angle 70, length 125 in draw_hand): straight to 105 px, then 40 deg up.
-    cv::Mat erase = cv::Mat::zeros(h.mask.size(), CV_8UC1);
-    cv::line(erase, h.palm, h.palm + dir(70) * 114.0f, 255, static_cast<int>(2 * w) + 4);
-    cv::circle(erase, h.palm + dir(70) * 114.0f, static_cast<int>(w) + 2, 255, cv::FILLED);
-    cv::circle(erase, h.palm, 62, 0, cv::FILLED);
-    h.mask.setTo(0, erase);
-    cv::circle(h.mask, h.palm, 60, 255, cv::FILLED);
-    const cv::Point2f knuckle = h.palm + dir(70) * 105.0f, end = knuckle + dir(30) * 36.0f;
-    cv::line(h.mask, h.palm, knuckle, 255, static_cast<int>(2 * w));
-    cv::circle(h.mask, knuckle, static_cast<int>(w), 255, cv::FILLED);
-    cv::line(h.mask, knuckle, end, 255, static_cast<int>(2 * w));
-    cv::circle(h.mask, end, static_cast<int>(w), 255, cv::FILLED);
-    const cv::Point2f true_tip = end + dir(30) * w;
+    const DrawnHand h = draw_hand(mirror, 40);
     const HandContour c = largest_contour(h.mask);
     nodes::HandFeaturesParams whole, distal;
     distal.distal_ratio = 0.9;
     const HandFeatures2D fw = nodes::extract_hand_features(c.points, whole, c.image_size);
     const HandFeatures2D fd = nodes::extract_hand_features(c.points, distal, c.image_size);
     ASSERT_TRUE(fw.labelled() && fd.labelled()) << "mirror " << mirror;
-    EXPECT_GT(cv::norm(fw.tips[fw.thumb] - true_tip), 2) << "mirror " << mirror;  // 2.8 px
-    EXPECT_LT(cv::norm(fd.tips[fd.thumb] - true_tip), 1.5) << "mirror " << mirror;
+    EXPECT_GT(cv::norm(fw.tips[fw.thumb] - h.tips[0]), 2) << "mirror " << mirror;  // 2.8 px
+    EXPECT_LT(cv::norm(fd.tips[fd.thumb] - h.tips[0]), 1.5) << "mirror " << mirror;
     // The straight fingers keep their tips.
     for (int i = 1; i < 5; ++i) {
       double best = 1e9;
