@@ -38,14 +38,36 @@
 # 2.96 -> 2.44 mm, rotation 2.66 -> 2.05 deg, cube 3.63 -> 3.79 px (the grey depth error had
 # partly cancelled the palm centre's image error in the cube's corners); seed 4: 3.23 -> 2.74 mm,
 # 1.80 -> 1.52 deg, 4.86 -> 4.53 px; seed 3: 5.11 -> 4.33 mm, 3.05 -> 2.68 deg, 7.97 -> 7.27 px.
-# Each feature's 3D point is reprojected from the mean of the two views' features (points.image_point:
-# mean; left = the paper's left-view feature): the views' contours are segmented apart and their
+# Adaptive skin (skin_mask adapt: true, 2026-12-20): eq. (1)'s fixed box misses the hand's
+# warm-lit highlights (Cb < 108) and much of seed 3's redder skin, and widening it takes in the
+# desk. With the previous frame's hand as the sample (CrCb histograms of the hand and of its
+# surroundings, a pixel in a loose box is skin where the hand's share wins), the left mask's IoU
+# with the true silhouette (every 20th frame) goes 0.87 -> 0.91 on seed 1 and 0.79 -> 0.88 on
+# seed 3, and detection on palm_pose 0.83 -> 0.99. On its own it moves the palm centre towards the
+# fingers (the knuckles' highlights come back, the shaded palm-wrist corner does not: cube 3.91 ->
+# 6.29 px); the centroid of the distance plateau (hand_features plateau_px: 12) takes that out
+# again, the left view's own features for the 3D points (points.image_point: left; the right view's
+# palm centre carries a +3.3 px parallax bias, see below) and the distal tip axis
+# (distal_ratio: 0.9) finish it. Eval, cube px seeds 1 / 3 / 4 (translation mm, rotation deg on
+# seed 1): before 3.91 / 6.82 / 2.98 (2.55, 2.02); adapt 6.29 / 6.53 / 4.96; adapt + plateau 12
+# 3.49 / 3.66 / 2.26 (2.25, 1.83); + image_point left + distal 0.9 2.68 / 2.58 / 3.00 (1.86,
+# 1.70); this graph (the same with adapt's samples taken on a half-resolution grid, for speed)
+# 2.64 / 2.75 / 2.86 (1.85, 1.69), palm-middle distance 1.83 mm, detection 0.99, false hands
+# 0 / 0. Adapt costs ~0.35-0.55 ms per view on the 2026-12-20 VM. Without adapt, plateau 12 gave
+# 3.56 / 3.33 / 3.80 and image_point left + distal 0.9 3.87 / 7.73 / 4.43. Tried on the way and
+# dropped: a luma-dependent box (Cb floor 100 for Y >= 150-170: 6.1-6.8 px; Cr floor 130-131 and
+# Cb ceiling 127-129 for Y <= 110-120: 3.70-4.29 on seed 1, worse on 3 and 4), chroma normalised
+# by luma (7.0 px, seeds 3 and 4 lost), a median or bilateral filter before the threshold
+# (4.4-70 px).
+# Earlier findings (before adapt), kept for the record:
+# Each feature's 3D point from the mean of the two views' features (points.image_point: mean):
+# the views' contours are segmented apart and their
 # errors partly average out. Eval (left -> mean): cube seed 1 3.79 -> 3.91 px (both views' palm
 # centres err the same way there), seed 4 4.53 -> 2.98, seed 3 7.27 -> 6.82; translation seed 1
 # 2.44 -> 2.55 mm, seed 4 2.74 -> 1.92; rotation 2.05 -> 2.02, 1.52 -> 1.41 deg. `handflow eval`
 # reports seeds 3 and 4 beside the default scene (*_seed3, *_seed4).
-# What is left of the cube error is the left view's skin mask: with the true silhouette in its
-# place (graphs/ng2014_stereo_ar.true_silhouette.yaml), image_point: left and hand_features
+# Before adapt, what was left of the cube error was the left view's skin mask: with the true
+# silhouette in its place (graphs/ng2014_stereo_ar.true_silhouette.yaml), image_point: left and hand_features
 # distal_ratio: 0.9 the cube error is 2.33 / 2.20 / 2.30 px on seeds 1 / 3 / 4. With the skin
 # mask the left palm centre lies (+2.5, -1.4) px off (median; (+0.8, -0.9) with the silhouette):
 # bright, warm-lit skin below cb_min 108 and shaded skin at the palm-wrist junction are missing,
@@ -59,7 +81,7 @@
 # distal_ratio: 0.9) is a narrow optimum (contour points out to 1.3 palm radii: 3.57 px, 1.15 or
 # 1.4: 4.3-4.9) and worse than the distance maximum on the true silhouette (5.5 against 2.3).
 # A wider plateau (hand_features plateau_px) trades the biases instead: cube seeds 1 / 3 / 4 with
-# 1 (this graph) 3.91 / 6.82 / 2.98 px, 6: 3.77 / 4.31 / 3.55, 9: 3.68 / 3.80 / 3.64, 12: 3.56 /
+# 1 3.91 / 6.82 / 2.98 px, 6: 3.77 / 4.31 / 3.55, 9: 3.68 / 3.80 / 3.64, 12: 3.56 /
 # 3.33 / 3.80, 20: 3.26 / 3.95 / 4.82; on the true silhouette 12 moves the centre 2.2 px towards
 # the wrist (cube 2.33 -> 3.41), where with the skin mask it moves it 1.4 px towards the fingers.
 # Scenes where a face is larger than the hand: hand_contour select: finger_defects (see
@@ -82,11 +104,13 @@ nodes:
   - id: skin_left
     type: skin_mask
     inputs: { image: rect_left.image, track: contour_left.contour@prev }
-    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5 }
+    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5,
+              adapt: true }
   - id: skin_right
     type: skin_mask
     inputs: { image: rect_right.image, track: contour_right.contour@prev }
-    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5 }
+    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5,
+              adapt: true }
   - id: contour_left
     type: hand_contour
     inputs: { mask: skin_left.mask, track: contour_left.contour@prev }
@@ -98,17 +122,17 @@ nodes:
   - id: features_left
     type: hand_features
     inputs: { contour: contour_left.contour }
-    params: { defect_depth_px: 20, notch_fill_px: 20 }
+    params: { defect_depth_px: 20, notch_fill_px: 20, plateau_px: 12, distal_ratio: 0.9 }
   - id: features_right
     type: hand_features
     inputs: { contour: contour_right.contour }
-    params: { defect_depth_px: 20, notch_fill_px: 20 }
+    params: { defect_depth_px: 20, notch_fill_px: 20, plateau_px: 12, distal_ratio: 0.9 }
   - id: points
     type: stereo_triangulate
     inputs: { left: features_left.features, right: features_right.features,
               left_image: rect_left.image, right_image: rect_right.image }
     params: { calibration: stereo_rig.yml, refine_px: 6, palm_channel: cr,
-              image_point: mean }
+              image_point: left }
   # One-Euro filters of the three 3D points (not in the paper; --set smooth.bypass=true for its
   # per-frame pose). min_cutoff/beta chosen on palm_pose seed 4 (cube 5.8 -> 5.0 px), then
   # checked on the evaluated seed 1 (3.73 -> 3.63 px).

@@ -31,6 +31,21 @@ NodeSpec SkinMask::spec() {
       .param(&Params::cb_max, "cb_max", "highest skin Cb", 0, 255)
       .param(&Params::cr_min, "cr_min", "lowest skin Cr", 0, 255)
       .param(&Params::cr_max, "cr_max", "highest skin Cr", 0, 255)
+      .param(&Params::adapt, "adapt",
+             "track: also skin where the previous hand's CrCb histogram outweighs its "
+             "surroundings' (within the loose box below)")
+      .param(&Params::adapt_inner_px, "adapt_inner_px",
+             "adapt: the hand sample is the previous contour eroded by this (px)", 0, 50)
+      .param(&Params::adapt_outer_px, "adapt_outer_px",
+             "adapt: the background sample starts this far outside the previous contour (px)", 0,
+             50)
+      .param(&Params::adapt_bin, "adapt_bin", "adapt: histogram bin width in Cr and Cb", 1, 64)
+      .param(&Params::adapt_cb_min, "adapt_cb_min", "adapt: loose box, lowest Cb", 0, 255)
+      .param(&Params::adapt_cb_max, "adapt_cb_max", "adapt: loose box, highest Cb", 0, 255)
+      .param(&Params::adapt_cr_min, "adapt_cr_min", "adapt: loose box, lowest Cr (highest: cr_max)",
+             0, 255)
+      .param(&Params::adapt_ratio, "adapt_ratio",
+             "adapt: the hand's share of a bin's normalised counts needed for skin", 0, 1)
       .param(&Params::open_px, "open_px", "opening kernel size (removes specks; 0 = none)", 0, 51)
       .param(&Params::close_px, "close_px", "closing kernel size (fills gaps; 0 = none)", 0, 51)
       .choice(&Params::route, "route",
@@ -51,6 +66,8 @@ NodeSpec SkinMask::spec() {
 SkinMask::SkinMask(const Params& p) : p_(p) {
   if (p_.cb_min > p_.cb_max || p_.cr_min > p_.cr_max)
     throw ConfigError("skin_mask: cb_min/cr_min must not exceed cb_max/cr_max");
+  if (p_.adapt_cb_min > p_.adapt_cb_max || p_.adapt_cr_min > p_.cr_max)
+    throw ConfigError("skin_mask: adapt_cb_min/adapt_cr_min must not exceed adapt_cb_max/cr_max");
 }
 
 namespace {
@@ -452,6 +469,61 @@ cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p) {
   return skin_clean_up(mask, p);
 }
 
+void skin_adapt(const cv::Mat& bgr, const std::vector<cv::Point>& hand, const SkinMaskParams& p,
+                cv::Mat& mask) {
+  CV_Assert(bgr.type() == CV_8UC3 && mask.type() == CV_8UC1 && mask.size() == bgr.size());
+  cv::Mat ycrcb;
+  cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);  // channel order Y, Cr, Cb
+  // The samples, on every second row and column (a histogram needs no more): inside the contour
+  // eroded, outside it dilated, at half resolution (square kernels: separable, and the samples
+  // need no round edges).
+  const cv::Size half((bgr.cols + 1) / 2, (bgr.rows + 1) / 2);
+  std::vector<cv::Point> small(hand.size());
+  for (size_t i = 0; i < hand.size(); ++i) small[i] = {hand[i].x / 2, hand[i].y / 2};
+  cv::Mat fill = cv::Mat::zeros(half, CV_8UC1), inner, outer;
+  cv::fillPoly(fill, std::vector<std::vector<cv::Point>>{small}, 255);
+  const auto square = [](int r) {
+    return cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1});
+  };
+  cv::erode(fill, inner, square((p.adapt_inner_px + 1) / 2), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+  cv::dilate(fill, outer, square((p.adapt_outer_px + 1) / 2), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+  // Bin of (Cr, Cb): row[Cr] + col[Cb] = Cr / w * n + Cb / w, n = bins + 1; outside the loose box
+  // (only in the tables for the decision) the index lands in the last row or column, never skin.
+  const int bins = 255 / p.adapt_bin + 1, n = bins + 1;
+  std::array<int, 256> row{}, col{}, box_row{}, box_col{};
+  for (int c = 0; c < 256; ++c) {
+    row[c] = c / p.adapt_bin * n, col[c] = c / p.adapt_bin;
+    box_row[c] = c >= p.adapt_cr_min && c <= p.cr_max ? row[c] : bins * n;
+    box_col[c] = c >= p.adapt_cb_min && c <= p.adapt_cb_max ? col[c] : bins;
+  }
+  std::vector<uint32_t> hand_h(size_t(n) * n, 0), back_h(hand_h.size(), 0);
+  for (int y = 0; y < half.height; ++y) {
+    const cv::Vec3b* v = ycrcb.ptr<cv::Vec3b>(2 * y);
+    const uint8_t *in = inner.ptr<uint8_t>(y), *out = outer.ptr<uint8_t>(y);
+    for (int x = 0; x < half.width; ++x) {
+      const int k = row[v[2 * x][1]] + col[v[2 * x][2]];
+      hand_h[k] += in[x] & 1;
+      back_h[k] += ~out[x] & 1;
+    }
+  }
+  double hand_n = 0, back_n = 0;
+  for (size_t k = 0; k < hand_h.size(); ++k) hand_n += hand_h[k], back_n += back_h[k];
+  if (hand_n < 25 || back_n < 25) return;
+  // Skin bins (255): the hand's normalised count h at least adapt_ratio of h + b, h > 0.
+  std::vector<uint8_t> skin(hand_h.size(), 0);
+  for (int i = 0; i < bins; ++i)
+    for (int j = 0; j < bins; ++j) {
+      const size_t k = size_t(i) * n + j;
+      const double h = hand_h[k] / hand_n, b = back_h[k] / back_n;
+      skin[k] = hand_h[k] > 0 && h >= p.adapt_ratio * (h + b) ? 255 : 0;
+    }
+  for (int y = 0; y < ycrcb.rows; ++y) {
+    const cv::Vec3b* v = ycrcb.ptr<cv::Vec3b>(y);
+    uint8_t* d = mask.ptr<uint8_t>(y);
+    for (int x = 0; x < ycrcb.cols; ++x) d[x] |= skin[size_t(box_row[v[x][1]] + box_col[v[x][2]])];
+  }
+}
+
 void SkinMask::process(ProcessContext& ctx) {
   const cv::Mat& in = require_mat(ctx, "image");
   if (in.type() != CV_8UC3 && in.type() != CV_8UC1)
@@ -461,8 +533,21 @@ void SkinMask::process(ProcessContext& ctx) {
   const auto segment = [&](const cv::Mat& img) {
     return img.type() == CV_8UC3 ? skin_mask_ycbcr(img, p_) : skin_clean_up(img, p_);
   };
-  const cv::Rect roi = track_window(ctx.get<HandContour>("track"), p_.track_margin_px, in.size());
+  const HandContour* prev = ctx.get<HandContour>("track");
+  const cv::Rect roi = track_window(prev, p_.track_margin_px, in.size());
   if (roi.empty()) return ctx.emit("mask", segment(in));
+  if (p_.adapt && in.type() == CV_8UC3) {
+    SkinMaskParams raw = p_;  // eq. (1) alone, the clean-up after the addition
+    raw.open_px = raw.close_px = 0;
+    cv::Mat m = skin_mask_ycbcr(in(roi), raw);
+    std::vector<cv::Point> hand(prev->points);
+    for (cv::Point& q : hand) q -= roi.tl();
+    skin_adapt(in(roi), hand, p_, m);
+    cv::Mat mask(in.size(), CV_8UC1);
+    skin_clean_up(m, p_).copyTo(mask(roi));
+    zero_outside(mask, roi);
+    return ctx.emit("mask", std::move(mask));
+  }
   cv::Mat mask(in.size(), CV_8UC1);
   segment(in(roi)).copyTo(mask(roi));
   zero_outside(mask, roi);

@@ -17,9 +17,21 @@
 // of its own (its edges are image borders to the clean-up), so the mask equals the full one except
 // within a kernel of the window's edges, which the margin keeps away from the hand.
 //
+// adapt (off by default; needs track and an 8UC3 image): eq. (1)'s fixed box misses skin whose
+// chroma the lighting moved out of it (highlights below cb_min, a darker or redder skin tone),
+// and widening the box takes in the wooden desk. With adapt the previous frame's hand says what
+// this hand looks like: CrCb histograms (bins adapt_bin wide) of the hand (its filled contour,
+// eroded by adapt_inner_px for the motion since) and of the rest of the window (outside the
+// contour grown by adapt_outer_px); a pixel eq. (1) rejects is skin when it lies in the loose box
+// adapt_cb_min..adapt_cb_max, adapt_cr_min..cr_max and the hand's normalised count of its bin is
+// at least adapt_ratio of the two counts' sum (a Bayes decision with equal priors). The clean-up
+// follows, as without it.
+//
 // Inputs: image (Mat 8UC3 BGR, or 8UC1 mask), track (HandContour, optional)
 // Outputs: mask (Mat 8UC1, 255 = skin)
-// Parameters: cb_min, cb_max, cr_min, cr_max, open_px, close_px, route, track_margin_px
+// Parameters: cb_min, cb_max, cr_min, cr_max, open_px, close_px, route, track_margin_px, adapt,
+//   adapt_inner_px, adapt_outer_px, adapt_bin, adapt_cb_min, adapt_cb_max, adapt_cr_min,
+//   adapt_ratio
 //
 //   - id: skin_left
 //     type: skin_mask
@@ -36,6 +48,11 @@ namespace hf::nodes {
 
 struct SkinMaskParams {
   int cb_min = 77, cb_max = 127, cr_min = 133, cr_max = 173;
+  // adapt (see the comment above): the chroma model learnt from the previous hand.
+  bool adapt = false;
+  int adapt_inner_px = 4, adapt_outer_px = 6, adapt_bin = 4;
+  int adapt_cb_min = 77, adapt_cr_min = 125, adapt_cb_max = 135;
+  double adapt_ratio = 0.5;
   int open_px = 3, close_px = 7;
   std::string route = "fused";
   int track_margin_px = 32;
@@ -49,6 +66,11 @@ cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p);
 cv::Mat skin_threshold_fused(const cv::Mat& bgr, const SkinMaskParams& p, bool wide = true);
 // The clean-up alone (opening, then closing, by `route`) of an 8UC1 mask (non-zero = skin).
 cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p);
+// adapt's addition to an eq.-(1) mask `mask` (8UC1 0/255, in place) of the BGR window `bgr`:
+// `hand` is the previous frame's hand contour in the window's coordinates. No-op when either
+// sample has fewer than 25 pixels (of the quarter sampled).
+void skin_adapt(const cv::Mat& bgr, const std::vector<cv::Point>& hand, const SkinMaskParams& p,
+                cv::Mat& mask);
 // Opening with an open_px ellipse, then closing with a close_px ellipse (<= 1 = skip), on a
 // bit-packed copy of `mask` (non-zero = set): morphologyEx's result with its default border.
 cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px);

@@ -20,10 +20,9 @@
 //   apex found again along it. A bent finger's major axis runs between its segments, and the
 //   extreme point along it lies on the side of the rounded end: on the synthetic hand's thumb,
 //   with its true silhouette, 4.2 px across the finger (0.57 px with distal_ratio 0.9; 0.6 leaves
-//   it, 1.2 gives 1.96). graphs/ng2014_stereo_ar.yaml leaves it off: with the skin mask the
-//   thumb's shaded side is missing, which had hidden most of that error (thumb tip (-0.94, -0.92)
-//   -> (-0.38, -0.44) px), and the rotation error (2.02 -> 2.10 deg) and cube (3.91 -> 3.98 px)
-//   get no better; see graphs/ng2014_stereo_ar.true_silhouette.yaml for where it pays.
+//   it, 1.2 gives 1.96). With eq. (1)'s fixed skin box the thumb's shaded side was missing, which
+//   had hidden most of that error (cube 3.91 -> 3.98 px with it); graphs/ng2014_stereo_ar.yaml
+//   uses 0.9 since its skin masks adapt to the hand (skin_mask adapt), see the graph's comments.
 // - Palm centre: the maximum of the distance transform of the filled contour, searched only inside
 //   the box spanned by the convexity points (the defects' farthest points), so the arm is not
 //   taken for the palm (Fig. 4c/d). Fewer than two defects: the whole contour. The maximum is a

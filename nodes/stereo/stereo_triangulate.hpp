@@ -26,7 +26,9 @@
 // see the hand's shading from 60 mm apart, so their errors partly differ and average out (on
 // synthetic_stereo's palm_pose the cube error of seed 4 drops from 4.5 to 3.0 px, of seed 3 from
 // 7.3 to 6.8 px; of seed 1, where both views' palm centres err the same way, it rises from 3.8 to
-// 3.9 px).
+// 3.9 px). But the right view's palm centre carries a parallax bias (the true centre is on the
+// left camera's line of sight; +3.3 px with the right view's true silhouette), so with skin masks
+// close to the silhouette (skin_mask adapt) graphs/ng2014_stereo_ar.yaml uses left.
 // right_raw (instead of right_image): the raw (distorted) right view; only the band of rows the
 // patches use is rectified, with the calibration's maps (the same pixels as stereo_rectify's), so
 // a graph that thresholds the right view's skin before rectifying (stereo_rectify interpolation:

@@ -311,6 +311,51 @@ TEST(SkinMask, TrackWindowEqualsTheWholeMaskInsideAndZeroOutside) {
   }
 }
 
+// adapt: a highlight on the hand whose Cb is below cb_min is skin once the previous hand (whose
+// filled contour holds the highlight) says so, while the desk, inside the loose box but outside
+// the hand, stays out; without track, or with adapt off, eq. (1) alone.
+TEST(SkinMask, AdaptTakesTheHandsOwnColoursButNotTheDesk) {
+  const auto bgr = [](int y, int cr, int cb) {
+    cv::Mat px(1, 1, CV_8UC3, cv::Scalar(y, cr, cb));
+    cv::cvtColor(px, px, cv::COLOR_YCrCb2BGR);
+    return cv::Scalar(px.at<cv::Vec3b>(0, 0));
+  };
+  cv::Mat img(160, 160, CV_8UC3, bgr(110, 142, 92));              // the desk: Cb below 108
+  cv::circle(img, {80, 80}, 35, bgr(140, 150, 116), cv::FILLED);  // skin by eq. (1)
+  cv::circle(img, {80, 80}, 12, bgr(200, 146, 100), cv::FILLED);  // a highlight: Cb below 108
+  cv::Mat ycrcb;
+  cv::cvtColor(img, ycrcb, cv::COLOR_BGR2YCrCb);
+  ASSERT_LT(ycrcb.at<cv::Vec3b>(80, 80)[2], 108);
+  ASSERT_LT(ycrcb.at<cv::Vec3b>(5, 5)[2], 108);
+  ASSERT_GE(ycrcb.at<cv::Vec3b>(80, 110)[2], 108);
+  cv::Mat disc = cv::Mat::zeros(img.size(), CV_8UC1);
+  cv::circle(disc, {80, 80}, 35, 255, cv::FILLED);
+  const HandContour hand = largest_contour(disc);
+  for (const std::string route : {"fused", "opencv"}) {
+    const std::string yaml =
+        "type: skin_mask\nparams: { cb_min: 108, open_px: 0, close_px: 0, "
+        "route: " +
+        route + ", adapt: ";
+    NodeRunner on(yaml + "true }"), off(yaml + "false }");
+    on.set("image", img);
+    on.set("track", hand);
+    on.step();
+    const cv::Mat& m = on.output("mask").get<cv::Mat>();
+    EXPECT_EQ(m.at<uchar>(80, 80), 255) << route;        // the highlight
+    EXPECT_EQ(m.at<uchar>(80, 110), 255) << route;       // eq. (1) skin
+    EXPECT_EQ(cv::countNonZero(m & ~disc), 0) << route;  // no desk
+    EXPECT_EQ(cv::countNonZero(m), cv::countNonZero(disc)) << route;
+    off.set("image", img);
+    off.set("track", hand);
+    off.step();
+    EXPECT_EQ(off.output("mask").get<cv::Mat>().at<uchar>(80, 80), 0) << route;
+    on.set("image", img);  // no track: no model
+    on.step();
+    EXPECT_EQ(on.output("mask").get<cv::Mat>().at<uchar>(80, 80), 0) << route;
+  }
+  EXPECT_ANY_THROW(NodeRunner("type: skin_mask\nparams: { adapt_cb_min: 140 }"));
+}
+
 TEST(HandContour, WrongTypeIsAnError) {
   NodeRunner r("type: hand_contour");
   r.set("mask", cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(0)));
