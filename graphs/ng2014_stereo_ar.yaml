@@ -52,7 +52,7 @@
 # seed 1): before 3.91 / 6.82 / 2.98 (2.55, 2.02); adapt 6.29 / 6.53 / 4.96; adapt + plateau 12
 # 3.49 / 3.66 / 2.26 (2.25, 1.83); + image_point left + distal 0.9 2.68 / 2.58 / 3.00 (1.86,
 # 1.70); this graph (the same with adapt's samples taken on a half-resolution grid, for speed)
-# 2.64 / 2.75 / 2.86 (1.85, 1.69), palm-middle distance 1.83 mm, detection 0.99, false hands
+# 2.66 / 2.75 / 2.87 (1.87, 1.69), palm-middle distance 1.85 mm, detection 0.99, false hands
 # 0 / 0. Adapt costs ~0.35-0.55 ms per view on the 2026-12-20 VM. Without adapt, plateau 12 gave
 # 3.56 / 3.33 / 3.80 and image_point left + distal 0.9 3.87 / 7.73 / 4.43. Tried on the way and
 # dropped: a luma-dependent box (Cb floor 100 for Y >= 150-170: 6.1-6.8 px; Cr floor 130-131 and

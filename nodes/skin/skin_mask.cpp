@@ -478,15 +478,18 @@ void skin_adapt(const cv::Mat& bgr, const std::vector<cv::Point>& hand, const Sk
   // eroded, outside it dilated, at half resolution (square kernels: separable, and the samples
   // need no round edges).
   const cv::Size half((bgr.cols + 1) / 2, (bgr.rows + 1) / 2);
-  std::vector<cv::Point> small(hand.size());
-  for (size_t i = 0; i < hand.size(); ++i) small[i] = {hand[i].x / 2, hand[i].y / 2};
+  std::vector<cv::Point> small;  // the contour at half resolution, without repeated points
+  small.reserve(hand.size());
+  for (const cv::Point& q : hand)
+    if (small.empty() || small.back() != cv::Point(q.x / 2, q.y / 2))
+      small.emplace_back(q.x / 2, q.y / 2);
   cv::Mat fill = cv::Mat::zeros(half, CV_8UC1), inner, outer;
   cv::fillPoly(fill, std::vector<std::vector<cv::Point>>{small}, 255);
   const auto square = [](int r) {
     return cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1});
   };
-  cv::erode(fill, inner, square((p.adapt_inner_px + 1) / 2), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
-  cv::dilate(fill, outer, square((p.adapt_outer_px + 1) / 2), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+  cv::erode(fill, inner, square((p.adapt_inner_px + 1) / 2));
+  cv::dilate(fill, outer, square((p.adapt_outer_px + 1) / 2));
   // Bin of (Cr, Cb): row[Cr] + col[Cb] = Cr / w * n + Cb / w, n = bins + 1; outside the loose box
   // (only in the tables for the decision) the index lands in the last row or column, never skin.
   const int bins = 255 / p.adapt_bin + 1, n = bins + 1;
