@@ -469,15 +469,13 @@ cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p) {
   return skin_clean_up(mask, p);
 }
 
-void skin_adapt(const cv::Mat& bgr, const std::vector<cv::Point>& hand, const SkinMaskParams& p,
+void skin_adapt(const cv::Mat& ycrcb, const std::vector<cv::Point>& hand, const SkinMaskParams& p,
                 cv::Mat& mask) {
-  CV_Assert(bgr.type() == CV_8UC3 && mask.type() == CV_8UC1 && mask.size() == bgr.size());
-  cv::Mat ycrcb;
-  cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);  // channel order Y, Cr, Cb
+  CV_Assert(ycrcb.type() == CV_8UC3 && mask.type() == CV_8UC1 && mask.size() == ycrcb.size());
   // The samples, on every second row and column (a histogram needs no more): inside the contour
   // eroded, outside it dilated, at half resolution (square kernels: separable, and the samples
   // need no round edges).
-  const cv::Size half((bgr.cols + 1) / 2, (bgr.rows + 1) / 2);
+  const cv::Size half((ycrcb.cols + 1) / 2, (ycrcb.rows + 1) / 2);
   std::vector<cv::Point> small;  // the contour at half resolution, without repeated points
   small.reserve(hand.size());
   for (const cv::Point& q : hand)
@@ -490,40 +488,42 @@ void skin_adapt(const cv::Mat& bgr, const std::vector<cv::Point>& hand, const Sk
   };
   cv::erode(fill, inner, square((p.adapt_inner_px + 1) / 2));
   cv::dilate(fill, outer, square((p.adapt_outer_px + 1) / 2));
-  // Bin of (Cr, Cb): row[Cr] + col[Cb] = Cr / w * n + Cb / w, n = bins + 1; outside the loose box
-  // (only in the tables for the decision) the index lands in the last row or column, never skin.
-  const int bins = 255 / p.adapt_bin + 1, n = bins + 1;
-  std::array<int, 256> row{}, col{}, box_row{}, box_col{};
-  for (int c = 0; c < 256; ++c) {
-    row[c] = c / p.adapt_bin * n, col[c] = c / p.adapt_bin;
-    box_row[c] = c >= p.adapt_cr_min && c <= p.cr_max ? row[c] : bins * n;
-    box_col[c] = c >= p.adapt_cb_min && c <= p.adapt_cb_max ? col[c] : bins;
-  }
-  std::vector<uint32_t> hand_h(size_t(n) * n, 0), back_h(hand_h.size(), 0);
+  // Bin of (Cr, Cb): row[Cr] + col[Cb] = Cr / w * bins + Cb / w.
+  const int bins = 255 / p.adapt_bin + 1;
+  std::array<int, 256> row{}, col{};
+  for (int c = 0; c < 256; ++c) row[c] = c / p.adapt_bin * bins, col[c] = c / p.adapt_bin;
+  // Two interleaved copies per histogram (even and odd samples): runs of one bin, the rule on a
+  // hand, then do not wait on their own increments.
+  const size_t nb = size_t(bins) * bins;
+  std::vector<uint32_t> h(4 * nb, 0);  // [hand even, hand odd, background even, background odd]
   for (int y = 0; y < half.height; ++y) {
     const cv::Vec3b* v = ycrcb.ptr<cv::Vec3b>(2 * y);
     const uint8_t *in = inner.ptr<uint8_t>(y), *out = outer.ptr<uint8_t>(y);
     for (int x = 0; x < half.width; ++x) {
-      const int k = row[v[2 * x][1]] + col[v[2 * x][2]];
-      hand_h[k] += in[x] & 1;
-      back_h[k] += ~out[x] & 1;
+      const size_t k = size_t(row[v[2 * x][1]] + col[v[2 * x][2]]) + (x & 1) * nb;
+      h[k] += in[x] & 1;
+      h[2 * nb + k] += ~out[x] & 1;
     }
   }
   double hand_n = 0, back_n = 0;
-  for (size_t k = 0; k < hand_h.size(); ++k) hand_n += hand_h[k], back_n += back_h[k];
+  for (size_t k = 0; k < nb; ++k) {
+    h[k] += h[nb + k], h[2 * nb + k] += h[3 * nb + k];
+    hand_n += h[k], back_n += h[2 * nb + k];
+  }
   if (hand_n < 25 || back_n < 25) return;
-  // Skin bins (255): the hand's normalised count h at least adapt_ratio of h + b, h > 0.
-  std::vector<uint8_t> skin(hand_h.size(), 0);
-  for (int i = 0; i < bins; ++i)
-    for (int j = 0; j < bins; ++j) {
-      const size_t k = size_t(i) * n + j;
-      const double h = hand_h[k] / hand_n, b = back_h[k] / back_n;
-      skin[k] = hand_h[k] > 0 && h >= p.adapt_ratio * (h + b) ? 255 : 0;
+  // The decision per (Cr, Cb) (255 = skin): inside the loose box, the hand's normalised count of
+  // the bin at least adapt_ratio of the two normalised counts' sum, and not zero.
+  std::vector<uint8_t> skin(256 * 256, 0);
+  for (int cr = p.adapt_cr_min; cr <= p.cr_max; ++cr)
+    for (int cb = p.adapt_cb_min; cb <= p.adapt_cb_max; ++cb) {
+      const size_t k = size_t(row[cr] + col[cb]);
+      const double a = h[k] / hand_n, b = h[2 * nb + k] / back_n;
+      skin[size_t(cr) << 8 | size_t(cb)] = h[k] > 0 && a >= p.adapt_ratio * (a + b) ? 255 : 0;
     }
   for (int y = 0; y < ycrcb.rows; ++y) {
-    const cv::Vec3b* v = ycrcb.ptr<cv::Vec3b>(y);
+    const uint8_t* v = ycrcb.ptr<uint8_t>(y);
     uint8_t* d = mask.ptr<uint8_t>(y);
-    for (int x = 0; x < ycrcb.cols; ++x) d[x] |= skin[size_t(box_row[v[x][1]] + box_col[v[x][2]])];
+    for (int x = 0; x < ycrcb.cols; ++x) d[x] |= skin[size_t(v[3 * x + 1]) << 8 | v[3 * x + 2]];
   }
 }
 
@@ -540,12 +540,13 @@ void SkinMask::process(ProcessContext& ctx) {
   const cv::Rect roi = track_window(prev, p_.track_margin_px, in.size());
   if (roi.empty()) return ctx.emit("mask", segment(in));
   if (p_.adapt && in.type() == CV_8UC3) {
-    SkinMaskParams raw = p_;  // eq. (1) alone, the clean-up after the addition
-    raw.open_px = raw.close_px = 0;
-    cv::Mat m = skin_mask_ycbcr(in(roi), raw);
+    // Eq. (1) (the fused threshold: faster than inRange on the conversion), the addition, then
+    // the clean-up.
+    cv::Mat m = skin_threshold_fused(in(roi), p_), ycrcb;
+    cv::cvtColor(in(roi), ycrcb, cv::COLOR_BGR2YCrCb);  // channel order Y, Cr, Cb
     std::vector<cv::Point> hand(prev->points);
     for (cv::Point& q : hand) q -= roi.tl();
-    skin_adapt(in(roi), hand, p_, m);
+    skin_adapt(ycrcb, hand, p_, m);
     cv::Mat mask(in.size(), CV_8UC1);
     skin_clean_up(m, p_).copyTo(mask(roi));
     zero_outside(mask, roi);

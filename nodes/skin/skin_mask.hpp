@@ -66,10 +66,11 @@ cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p);
 cv::Mat skin_threshold_fused(const cv::Mat& bgr, const SkinMaskParams& p, bool wide = true);
 // The clean-up alone (opening, then closing, by `route`) of an 8UC1 mask (non-zero = skin).
 cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p);
-// adapt's addition to an eq.-(1) mask `mask` (8UC1 0/255, in place) of the BGR window `bgr`:
-// `hand` is the previous frame's hand contour in the window's coordinates. No-op when either
-// sample has fewer than 25 pixels (of the quarter sampled).
-void skin_adapt(const cv::Mat& bgr, const std::vector<cv::Point>& hand, const SkinMaskParams& p,
+// adapt's addition to an eq.-(1) mask `mask` (8UC1 0/255, in place) of the window whose
+// YCrCb conversion (cv::COLOR_BGR2YCrCb) is `ycrcb`: `hand` is the previous frame's hand contour
+// in the window's coordinates. No-op when either sample has fewer than 25 pixels (of the quarter
+// sampled).
+void skin_adapt(const cv::Mat& ycrcb, const std::vector<cv::Point>& hand, const SkinMaskParams& p,
                 cv::Mat& mask);
 // Opening with an open_px ellipse, then closing with a close_px ellipse (<= 1 = skip), on a
 // bit-packed copy of `mask` (non-zero = set): morphologyEx's result with its default border.
