@@ -297,11 +297,12 @@ Metrics egocentric_evaluate(const EvalOptions& opts) {
                                         " frames with the true tip inside the screen"};
   m["fingertip_detection_rate"] = {tip_truth ? static_cast<double>(tip_frames) / tip_truth : 0.0,
                                    "", "frames with the true tip inside the screen"};
-  if (log && (!opts.graph.sets.empty() || !opts.graph.swaps.empty()))
+  if (log && (!opts.graph.sets.empty() || !opts.graph.swaps.empty())) {
+    const std::string real = real_graph_path(opts.graph.graph);
     *log << "egocentric: --set/--swap apply to " << opts.graph.graph
-         << " only; the real-data graphs (" << real_graph_path(opts.graph.graph) << ", "
-         << video_graph_path(real_graph_path(opts.graph.graph))
+         << " only; the real-data graphs (" << real << ", " << video_graph_path(real)
          << ") run as written: edit those files to change them\n";
+  }
   evaluate_ti1k(opts, m, log);
   if (!opts.quick) evaluate_egogestar(opts, m, log);
   return m;

@@ -532,26 +532,23 @@ void SkinMask::process(ProcessContext& ctx) {
   if (in.type() != CV_8UC3 && in.type() != CV_8UC1)
     throw RuntimeError("input 'image': expected an 8UC3 BGR image or an 8UC1 mask, got " +
                        describe_mat(in));
-  // An 8UC1 input is thresholded already (e.g. on the raw view): clean-up only.
-  const auto segment = [&](const cv::Mat& img) {
-    return img.type() == CV_8UC3 ? skin_mask_ycbcr(img, p_) : skin_clean_up(img, p_);
-  };
   const HandContour* prev = ctx.get<HandContour>("track");
   const cv::Rect roi = track_window(prev, p_.track_margin_px, in.size());
-  if (roi.empty()) return ctx.emit("mask", segment(in));
-  if (p_.adapt && in.type() == CV_8UC3) {
+  // An 8UC1 input is thresholded already (e.g. on the raw view): clean-up only. adapt needs the
+  // previous hand, i.e. a window.
+  const auto segment = [&](const cv::Mat& img) {
+    if (img.type() != CV_8UC3) return skin_clean_up(img, p_);
+    if (!p_.adapt || roi.empty()) return skin_mask_ycbcr(img, p_);
     // Eq. (1) (the fused threshold: faster than inRange on the conversion), the addition, then
     // the clean-up.
-    cv::Mat m = skin_threshold_fused(in(roi), p_), ycrcb;
-    cv::cvtColor(in(roi), ycrcb, cv::COLOR_BGR2YCrCb);  // channel order Y, Cr, Cb
+    cv::Mat m = skin_threshold_fused(img, p_), ycrcb;
+    cv::cvtColor(img, ycrcb, cv::COLOR_BGR2YCrCb);  // channel order Y, Cr, Cb
     std::vector<cv::Point> hand(prev->points);
     for (cv::Point& q : hand) q -= roi.tl();
     skin_adapt(ycrcb, hand, p_, m);
-    cv::Mat mask(in.size(), CV_8UC1);
-    skin_clean_up(m, p_).copyTo(mask(roi));
-    zero_outside(mask, roi);
-    return ctx.emit("mask", std::move(mask));
-  }
+    return skin_clean_up(m, p_);
+  };
+  if (roi.empty()) return ctx.emit("mask", segment(in));
   cv::Mat mask(in.size(), CV_8UC1);
   segment(in(roi)).copyTo(mask(roi));
   zero_outside(mask, roi);
