@@ -8,7 +8,8 @@ description: >
   so the brighter Otsu class drops it, or with no skin chroma at all). What tells the hand here
   is that it moves: the mask is the frame difference after the camera's own motion is taken out
   (motion_mask), its largest blob the hand, the hull vertex farthest from where it enters the
-  view the fingertip, as before.
+  view the fingertip, as before; tip_tracker carries that fingertip (Lucas-Kanade) through the
+  frames where it is missing or jumps to the wrist or a knuckle.
 scheduler: { threads: 0, max_in_flight: 4 }
 nodes:
   - id: camera
@@ -35,12 +36,24 @@ nodes:
     type: pointing_fingertip
     inputs: { contour: hand.contour }
     params: { cap_arc_px: 22 }
+  # The detected tip fails in bursts: the wrist corner or a knuckle is the farthest hull vertex
+  # for a frame or two (down_3: frames 34, 44-45, 57), or the hand slows down and leaves no blob.
+  # tip_tracker follows the last good tip by Lucas-Kanade and stands in for up to 20 frames; a
+  # detection 40 px or more off the track has to come 3 times in a row to restart it. On
+  # EgoGestAR: 13 -> 14 of 16 swipes (down_3), but square_1's sides become three swipes (its
+  # track no longer breaks at the corners): 0 -> 1 of 9 non-swipe videos with an event. With
+  # max_coast 5 / 10 / 20 / 30 / 45: 13 / 13 / 14 / 14 / 14 of 16 (1 of 9 each); confirm 2: 12
+  # of 16 (2 of 9); gate_px 25 / 60: 13 / 12 of 16.
+  - id: tracked
+    type: tip_tracker
+    inputs: { image: camera.image, tip: tip_raw.tip }
+    params: { gate_px: 40, max_coast: 20, confirm: 3 }
   # max_jump_px: a tip 100 px away from the track is held for one frame: confirmed by the next
   # one it restarts the filter (a lost track), else it is dropped (a one-frame switch to another
   # blob, which the filter would smear over several frames).
   - id: tip
     type: one_euro_filter
-    inputs: { tip: tip_raw.tip }
+    inputs: { tip: tracked.tip }
     params: { min_cutoff: 1.5, beta: 0.02, max_jump_px: 100 }
   # The swipe settings of graphs/egocentric_swipe.mediapipe_real_video.yaml (slow strokes judged
   # once over), with max_step 0.25 (0.15 cut a fast real swipe, left_2's 109 px step).

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
@@ -209,3 +210,75 @@ TEST(MotionMask, MarksWhatMovedAndNotTheStillBackground) {
 }
 
 }  // namespace
+
+// tip_tracker on a textured view that moves by a known (3, 2) px per frame: a missing or jumped
+// detection is replaced by the tracked point (which follows the texture), a detection near the
+// track confirms it, `confirm` detections in a row away from it restart it there, and after
+// max_coast frames without a detection the track ends.
+TEST(TipTracker, BridgesMissedAndJumpedDetectionsByTrackingThePoint) {
+  cv::Mat tex(480, 640, CV_8UC3);
+  cv::RNG(7).fill(tex, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(tex, tex, {7, 7}, 2);
+  const cv::Point2f motion(3, 2);
+  hf::NodeRunner r(
+      "type: tip_tracker\nparams: { gate_px: 20, max_coast: 4, confirm: 3, "
+      "coast_confidence: 0.5 }");
+  int frame = 0;
+  auto step = [&](std::optional<cv::Point2f> detection) {
+    const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, motion.x * frame, 0, 1, motion.y * frame);
+    cv::Mat f;
+    cv::warpAffine(tex, f, M, tex.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    ++frame;
+    r.set("image", f);
+    if (detection) r.set("tip", hf::Fingertip{*detection, 1, 1});
+    r.step();
+    return r.get<hf::Fingertip>("tip");
+  };
+  const cv::Point2f p0(200, 150);
+  const auto* t = step(p0);  // the first detection starts the track
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->point, p0);
+  EXPECT_EQ(t->confidence, 1.f);
+  t = step(std::nullopt);  // missed: the tracked point, where the texture went
+  ASSERT_NE(t, nullptr);
+  EXPECT_LT(cv::norm(t->point - (p0 + motion)), 0.5);
+  EXPECT_EQ(t->confidence, 0.5f);
+  t = step(cv::Point2f(500, 400));  // a jump: the tracked point again
+  ASSERT_NE(t, nullptr);
+  EXPECT_LT(cv::norm(t->point - (p0 + 2 * motion)), 0.5);
+  const cv::Point2f near = p0 + 3 * motion + cv::Point2f(5, 0);
+  t = step(near);  // near the track: the detection, as detected
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->point, near);
+  EXPECT_EQ(t->confidence, 1.f);
+  // Three detections in a row away from the track and near each other: a new track.
+  t = step(cv::Point2f(500, 400));
+  ASSERT_NE(t, nullptr);
+  EXPECT_LT(cv::norm(t->point - (near + motion)), 0.5);
+  t = step(cv::Point2f(502, 401));
+  ASSERT_NE(t, nullptr);
+  EXPECT_LT(cv::norm(t->point - (near + 2 * motion)), 0.5);
+  t = step(cv::Point2f(504, 402));
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->point, cv::Point2f(504, 402));
+  // No detection: max_coast (4) tracked frames, then nothing.
+  for (int i = 1; i <= 4; ++i) {
+    t = step(std::nullopt);
+    ASSERT_NE(t, nullptr) << i;
+    EXPECT_LT(cv::norm(t->point - (cv::Point2f(504, 402) + float(i) * motion)), 0.5) << i;
+  }
+  EXPECT_EQ(step(std::nullopt), nullptr);
+  EXPECT_EQ(step(std::nullopt), nullptr);  // ended: no point to track
+  t = step(cv::Point2f(100, 100));         // the next detection starts a track again
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->point, cv::Point2f(100, 100));
+}
+
+TEST(TipTracker, RejectsAnImageItCannotTrackOn) {
+  hf::NodeRunner r("type: tip_tracker");
+  r.set("image", cv::Mat(10, 10, CV_16UC1, cv::Scalar(0)));
+  EXPECT_THROW(r.step(), hf::RuntimeError);
+  hf::NodeRunner empty("type: tip_tracker");
+  empty.set("image", cv::Mat());
+  EXPECT_THROW(empty.step(), std::exception);
+}
