@@ -41,9 +41,9 @@ nodes:
   # tip_tracker follows the last good tip by Lucas-Kanade and stands in for up to 20 frames; a
   # detection 40 px or more off the track has to come 3 times in a row to restart it. On
   # EgoGestAR: 13 -> 14 of 16 swipes (down_3), but square_1's sides become three swipes (its
-  # track no longer breaks at the corners): 0 -> 1 of 9 non-swipe videos with an event. With
-  # max_coast 5 / 10 / 20 / 30 / 45: 13 / 13 / 14 / 14 / 14 of 16 (1 of 9 each); confirm 2: 12
-  # of 16 (2 of 9); gate_px 25 / 60: 13 / 12 of 16.
+  # track no longer breaks at the corners; swipe's shape_hold_s below drops them). Without
+  # shape_hold_s, max_coast 5 / 10 / 20 / 30 / 45: 13 / 13 / 14 / 14 / 14 of 16 (1 of 9 non-swipe
+  # videos with events each); confirm 2: 12 of 16 (2 of 9); gate_px 25 / 60: 13 / 12 of 16.
   - id: tracked
     type: tip_tracker
     inputs: { image: camera.image, tip: tip_raw.tip }
@@ -57,11 +57,16 @@ nodes:
     params: { min_cutoff: 1.5, beta: 0.02, max_jump_px: 100 }
   # The swipe settings of graphs/egocentric_swipe.mediapipe_real_video.yaml (slow strokes judged
   # once over), with max_step 0.25 (0.15 cut a fast real swipe, left_2's 109 px step).
+  # shape_hold_s 0.3: with tip_tracker, square_1's sides are clean strokes resting at the corners
+  # (down, left, up); held 0.3 s, 'down' sees the tip turn left into the next side and is dropped,
+  # the rest fall in the quiet 1.5 s after it (0.3 and 0.5 give the same; without it square_1 is
+  # the one non-swipe video with events). It costs every event 0.3 s of delay.
   - id: swipe
     type: swipe_detector
     inputs: { tip: tip.tip }
     params: { window_s: 1.5, min_displacement: 0.25, dominance: 3.0, straightness: 0.8,
               refractory_s: 1.0, max_gap_s: 0.15, settle_s: 0.3, rest: 0.03, max_step: 0.25,
+              shape_hold_s: 0.3, shape_turn: 0.1, shape_quiet_s: 1.5,
               ref_width: 640, ref_height: 480 }
   - id: events
     type: jsonl_writer

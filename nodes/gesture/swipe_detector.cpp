@@ -42,6 +42,15 @@ NodeSpec SwipeDetector::spec() {
              0, 10)
       .param(&Params::rest, "rest",
              "at rest: within this fraction of the region side over settle_s", 0, 1)
+      .param(&Params::shape_hold_s, "shape_hold_s",
+             "hold an event this long; dropped if the tip turns into a perpendicular stroke (a "
+             "shape's next side) meanwhile (s; 0 = off)",
+             0, 10)
+      .param(&Params::shape_turn, "shape_turn",
+             "shape_hold_s: the move across the event's axis, x the side, that makes it a shape", 0,
+             10)
+      .param(&Params::shape_quiet_s, "shape_quiet_s",
+             "shape_hold_s: no events for this long after a shape's side (s)", 0, 100)
       .param(&Params::ref_width, "ref_width", "scale without a region: width (px)", 1, 1e5)
       .param(&Params::ref_height, "ref_height", "scale without a region: height (px)", 1, 1e5)
       .example(
@@ -53,6 +62,8 @@ NodeSpec SwipeDetector::spec() {
 void SwipeDetector::reset() {
   track_.clear();
   settled_ = false;
+  pending_.reset();
+  quiet_until_ = -1e9;
   last_direction_.clear();
   last_event_t_ = -1e9;
 }
@@ -93,10 +104,43 @@ std::optional<SwipeEvent> SwipeDetector::judge(double t, double w, double h) {
   return e;
 }
 
+// An event judged at t: emitted now, or held (shape_hold_s), or dropped (after a shape).
+void SwipeDetector::offer(ProcessContext& ctx, SwipeEvent e, double t) {
+  if (p_.shape_hold_s <= 0) return ctx.emit("event", std::move(e));
+  if (t < quiet_until_) {
+    quiet_until_ = t + p_.shape_quiet_s;
+    return;
+  }
+  pending_ = std::move(e);
+  pending_t_ = t;
+}
+
+// The held event, at t with this frame's tip (null: none): dropped when the tip turned across
+// its axis (a shape), emitted when held long enough or at the end of the stream.
+void SwipeDetector::check_pending(ProcessContext& ctx, double t, const cv::Point2f* tip) {
+  if (!pending_) return;
+  if (tip) {
+    const cv::Point2f d = *tip - pending_->end;
+    const bool horizontal = pending_->direction == "left" || pending_->direction == "right";
+    const double along = horizontal ? d.x / last_w_ : d.y / last_h_;
+    const double across = horizontal ? d.y / last_h_ : d.x / last_w_;
+    const bool withdraws = horizontal && d.y > 0;  // down towards the arm: the hand leaving
+    if (!withdraws && std::abs(across) > p_.shape_turn && std::abs(across) > std::abs(along)) {
+      pending_.reset();
+      quiet_until_ = t + p_.shape_quiet_s;
+      return;
+    }
+  }
+  if (t - pending_t_ >= p_.shape_hold_s || ctx.flushing()) {
+    ctx.emit("event", std::move(*pending_));
+    pending_.reset();
+  }
+}
+
 void SwipeDetector::break_track(ProcessContext& ctx, double t) {
   // With settle_s, a stroke that ends by leaving the view (or the region) is judged as it stands.
   if (p_.settle_s > 0 && !track_.empty() && !settled_)
-    if (auto e = judge(t, last_w_, last_h_)) ctx.emit("event", std::move(*e));
+    if (auto e = judge(t, last_w_, last_h_)) offer(ctx, std::move(*e), t);
   track_.clear();
   settled_ = false;
 }
@@ -105,9 +149,11 @@ void SwipeDetector::process(ProcessContext& ctx) {
   const double t = ctx.timestamp().media_time_s;
   if (ctx.flushing()) {  // the stream ended: a stroke still open is judged as it stands
     if (!track_.empty()) break_track(ctx, t);
+    check_pending(ctx, t, nullptr);
     return;
   }
   const auto* tip = ctx.get<Fingertip>("tip");
+  check_pending(ctx, t, tip ? &tip->point : nullptr);
   const auto* region = ctx.get<ScreenQuad>("region");
   if (!tip || (region && !region->contains(tip->point))) {
     if (!track_.empty() && t - track_.back().t > p_.max_gap_s) break_track(ctx, t);
@@ -139,7 +185,7 @@ void SwipeDetector::process(ProcessContext& ctx) {
     if (settled_) return;
     settled_ = true;
   }
-  if (auto e = judge(t, w, h)) ctx.emit("event", std::move(*e));
+  if (auto e = judge(t, w, h)) offer(ctx, std::move(*e), t);
 }
 
 HF_REGISTER_NODE(SwipeDetector)

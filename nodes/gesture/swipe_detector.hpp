@@ -27,10 +27,20 @@
 // along either axis: a finger does not cross a large part of the view in one frame, a detector
 // switching to another skin blob does (a real-video false alarm otherwise).
 //
+// With shape_hold_s > 0 an event is held that long before it is emitted: a finger drawing a
+// square settles at each corner, so each side is a stroke of its own, but it goes on at once
+// into the next side, at a right angle; a swipe is followed by a rest, by the stroke back or by
+// the hand withdrawing. When, while held, the tip moves more than shape_turn x the side across
+// the event's axis (and more across than along), the event was a shape's side and is dropped,
+// and so is every event for shape_quiet_s after it (each dropped one extends that). A downward
+// move after a left or right swipe does not count: that is the arm withdrawing (the egocentric
+// view, the arm entering from the bottom). An event still held when the stream ends is emitted.
+// Off (0) by default; it delays every event by shape_hold_s.
+//
 // Inputs: tip (Fingertip), region (optional ScreenQuad)   Outputs: event (SwipeEvent)
 // Parameters: window_s, min_displacement, dominance, straightness, refractory_s,
-//   return_suppress_s, max_gap_s, max_step, settle_s, rest,
-//   ref_width, ref_height
+//   return_suppress_s, max_gap_s, max_step, settle_s, rest, shape_hold_s, shape_turn,
+//   shape_quiet_s, ref_width, ref_height
 //
 //   - id: swipe
 //     type: swipe_detector
@@ -59,6 +69,7 @@ struct SwipeDetectorParams {
   double max_step = 0;
   double settle_s = 0;
   double rest = 0.03;
+  double shape_hold_s = 0, shape_turn = 0.1, shape_quiet_s = 1.5;
   double ref_width = 640, ref_height = 480;
 };
 
@@ -77,7 +88,11 @@ class SwipeDetector final : public Node {
   };
   std::optional<SwipeEvent> judge(double t, double w, double h);
   void break_track(ProcessContext& ctx, double t);
+  void offer(ProcessContext& ctx, SwipeEvent e, double t);
+  void check_pending(ProcessContext& ctx, double t, const cv::Point2f* tip);
   Params p_;
+  std::optional<SwipeEvent> pending_;  // shape_hold_s: the event held, since pending_t_
+  double pending_t_ = 0, quiet_until_ = -1e9;
   double last_w_ = 1, last_h_ = 1;
   bool settled_ = false;  // the track at rest has been judged
   std::deque<Sample> track_;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
@@ -154,6 +155,67 @@ TEST(SwipeDetector, WithSettleTwoSidesOfAShapeWithoutARestAreNoSwipe) {
   // A 0.6 s rest at the corner: two strokes, two swipes.
   EXPECT_EQ(run_track([](double t) { return two_sides(t, 0.6); }, 5, p),
             (std::vector<std::string>{"right", "down"}));
+}
+
+// A square drawn clockwise from its top-right corner (400, 180), sides of 150 px at 200 px/s,
+// `pause` seconds at each corner (the screen is 400 x 250: 0.375 of the width, 0.6 of the
+// height); then at rest.
+cv::Point2f square(double t, double pause) {
+  const cv::Point2f corner[5] = {{400, 180}, {400, 330}, {250, 330}, {250, 180}, {400, 180}};
+  double u = std::max(0.0, t - 1);
+  for (int side = 0; side < 4; ++side, u -= 0.75 + pause) {
+    const double a = std::clamp(u / 0.75, 0.0, 1.0);
+    if (u < 0.75 + pause || side == 3)
+      return corner[side] + (corner[side + 1] - corner[side]) * static_cast<float>(a);
+  }
+  return corner[4];
+}
+
+// shape_hold_s: a square whose corners are rests long enough to settle (0.35 s > settle_s) is
+// four strokes; held 0.3 s, the first side sees the tip turn into the next one and is dropped,
+// and the others fall in the quiet time after it. A swipe followed by a rest, or by the hand
+// withdrawing downwards, still counts, shape_hold_s later; one followed by a turn upwards does
+// not.
+TEST(SwipeDetector, WithShapeHoldTheSidesOfASquareAreNoSwipes) {
+  const std::string p =
+      "window_s: 2.0, min_displacement: 0.3, dominance: 3, settle_s: 0.3, rest: 0.03";
+  const auto sq = [](double t) { return square(t, 0.35); };
+  EXPECT_EQ(run_track(sq, 6, p), (std::vector<std::string>{"down", "left", "up", "right"}));
+  EXPECT_EQ(run_track(sq, 6, p + ", shape_hold_s: 0.3"), std::vector<std::string>{});
+  // Right, then at rest: one event, shape_hold_s after the one without it.
+  const auto right = swipe({250, 270}, {450, 268}, 0.5);
+  const auto event_time = [&](const std::function<std::optional<cv::Point2f>(double)>& track,
+                              const std::string& params) {
+    hf::NodeRunner r("type: swipe_detector\nparams: {" + params + "}");
+    std::vector<double> times;
+    for (int i = 0; i / 30.0 < 4; ++i) {
+      r.set_media_time(i / 30.0);
+      if (const auto q = track(i / 30.0)) r.set("tip", hf::Fingertip{*q, 1, 1});
+      r.set("region", screen());
+      r.step();
+      if (const auto* e = r.get<hf::SwipeEvent>("event")) {
+        EXPECT_EQ(e->direction, "right");
+        times.push_back(i / 30.0);
+      }
+    }
+    return times;
+  };
+  const auto plain = event_time(right, p), held = event_time(right, p + ", shape_hold_s: 0.3");
+  ASSERT_EQ(plain.size(), 1u);
+  ASSERT_EQ(held.size(), 1u);
+  EXPECT_NEAR(held[0] - plain[0], 0.3, 1.5 / 30);
+  // Right, then 45 px (0.18 of the height) down or up at 300 px/s from t = 1.9, and gone.
+  const auto turn = [&](float dir) {
+    return [=](double t) -> std::optional<cv::Point2f> {
+      if (t < 1.9) return right(t);
+      if (t > 2.05) return std::nullopt;
+      return right(t) + cv::Point2f(0, dir * static_cast<float>(300 * (t - 1.9)));
+    };
+  };
+  EXPECT_EQ(event_time(turn(1), p + ", shape_hold_s: 0.3").size(), 1u);  // withdrawn
+  EXPECT_EQ(event_time(turn(1), p).size(), 1u);
+  EXPECT_TRUE(event_time(turn(-1), p + ", shape_hold_s: 0.3").empty());  // a shape's next side
+  EXPECT_EQ(event_time(turn(-1), p).size(), 1u);
 }
 
 TEST(SwipeDetector, WithSettleAStrokeLeavingTheViewIsJudgedWhenTheTrackBreaks) {
