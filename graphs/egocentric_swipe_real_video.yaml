@@ -19,10 +19,19 @@ nodes:
   # (the head-worn camera turns; without it the textured curtains move everywhere) and scaling it
   # to the current mean (automatic exposure: the far window of the corridor clips flickers).
   # Dilated by 25 px so that the hand whose outline moved is one blob.
+  # edge_tolerance_px 0.45: the threshold rises by 0.45 x the (smaller) grey gradient, so that a
+  # still edge the warp left half a pixel off is not motion: left_4's window frame otherwise
+  # merges with the hand and becomes its fingertip. It also removes the sideways jitter of the
+  # finger's sides by which a vertical stroke is seen, and vertical swipes were lost (12 of 16
+  # at 0.5 before tip_tracker); tip_tracker now carries the tip through those frames. With
+  # tip_tracker and shape_hold_s 0.5, edge_tolerance_px 0 / 0.3 / 0.4 / 0.45 / 0.5 / 0.6 / 0.7:
+  # 14 / 14 / 15 / 15 / 15 / 14 / 14 of 16 swipe videos (0.3: left_4 lost, 0.6 and 0.7: down_3),
+  # 0 of 9 non-swipe videos firing; 0.5 with dilate_px 45: 10 of 16, 35 (and 1): 13 of 16.
   - id: motion
     type: motion_mask
     inputs: { image: camera.image }
-    params: { frame_gap: 3, diff_thr: 15, dilate_px: 25, compensate: true, match_gain: true }
+    params: { frame_gap: 3, diff_thr: 15, dilate_px: 25, compensate: true, match_gain: true,
+              edge_tolerance_px: 0.45 }
   # The largest moving blob (by area: the streaks of a background edge moving with the camera are
   # long and thin). A moving hand makes a blob of 20000-80000 px^2; once it stops only slivers
   # (the arm's edge, < 13000) are left, and min_area 15000 turns them into "no hand", which ends
@@ -57,16 +66,17 @@ nodes:
     params: { min_cutoff: 1.5, beta: 0.02, max_jump_px: 100 }
   # The swipe settings of graphs/egocentric_swipe.mediapipe_real_video.yaml (slow strokes judged
   # once over), with max_step 0.25 (0.15 cut a fast real swipe, left_2's 109 px step).
-  # shape_hold_s 0.3: with tip_tracker, square_1's sides are clean strokes resting at the corners
-  # (down, left, up); held 0.3 s, 'down' sees the tip turn left into the next side and is dropped,
-  # the rest fall in the quiet 1.5 s after it (0.3 and 0.5 give the same; without it square_1 is
-  # the one non-swipe video with events). It costs every event 0.3 s of delay.
+  # shape_hold_s 0.5: with tip_tracker, square_1's sides are clean strokes resting at the corners
+  # (down, left, up); held, 'down' sees the tip turn left into the next side and is dropped, the
+  # rest fall in the quiet 1.5 s after it. Without it square_1 is the one non-swipe video with
+  # events; with edge_tolerance_px 0.5, 0.3 is too short for it (1 of 9 firing), 0.4 / 0.5 / 0.7
+  # drop it (0 of 9, 15 of 16 swipes). It costs every event 0.5 s of delay.
   - id: swipe
     type: swipe_detector
     inputs: { tip: tip.tip }
     params: { window_s: 1.5, min_displacement: 0.25, dominance: 3.0, straightness: 0.8,
               refractory_s: 1.0, max_gap_s: 0.15, settle_s: 0.3, rest: 0.03, max_step: 0.25,
-              shape_hold_s: 0.3, shape_turn: 0.1, shape_quiet_s: 1.5,
+              shape_hold_s: 0.5, shape_turn: 0.1, shape_quiet_s: 1.5,
               ref_width: 640, ref_height: 480 }
   - id: events
     type: jsonl_writer

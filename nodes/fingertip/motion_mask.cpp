@@ -9,6 +9,19 @@
 
 namespace hf::nodes {
 
+namespace {
+
+// |grad| of a grey image in grey levels per pixel (the 3x3 Sobel of a ramp of slope s is 8 s).
+cv::Mat gradient_magnitude(const cv::Mat& grey) {
+  cv::Mat gx, gy, mag;
+  cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1.0 / 8);
+  cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1.0 / 8);
+  cv::magnitude(gx, gy, mag);
+  return mag;
+}
+
+}  // namespace
+
 NodeSpec MotionMask::spec() {
   return SpecBuilder<MotionMask>("motion_mask", "fingertip")
       .summary(
@@ -27,6 +40,10 @@ NodeSpec MotionMask::spec() {
              "warp the older frame by the camera's own motion (tracked corners, homography)")
       .param(&Params::match_gain, "match_gain",
              "scale the older frame to the current one's mean brightness (automatic exposure)")
+      .param(&Params::edge_tolerance_px, "edge_tolerance_px",
+             "misregistration (px) tolerated at still edges: the threshold rises by this times "
+             "the smaller grey gradient (per px) of the two frames (0 = off)",
+             0.0, 50.0)
       .example(
           "- id: motion\n  type: motion_mask\n  inputs: { image: camera.image }\n"
           "  params: { frame_gap: 3, diff_thr: 15, dilate_px: 25, compensate: true }")
@@ -83,7 +100,19 @@ void MotionMask::process(ProcessContext& ctx) {
     }
     cv::Mat diff;
     cv::absdiff(grey, warped, diff);
-    mask = diff > p_.diff_thr;
+    if (p_.edge_tolerance_px > 0) {
+      // Misregistered by d px, a background edge of gradient g differs by about d * g: raise the
+      // threshold there by edge_tolerance_px * g. g is the smaller of the two frames' gradients:
+      // a still edge is in both frames at the same place, while the edge of something that moved
+      // is strong in one frame only and keeps the plain threshold.
+      cv::Mat g;
+      cv::min(gradient_magnitude(grey), gradient_magnitude(warped), g);
+      cv::Mat d;
+      diff.convertTo(d, CV_32F);
+      mask = d > p_.diff_thr + p_.edge_tolerance_px * g;
+    } else {
+      mask = diff > p_.diff_thr;
+    }
     if (p_.open_px > 1)
       cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
                        cv::getStructuringElement(cv::MORPH_ELLIPSE, {p_.open_px, p_.open_px}));

@@ -8,11 +8,21 @@
 // the older frame tracked by pyramidal Lucas-Kanade, RANSAC; a head-worn camera turns, and the
 // edges of a textured background all move otherwise); no homography = no warp. The first
 // frame_gap frames (no frame that old yet) give an all-zero mask. With match_gain the older frame
-// is scaled to the current one's mean brightness (a camera's automatic exposure). A reset clears
+// is scaled to the current one's mean brightness (a camera's automatic exposure). With
+// edge_tolerance_px > 0 the difference is edge-tolerant: a residual misregistration of the warped
+// older frame by d px leaves a difference of about d * |gradient| along strong still edges (a
+// window frame, a door), while a moving hand differs far more than its local gradient; a pixel
+// then moves when the difference exceeds diff_thr + edge_tolerance_px * min(|grad grey(t)|,
+// |grad warped|) (Sobel magnitude of the blurred frames, grey levels per pixel; the smaller of
+// the two, as a still edge is strong in both frames and a moved one in only one). 0 = off. On
+// EgoGestAR it also removes the small sideways jitter of a finger's sides that a vertical stroke
+// is seen by; graphs/egocentric_swipe_real_video.yaml uses 0.45 together with tip_tracker, which
+// carries the fingertip through the frames so lost. A reset clears
 // the history.
 //
 // Inputs: image (Mat 8UC3 BGR or 8UC1)   Outputs: mask (Mat 8UC1, 255 = moving)
-// Parameters: frame_gap, diff_thr, blur_px, open_px, dilate_px, compensate, match_gain
+// Parameters: frame_gap, diff_thr, blur_px, open_px, dilate_px, compensate, match_gain,
+//             edge_tolerance_px
 //
 //   - id: motion
 //     type: motion_mask
@@ -35,6 +45,7 @@ struct MotionMaskParams {
   int dilate_px = 25;
   bool compensate = true;
   bool match_gain = false;
+  double edge_tolerance_px = 0;
 };
 
 class MotionMask final : public Node {

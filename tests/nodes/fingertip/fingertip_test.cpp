@@ -186,6 +186,47 @@ TEST(MotionMask, CompensatesTheCameraMotionAndTheExposure) {
   EXPECT_LT(cv::countNonZero(gain(background)), background.area() / 20);
 }
 
+// edge_tolerance_px: a strong still edge misregistered by 1 px (compensate off, the second frame
+// shifted) differs by about its gradient and is marked at 0, not with the tolerance; a blob that
+// moved 30 px is marked either way.
+TEST(MotionMask, EdgeToleranceDropsAMisregisteredEdgeButKeepsAMovingBlob) {
+  const auto frame = [](int edge_x, cv::Point blob) {
+    cv::Mat f(240, 320, CV_8UC3, cv::Scalar(30, 30, 30));
+    cv::rectangle(f, {edge_x, 0, 320 - edge_x, 120}, cv::Scalar(230, 230, 230), cv::FILLED);
+    cv::circle(f, blob, 20, cv::Scalar(60, 110, 160), cv::FILLED);  // on the dark half
+    return f;
+  };
+  const auto run = [&](const std::string& params) {
+    hf::NodeRunner r(
+        "type: motion_mask\nparams: { frame_gap: 1, diff_thr: 15, dilate_px: 0, open_px: 0, "
+        "compensate: false, " +
+        params + " }");
+    r.set("image", frame(100, {60, 180}));
+    r.step();
+    r.set("image", frame(101, {90, 180}));  // the edge 1 px off, the blob 30 px on
+    r.step();
+    return r.get<cv::Mat>("mask")->clone();
+  };
+  const cv::Rect edge(90, 10, 20, 100);  // around the vertical edge at x = 100, off the blob
+  const cv::Mat off = run("edge_tolerance_px: 0"), on = run("edge_tolerance_px: 1.5");
+  EXPECT_GT(cv::countNonZero(off(edge)), 50);
+  EXPECT_EQ(cv::countNonZero(on(edge)), 0);
+  for (const cv::Mat& m : {off, on}) {
+    EXPECT_GT(m.at<uchar>(180, 50), 0);   // left behind
+    EXPECT_GT(m.at<uchar>(180, 100), 0);  // newly covered
+    EXPECT_GT(m.at<uchar>(180, 45), 0);   // the blob's old rim (the edge there has moved)
+  }
+  // 0 is the plain threshold: the same mask as without the parameter.
+  hf::NodeRunner plain(
+      "type: motion_mask\nparams: { frame_gap: 1, diff_thr: 15, dilate_px: 0, open_px: 0, "
+      "compensate: false }");
+  plain.set("image", frame(100, {60, 180}));
+  plain.step();
+  plain.set("image", frame(101, {90, 180}));
+  plain.step();
+  EXPECT_EQ(cv::countNonZero(*plain.get<cv::Mat>("mask") != off), 0);
+}
+
 TEST(MotionMask, MarksWhatMovedAndNotTheStillBackground) {
   hf::NodeRunner r(
       "type: motion_mask\nparams: { frame_gap: 1, diff_thr: 15, dilate_px: 0, open_px: 0, "
