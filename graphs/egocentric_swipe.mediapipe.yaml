@@ -15,13 +15,13 @@ nodes:
   # Screen region (Sec. II-C..E)
   - id: edges
     type: canny_edges
-    inputs: { image: camera.frame }
-    params: { blur_ksize: 5, low: 50, high: 150 }
+    inputs: { image: camera.frame, region: roi.region@prev }
+    params: { blur_ksize: 5, low: 50, high: 150, search_margin_frac: 0.25 }
   - id: hough
     type: hough_lines
     inputs: { edges: edges.edges, region: roi.region@prev }
     params: { rho: 1, theta_deg: 1, threshold: 80, min_length_frac: 0.15, max_gap: 25,
-              search_margin_frac: 0.25 }
+              search_margin_frac: 0.25, band_frac: 0.1 }
   - id: oriented
     type: line_filter
     inputs: { lines: hough.lines }

@@ -10,16 +10,21 @@ nodes:
   - id: camera
     type: synthetic_egocentric
     params: { sequence: gestures, repeat: 2, seed: 1 }
-  # Screen region (Sec. II-C..E)
+  # Screen region (Sec. II-C..E). Both Canny and Hough work only in the last region's box grown
+  # by 25 % per side (the whole frame when there is none), and only the edges within 0.1 of the
+  # region's smaller side from its sides vote (band_frac): the screen moves little between
+  # frames, and the desk's texture and the screen's content were most of the votes. Screen chain
+  # (node medians, one thread, the same run): 6.3-6.7 ms with neither, 5.1-5.2 with the Canny box,
+  # 4.0 with the band as well; corner error 2.6372 -> 2.6538 px.
   - id: edges
     type: canny_edges
-    inputs: { image: camera.frame }
-    params: { blur_ksize: 5, low: 50, high: 150 }
+    inputs: { image: camera.frame, region: roi.region@prev }
+    params: { blur_ksize: 5, low: 50, high: 150, search_margin_frac: 0.25 }
   - id: hough
     type: hough_lines
     inputs: { edges: edges.edges, region: roi.region@prev }
     params: { rho: 1, theta_deg: 1, threshold: 80, min_length_frac: 0.15, max_gap: 25,
-              search_margin_frac: 0.25 }
+              search_margin_frac: 0.25, band_frac: 0.1 }
   - id: oriented
     type: line_filter
     inputs: { lines: hough.lines }

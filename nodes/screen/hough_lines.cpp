@@ -1,5 +1,6 @@
 #include "nodes/screen/hough_lines.hpp"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 #include "core/mat.hpp"
@@ -24,6 +25,10 @@ NodeSpec HoughLines::spec() {
       .param(&Params::max_gap, "max_gap", "largest gap bridged within a segment (px)", 0, 10000)
       .param(&Params::search_margin_frac, "search_margin_frac",
              "with a region: search its box grown by this fraction of its size", 0, 10)
+      .param(&Params::band_frac, "band_frac",
+             "with a region: only edges within this fraction of its smaller side from its sides "
+             "vote (0 = the whole box)",
+             0, 10)
       .parallel()
       .example(
           "- id: hough\n  type: hough_lines\n  inputs: { edges: edges.edges }\n"
@@ -34,15 +39,26 @@ NodeSpec HoughLines::spec() {
 void HoughLines::process(ProcessContext& ctx) {
   const cv::Mat& edges = require_mat(ctx, "edges", CV_8UC1);
   cv::Rect search(0, 0, edges.cols, edges.rows);
-  if (const auto* region = ctx.get<ScreenQuad>("region")) {
-    const cv::Rect b = region->bounds();
-    const int mx = cvRound(b.width * p_.search_margin_frac);
-    const int my = cvRound(b.height * p_.search_margin_frac);
-    search &= cv::Rect(b.x - mx, b.y - my, b.width + 2 * mx, b.height + 2 * my);
+  if (const auto* r = ctx.get<ScreenQuad>("region"))
+    search = r->search_box(p_.search_margin_frac, edges.size());
+  cv::Mat votes = edges(search);
+  const auto* region = ctx.get<ScreenQuad>("region");
+  if (region && p_.band_frac > 0) {
+    // The band around the region's sides, in the box's coordinates.
+    const int half =
+        std::max(1, cvRound(p_.band_frac * std::min(region->width(), region->height())));
+    cv::Mat band = cv::Mat::zeros(search.size(), CV_8UC1);
+    std::vector<cv::Point> quad;
+    for (const cv::Point2f& c : region->corners)
+      quad.emplace_back(cvRound(c.x) - search.x, cvRound(c.y) - search.y);
+    cv::polylines(band, std::vector<std::vector<cv::Point>>{quad}, true, 255, 2 * half + 1);
+    cv::Mat kept;
+    cv::bitwise_and(votes, band, kept);
+    votes = kept;
   }
   std::vector<cv::Vec4i> raw;
   // The length limit stays relative to the whole image, so a search box does not change it.
-  cv::HoughLinesP(edges(search), raw, p_.rho, p_.theta_deg * CV_PI / 180.0, p_.threshold,
+  cv::HoughLinesP(votes, raw, p_.rho, p_.theta_deg * CV_PI / 180.0, p_.threshold,
                   p_.min_length_frac * edges.cols, p_.max_gap);
   LineSegments out;
   out.image_size = edges.size();

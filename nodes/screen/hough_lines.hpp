@@ -4,11 +4,14 @@
 // Given the last frame's region (a feedback edge, roi.region@prev) the transform searches only
 // that region's bounding box grown by search_margin_frac of its size on each side: the screen
 // moves little between frames, and most of the vote cost is the desk's texture elsewhere.
-// Without a region (first frame, screen lost) it searches the whole image.
+// Without a region (first frame, screen lost) it searches the whole image. With band_frac > 0
+// (and a region) only the edge pixels within band_frac x the region's smaller side of its four
+// sides vote: the screen's border lines move little between frames, while the screen's content
+// and the desk inside the box are most of the votes.
 //
 // Inputs: edges (Mat 8UC1), region (optional ScreenQuad)   Outputs: lines (LineSegments)
 // Parameters: rho, theta_deg, threshold, min_length_frac (of the width), max_gap,
-//   search_margin_frac
+//   search_margin_frac, band_frac
 //
 //   - id: hough
 //     type: hough_lines
@@ -26,6 +29,7 @@ struct HoughLinesParams {
   double min_length_frac = 0.15;
   double max_gap = 25;
   double search_margin_frac = 0.25;
+  double band_frac = 0;
 };
 
 class HoughLines final : public Node {

@@ -30,6 +30,11 @@ cv::Rect ScreenQuad::bounds() const {
   const std::vector<cv::Point2f> poly(corners.begin(), corners.end());
   return cv::boundingRect(poly);
 }
+cv::Rect ScreenQuad::search_box(double margin_frac, cv::Size size) const {
+  const cv::Rect b = bounds();
+  const int mx = cvRound(b.width * margin_frac), my = cvRound(b.height * margin_frac);
+  return cv::Rect(b.x - mx, b.y - my, b.width + 2 * mx, b.height + 2 * my) & cv::Rect({0, 0}, size);
+}
 
 void to_json(nlohmann::json& j, const LineSegments& l) {
   j = {{"lines", segs(l.lines)}, {"width", l.image_size.width}, {"height", l.image_size.height}};

@@ -49,6 +49,9 @@ struct ScreenQuad {
   double width() const;   // mean of the top and bottom edge lengths
   double height() const;  // mean of the left and right edge lengths
   cv::Rect bounds() const;
+  // bounds() grown by margin_frac of its width/height on each side, within an image of `size`:
+  // where the screen-region chain searches the next frame (hough_lines, canny_edges).
+  cv::Rect search_box(double margin_frac, cv::Size size) const;
 };
 
 // The screen plane's pose in the camera frame (mm), from solvePnP on the four corners.

@@ -2,6 +2,8 @@
 // and against constructed images with known geometry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -81,6 +83,37 @@ TEST(CannyEdges, EqualsBlurThenCanny) {
   EXPECT_GT(cv::countNonZero(got), 1000);
 }
 
+// With the last region, only hough_lines' search box is computed: there the edges are the whole
+// image's (bit for bit on this drawn screen), outside it 0; an 8UC1 input is left as it was.
+TEST(CannyEdges, WithARegionComputesOnlyTheSearchBox) {
+  cv::Mat img = drawn_screen({{{200, 150}, {600, 160}, {590, 420}, {210, 410}}});
+  cv::rectangle(img, {20, 20}, {120, 560}, cv::Scalar(250, 250, 250), cv::FILLED);  // far left
+  hf::ScreenQuad last;
+  last.image_size = {800, 600};
+  last.corners = {{{205, 152}, {598, 162}, {588, 418}, {212, 408}}};
+  const cv::Rect box = last.search_box(0.1, img.size());
+  const std::string yaml =
+      "type: canny_edges\nparams: { blur_ksize: 5, low: 50, high: 150, search_margin_frac: 0.1 }";
+  for (const bool grey : {false, true}) {
+    cv::Mat in = img;
+    if (grey) cv::cvtColor(img, in, cv::COLOR_BGR2GRAY);
+    const cv::Mat before = in.clone();
+    const cv::Mat whole =
+        run_one(yaml, "edges", std::pair{"image", hf::Packet::make(in, {})}).get<cv::Mat>().clone();
+    hf::NodeRunner r(yaml);
+    r.set("image", in);
+    r.set("region", last);
+    r.step();
+    const cv::Mat got = r.output("edges").get<cv::Mat>().clone();
+    ASSERT_EQ(got.size(), img.size());
+    EXPECT_EQ(cv::norm(got(box), whole(box), cv::NORM_INF), 0) << grey;
+    EXPECT_GT(cv::countNonZero(got(box)), 1000) << grey;
+    EXPECT_EQ(cv::countNonZero(got) - cv::countNonZero(got(box)), 0) << grey;
+    EXPECT_GT(cv::countNonZero(whole(cv::Rect(10, 10, 120, 560))), 500) << grey;  // outside
+    EXPECT_EQ(cv::norm(in, before, cv::NORM_INF), 0) << "the input is not blurred in place";
+  }
+}
+
 TEST(HoughLines, EqualsHoughLinesP) {
   cv::Mat edges = cv::Mat::zeros(600, 800, CV_8UC1);
   cv::rectangle(edges, {150, 100}, {650, 450}, cv::Scalar(255), 1);
@@ -114,6 +147,44 @@ TEST(HoughLines, SearchesOnlyNearTheLastRegion) {
     top |= l[1] == 100 && l[3] == 100 && std::abs(l[2] - l[0]) > 400;
   }
   EXPECT_TRUE(top) << "the screen's top edge, in full-image coordinates";
+}
+
+// band_frac: inside the search box, only edges near the last region's sides vote: a long line
+// across the screen's content is gone, the screen's sides are still found.
+TEST(HoughLines, WithABandOnlyEdgesNearTheRegionsSidesVote) {
+  cv::Mat edges = cv::Mat::zeros(600, 800, CV_8UC1);
+  cv::rectangle(edges, {150, 100}, {650, 450}, cv::Scalar(255), 1);
+  cv::line(edges, {160, 280}, {640, 280}, cv::Scalar(255), 1);  // inside the screen
+  hf::ScreenQuad last;
+  last.image_size = {800, 600};
+  last.corners = {{{156, 104}, {646, 98}, {652, 446}, {148, 452}}};
+  const auto lines = [&](const std::string& params) {
+    hf::NodeRunner r("type: hough_lines\nparams: { " + params + " }");
+    r.set("edges", edges);
+    r.set("region", last);
+    r.step();
+    return r.output("lines").get<hf::LineSegments>().lines;
+  };
+  const auto inner = [](const std::vector<cv::Vec4f>& ls) {
+    return std::count_if(ls.begin(), ls.end(), [](const cv::Vec4f& l) {
+      return std::abs(l[1] - 280) < 2 && std::abs(l[3] - 280) < 2;
+    });
+  };
+  const auto sides = [](const std::vector<cv::Vec4f>& ls) {
+    int top = 0, bottom = 0, left = 0, right = 0;
+    for (const auto& l : ls) {
+      top += l[1] == 100 && l[3] == 100;
+      bottom += l[1] == 450 && l[3] == 450;
+      left += l[0] == 150 && l[2] == 150;
+      right += l[0] == 650 && l[2] == 650;
+    }
+    return top > 0 && bottom > 0 && left > 0 && right > 0;
+  };
+  const auto all = lines("band_frac: 0"), band = lines("band_frac: 0.1");
+  EXPECT_GT(inner(all), 0);
+  EXPECT_EQ(inner(band), 0);
+  EXPECT_TRUE(sides(all));
+  EXPECT_TRUE(sides(band));
 }
 
 TEST(LineFilter, KeepsLongNearAxisSegmentsOnly) {
