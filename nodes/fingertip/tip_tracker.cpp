@@ -33,8 +33,8 @@ NodeSpec TipTracker::spec() {
       .param(&Params::coast_confidence, "coast_confidence",
              "confidence of a fingertip given by the tracker alone", 0, 1)
       .example(
-          "- id: tracked\n  type: tip_tracker\n  inputs: { image: camera.image, tip: tip_raw.tip "
-          "}\n"
+          "- id: tracked\n  type: tip_tracker\n"
+          "  inputs: { image: camera.image, tip: tip_raw.tip }\n"
           "  params: { gate_px: 40, max_coast: 10 }")
       .build();
 }
