@@ -44,6 +44,11 @@ void TipTracker::process(ProcessContext& ctx) {
   if (image.type() != CV_8UC3 && image.type() != CV_8UC1)
     throw RuntimeError("input 'image': expected an 8UC3 BGR or 8UC1 image, got " +
                        describe_mat(image));
+  const auto* detected = ctx.get<Fingertip>("tip");
+  if (!tracking_ && !detected) {  // nothing to follow, nor to start from: no pyramid needed
+    prev_.clear();
+    return;
+  }
   cv::Mat grey = image;
   if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   const cv::Size win(p_.win_px, p_.win_px);
@@ -69,7 +74,6 @@ void TipTracker::process(ProcessContext& ctx) {
   }
   prev_ = std::move(pyramid);
 
-  const auto* detected = ctx.get<Fingertip>("tip");
   const auto emit = [&](cv::Point2f at, float confidence) {
     point_ = at;
     tracking_ = true;

@@ -54,6 +54,7 @@ class TipTracker final : public Node {
     prev_.clear();
     away_.clear();
     tracking_ = false;
+    coasted_ = 0;
   }
 
  private:

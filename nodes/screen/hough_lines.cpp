@@ -38,11 +38,10 @@ NodeSpec HoughLines::spec() {
 
 void HoughLines::process(ProcessContext& ctx) {
   const cv::Mat& edges = require_mat(ctx, "edges", CV_8UC1);
-  cv::Rect search(0, 0, edges.cols, edges.rows);
-  if (const auto* r = ctx.get<ScreenQuad>("region"))
-    search = r->search_box(p_.search_margin_frac, edges.size());
-  cv::Mat votes = edges(search);
   const auto* region = ctx.get<ScreenQuad>("region");
+  const cv::Rect search = region ? region->search_box(p_.search_margin_frac, edges.size())
+                                 : cv::Rect(0, 0, edges.cols, edges.rows);
+  cv::Mat votes = edges(search);
   if (region && p_.band_frac > 0) {
     // The band around the region's sides, in the box's coordinates.
     const int half =
