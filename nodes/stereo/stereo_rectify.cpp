@@ -86,39 +86,65 @@ inline void bilinear_pixel(const uint8_t* p, size_t step, int frac, uint8_t* d) 
 #endif
 }
 
-// Two output pixels at once in 256 bits (one per 128-bit lane), for CPUs with AVX2 (checked at
-// run time; the build itself targets the baseline). Same arithmetic as bilinear_pixel.
+// Four output pixels per step in 256 bits, for CPUs with AVX2 (checked at run time; the build
+// itself targets the baseline). The same sum as bilinear_pixel, in two stages: (32 - ty) h(top) +
+// ty h(bottom) with h(row) = (32 - tx) p(x) + tx p(x + 1) is exactly the sum of the four 14-bit
+// weights divided by 16, so (v + 2^9) >> 10 is cv::remap's result bit for bit. Per pixel, one
+// 128-bit lane holds both tap rows (8 bytes each): a byte shuffle pairs (x, x + 1) per channel and
+// row, maddubs applies (32 - tx, tx) (u8 x s8, at most 8160: no saturation), madd applies
+// (32 - ty, ty). `wt`: per pixel the bytes 32 - tx, tx, 32 - ty, ty. The source of the pixels
+// kPrefetch ahead is prefetched: the input is usually not in the cache (a camera's new frame), and
+// the taps' rows curve across pages, which the hardware prefetcher follows badly: 1.4-1.5x on
+// preloaded frames, and the two stages another 1.4x (2026-12-20, a harness against cv::remap).
 __attribute__((target("avx2"))) void bilinear_run_avx2(const uint8_t* s, size_t step,
-                                                       const uint32_t* tap, size_t n, uint8_t* d) {
-  const auto& tab = bilinear_table();
-  const __m256i round = _mm256_set1_epi32(1 << 13);
+                                                       const uint32_t* tap, const uint32_t* wt,
+                                                       size_t n, uint8_t* d) {
+  constexpr size_t kPrefetch = 64;
+  constexpr int8_t z = -1;  // pshufb: zero
+  const __m256i pairs = _mm256_broadcastsi128_si256(
+      _mm_setr_epi8(0, 3, 8, 11, 1, 4, 9, 12, 2, 5, 10, 13, z, z, z, z));
+  // The weights of pixels 0 and 1 (lanes 0 and 1) from the 16 weight bytes of four pixels; those
+  // of pixels 2 and 3: 8 bytes further.
+  const __m256i wx01 = _mm256_setr_epi8(0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 4, 5, 4, 5,
+                                        4, 5, 4, 5, 4, 5, 4, 5, 4, 5, 4, 5);
+  const __m256i wy01 = _mm256_setr_epi8(2, z, 3, z, 2, z, 3, z, 2, z, 3, z, 2, z, 3, z, 6, z, 7, z,
+                                        6, z, 7, z, 6, z, 7, z, 6, z, 7, z);
+  const __m256i wx23 = _mm256_add_epi8(wx01, _mm256_set1_epi8(8));
+  const __m256i wy23 = _mm256_setr_epi8(10, z, 11, z, 10, z, 11, z, 10, z, 11, z, 10, z, 11, z, 14,
+                                        z, 15, z, 14, z, 15, z, 14, z, 15, z, 14, z, 15, z);
+  const __m256i round = _mm256_set1_epi32(1 << 9);
+  const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 3, 6, 7);
+  const __m128i compact = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, z, z, z, z);
+  const auto taps = [&](size_t k) {  // pixel k's top row (8 bytes) and bottom row
+    const uint8_t* p = s + (tap[k] >> 10);
+    return _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)),
+                              _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + step)));
+  };
   size_t i = 0;
-  for (; i + 2 <= n; i += 2, d += 6) {
-    const uint8_t *p = s + (tap[i] >> 10), *q = s + (tap[i + 1] >> 10);
-    const __m128i a =
-        _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)),
-                          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + step)));
-    const __m128i b =
-        _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(q)),
-                          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + step)));
-    const __m256i lo = _mm256_cvtepu8_epi16(_mm_unpacklo_epi64(a, b));
-    const __m256i hi = _mm256_cvtepu8_epi16(_mm_unpackhi_epi64(a, b));
-    const int16_t *wa = tab.w[tap[i] & 1023], *wb = tab.w[tap[i + 1] & 1023];
-    const __m256i wlo = _mm256_inserti128_si256(
-        _mm256_castsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(wa))),
-        _mm_load_si128(reinterpret_cast<const __m128i*>(wb)), 1);
-    const __m256i whi = _mm256_inserti128_si256(
-        _mm256_castsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(wa + 8))),
-        _mm_load_si128(reinterpret_cast<const __m128i*>(wb + 8)), 1);
-    const __m256i x0 = _mm256_madd_epi16(lo, wlo), x1 = _mm256_madd_epi16(hi, whi);
-    const __m256i sum = _mm256_srai_epi32(
-        _mm256_add_epi32(_mm256_add_epi32(x0, _mm256_alignr_epi8(x1, x0, 12)), round), 14);
-    const __m256i p16 = _mm256_packs_epi32(sum, sum);
-    const __m256i p8 = _mm256_packus_epi16(p16, p16);
-    const uint32_t va = static_cast<uint32_t>(_mm256_extract_epi32(p8, 0));
-    const uint32_t vb = static_cast<uint32_t>(_mm256_extract_epi32(p8, 4));
-    std::memcpy(d, &va, 4);
-    std::memcpy(d + 3, &vb, 4);
+  // The 16-byte store reaches 4 bytes past the 4 pixels, into two the next step writes.
+  for (; i + 6 <= n; i += 4, d += 12) {
+    if (i + kPrefetch < n) {
+      const char* q = reinterpret_cast<const char*>(s + (tap[i + kPrefetch] >> 10));
+      _mm_prefetch(q, _MM_HINT_T0);
+      _mm_prefetch(q + step, _MM_HINT_T0);
+    }
+    const __m256i w =
+        _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(wt + i)));
+    const __m256i a = _mm256_shuffle_epi8(
+        _mm256_inserti128_si256(_mm256_castsi128_si256(taps(i)), taps(i + 1), 1), pairs);
+    const __m256i b = _mm256_shuffle_epi8(
+        _mm256_inserti128_si256(_mm256_castsi128_si256(taps(i + 2)), taps(i + 3), 1), pairs);
+    const __m256i ha = _mm256_maddubs_epi16(a, _mm256_shuffle_epi8(w, wx01));
+    const __m256i hb = _mm256_maddubs_epi16(b, _mm256_shuffle_epi8(w, wx23));
+    const __m256i va = _mm256_srli_epi32(
+        _mm256_add_epi32(_mm256_madd_epi16(ha, _mm256_shuffle_epi8(w, wy01)), round), 10);
+    const __m256i vb = _mm256_srli_epi32(
+        _mm256_add_epi32(_mm256_madd_epi16(hb, _mm256_shuffle_epi8(w, wy23)), round), 10);
+    // Lane 0: pixels 0 and 2, lane 1: 1 and 3, one dword (B G R 0) each after packing.
+    const __m256i p16 = _mm256_packs_epi32(va, vb);
+    const __m256i p8 = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(p16, p16), order);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(d),
+                     _mm_shuffle_epi8(_mm256_castsi256_si128(p8), compact));
   }
   for (; i < n; ++i, d += 3) bilinear_pixel(s + (tap[i] >> 10), step, tap[i] & 1023, d);
 }
@@ -203,6 +229,7 @@ void BilinearRemap::build(const cv::Mat& map1, const cv::Mat& map2) {
   packed_ = step * size_.height < kGeneral;
   if (!packed_) return;
   tap_.resize(n);
+  weight_.resize(n);
   for (int y = 0; y < size_.height; ++y) {
     const cv::Vec2s* m = map1.ptr<cv::Vec2s>(y);
     const uint16_t* f = map2.ptr<uint16_t>(y);
@@ -212,8 +239,9 @@ void BilinearRemap::build(const cv::Mat& map1, const cv::Mat& map2) {
       const size_t o = size_t(std::max(sy, 0)) * step + size_t(std::max(sx, 0)) * 3;
       const bool inside = sx >= 0 && sy >= 0 && sx + 1 < size_.width && sy + 1 < size_.height &&
                           o + step + 8 <= step * size_.height && i + 2 < n;
-      tap_[i] =
-          static_cast<uint32_t>(inside ? o : kGeneral) << 10 | (f[x] & (cv::INTER_TAB_SIZE2 - 1));
+      const uint32_t frac = f[x] & (cv::INTER_TAB_SIZE2 - 1), tx = frac & 31, ty = frac >> 5;
+      tap_[i] = static_cast<uint32_t>(inside ? o : kGeneral) << 10 | frac;
+      weight_[i] = (32 - tx) | tx << 8 | (32 - ty) << 16 | ty << 24;
     }
   }
 }
@@ -249,7 +277,7 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
       size_t j = i;  // a run of pixels with every tap inside
       while (j < n && !general(tap_[j])) ++j;
 #ifdef HF_RECTIFY_AVX2
-      bilinear_run_avx2(s, step, tap_.data() + i, j - i, d + 3 * i);
+      bilinear_run_avx2(s, step, tap_.data() + i, weight_.data() + i, j - i, d + 3 * i);
 #endif
       i = j;
     }

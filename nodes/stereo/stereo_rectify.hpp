@@ -53,13 +53,15 @@ class BilinearRemap {
 
  private:
   // Per pixel, the top-left tap's byte offset << 10 | the map's fraction index (32 ty + tx):
-  // 4 bytes per pixel to read, not the maps' 6. Offset kGeneral: the per-tap path. Images of
+  // with weight_, 8 bytes per pixel to read. Offset kGeneral: the per-tap path. Images of
   // 4 MB and more (offsets beyond 22 bits) go to cv::remap.
   static constexpr uint32_t kGeneral = (1u << 22) - 1;
   cv::Mat map1_, map2_;
   cv::Size size_;
   bool packed_ = false;
   std::vector<uint32_t> tap_;
+  // Per pixel the bilinear weights' bytes 32 - tx, tx, 32 - ty, ty (the vector code's operands).
+  std::vector<uint32_t> weight_;
 };
 
 struct StereoRectifyParams {
