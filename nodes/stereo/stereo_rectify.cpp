@@ -244,6 +244,17 @@ void BilinearRemap::build(const cv::Mat& map1, const cv::Mat& map2) {
       weight_[i] = (32 - tx) | tx << 8 | (32 - ty) << 16 | ty << 24;
     }
   }
+  runs_.clear();
+  for (size_t i = 0; i < n;) {
+    if ((tap_[i] >> 10) == kGeneral) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j < n && (tap_[j] >> 10) != kGeneral) ++j;
+    runs_.emplace_back(i, j);
+    i = j;
+  }
 }
 
 void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
@@ -263,23 +274,26 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
   const uint8_t* s = src.ptr<uint8_t>();
   const size_t step = size_t(size_.width) * 3;
   uint8_t* d = out.ptr<uint8_t>();
-  const auto general = [](uint32_t t) { return (t >> 10) == kGeneral; };
-  // Pixels [i, n) of the row-major image, or [i0, i1) of one row of the window.
+  // Pixels [i, n) of the row-major image, or [i0, i1) of one row of the window: the inside runs
+  // (found once, in build) by the vector code, the pixels between them the general way.
   const auto run = [&](size_t i, size_t n) {
+    auto r =
+        std::upper_bound(runs_.begin(), runs_.end(), i,
+                         [](size_t v, const std::pair<size_t, size_t>& q) { return v < q.second; });
     while (i < n) {
-      if (general(tap_[i])) {  // a tap outside: the general way
+      const size_t a = r == runs_.end() ? n : std::min(std::max(r->first, i), n);
+      for (; i < a; ++i) {  // a tap outside
         const cv::Vec2s m = map1_.at<cv::Vec2s>(static_cast<int>(i / size_.width),
                                                 static_cast<int>(i % size_.width));
         bilinear_pixel_border(s, size_, m[0], m[1], tap_[i] & 1023, d + 3 * i);
-        ++i;
-        continue;
       }
-      size_t j = i;  // a run of pixels with every tap inside
-      while (j < n && !general(tap_[j])) ++j;
+      if (i >= n) break;
+      const size_t b = std::min(r->second, n);
 #ifdef HF_RECTIFY_AVX2
-      bilinear_run_avx2(s, step, tap_.data() + i, weight_.data() + i, j - i, d + 3 * i);
+      bilinear_run_avx2(s, step, tap_.data() + i, weight_.data() + i, b - i, d + 3 * i);
 #endif
-      i = j;
+      i = b;
+      ++r;
     }
   };
   if (roi == all) return run(0, tap_.size());

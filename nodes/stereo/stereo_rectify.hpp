@@ -32,6 +32,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/node.hpp"
@@ -62,6 +63,8 @@ class BilinearRemap {
   std::vector<uint32_t> tap_;
   // Per pixel the bilinear weights' bytes 32 - tx, tx, 32 - ty, ty (the vector code's operands).
   std::vector<uint32_t> weight_;
+  // The maximal runs [begin, end) of row-major pixels whose taps are all inside.
+  std::vector<std::pair<size_t, size_t>> runs_;
 };
 
 struct StereoRectifyParams {
