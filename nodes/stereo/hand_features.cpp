@@ -210,19 +210,24 @@ void palm_centre(const std::vector<cv::Point>& contour, const std::vector<Defect
   const cv::Rect bounds = cv::boundingRect(contour);
   const cv::Rect roi(bounds.x - 1, bounds.y - 1, bounds.width + 2, bounds.height + 2);
   cv::Mat fill = cv::Mat::zeros(roi.size(), CV_8UC1);
-  std::vector<std::vector<cv::Point>> polys{contour};
+  // Each polygon filled on its own (their union; fillPoly's one call would fill by parity).
+  // fillPoly is drawContours' filled raster without its conversion of every contour per call.
+  const auto fill_poly = [&](const std::vector<cv::Point>& poly) {
+    const cv::Point* pts = poly.data();
+    const int count = static_cast<int>(poly.size());
+    cv::fillPoly(fill, &pts, &count, 1, cv::Scalar(255), cv::LINE_8, 0, -roi.tl());
+  };
+  fill_poly(contour);
   const int n = static_cast<int>(contour.size());
+  std::vector<cv::Point> piece;
   for (const Defect& d : notches) {
-    std::vector<cv::Point> piece;  // the contour from the defect's start to its end, closed by
-    for (int i = d.start;; i = (i + 1) % n) {  // the hull chord
+    piece.clear();  // the contour from the defect's start to its end, closed by the hull chord
+    for (int i = d.start;; i = (i + 1) % n) {
       piece.push_back(contour[i]);
       if (i == d.end) break;
     }
-    polys.push_back(std::move(piece));
+    fill_poly(piece);
   }
-  for (size_t i = 0; i < polys.size(); ++i)
-    cv::drawContours(fill, polys, static_cast<int>(i), cv::Scalar(255), cv::FILLED, cv::LINE_8,
-                     cv::noArray(), 0, -roi.tl());
   cv::Rect search = (box & roi) - roi.tl();
   if (search.area() == 0) search = cv::Rect(0, 0, roi.width, roi.height);
   const DistancePeak peak = box_distance_peak(fill, search, plateau_px);
@@ -244,17 +249,23 @@ cv::Point2f apex_along(const std::vector<cv::Point2f>& pts, cv::Point2f palm, cv
   const cv::Point2f across(-axis.y, axis.x);
   float t_max = -1e9f;
   for (const auto& q : pts) t_max = std::max(t_max, (q - palm).dot(axis));
-  cv::Mat A(0, 3, CV_64F), b(0, 1, CV_64F);
+  // Least squares t = a2 u^2 + a1 u + a0 by its normal equations (3 x 3; SVD: the minimum-norm
+  // solution when the points leave it singular, as an SVD of the points' system gives).
+  cv::Matx33d N = cv::Matx33d::zeros();
+  cv::Vec3d r(0, 0, 0);
+  int rows = 0;
   for (const auto& q : pts) {
     const double t = (q - palm).dot(axis), u = (q - palm).dot(across);
     if (t < t_max - kApexBandPx) continue;
-    A.push_back(cv::Mat(cv::Matx13d(u * u, u, 1.0)));
-    b.push_back(t);
+    const cv::Vec3d v(u * u, u, 1.0);
+    N += v * v.t();
+    r += v * t;
+    ++rows;
   }
   double s_apex = 0, t_apex = t_max;
-  cv::Mat x;
-  if (A.rows >= 4 && cv::solve(A, b, x, cv::DECOMP_SVD) && x.at<double>(0) < 0) {
-    const double a2 = x.at<double>(0), a1 = x.at<double>(1), a0 = x.at<double>(2);
+  cv::Vec3d x;
+  if (rows >= 4 && cv::solve(N, r, x, cv::DECOMP_SVD) && x[0] < 0) {
+    const double a2 = x[0], a1 = x[1], a0 = x[2];
     s_apex = -a1 / (2 * a2);
     t_apex = a0 - a1 * a1 / (4 * a2);
   } else {
@@ -272,10 +283,20 @@ cv::Point2f apex_along(const std::vector<cv::Point2f>& pts, cv::Point2f palm, cv
 
 constexpr double kDistalMaxTurnDeg = 30;
 
-// The major axis of `pts`, oriented along `towards`.
+// The major axis of `pts`, oriented along `towards`: the principal eigenvector of their 2 x 2
+// covariance, in closed form (what cv::PCA computes, without its allocations).
 cv::Point2f major_axis(const std::vector<cv::Point2f>& pts, cv::Point2f towards) {
-  const cv::PCA pca(cv::Mat(pts).reshape(1), cv::noArray(), cv::PCA::DATA_AS_ROW);
-  const cv::Point2f major(pca.eigenvectors.at<float>(0, 0), pca.eigenvectors.at<float>(0, 1));
+  double mx = 0, my = 0;
+  for (const auto& q : pts) mx += q.x, my += q.y;
+  mx /= static_cast<double>(pts.size()), my /= static_cast<double>(pts.size());
+  double sxx = 0, sxy = 0, syy = 0;
+  for (const auto& q : pts) {
+    const double dx = q.x - mx, dy = q.y - my;
+    sxx += dx * dx, sxy += dx * dy, syy += dy * dy;
+  }
+  // The eigenvector's angle: tan(2 theta) = 2 sxy / (sxx - syy).
+  const double theta = 0.5 * std::atan2(2 * sxy, sxx - syy);
+  const cv::Point2f major(static_cast<float>(std::cos(theta)), static_cast<float>(std::sin(theta)));
   return major.dot(towards) < 0 ? -major : major;
 }
 
