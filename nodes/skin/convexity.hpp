@@ -19,6 +19,13 @@ struct Convexity {
   std::vector<Defect> shallow;  // the others (depth > 0), in contour order
 };
 
+// The convex hull of a contour's points as contour indices, ascending, without collinear points:
+// the point set of cv::convexHull (tested), in O(n + rows) instead of its sort. Only a row's
+// leftmost and rightmost points can be vertices, so those, already ordered by row, go through
+// Andrew's monotone chain. A point the contour passes twice (a 1-px spur traced out and back)
+// gives its first index; cv::convexHull's choice there follows its unstable sort.
+std::vector<int> contour_hull(const std::vector<cv::Point>& contour);
+
 // `hull`: the contour's hull indices, ascending, as a previous call returned them
 // (Convexity::hull), to skip recomputing them (the hull is the costly part); nullptr or empty =
 // compute.

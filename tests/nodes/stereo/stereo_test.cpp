@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
+#include <utility>
+#include <vector>
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
@@ -731,6 +735,51 @@ TEST(StereoTriangulate, RawRightViewEqualsRectifiedRightImage) {
   b.set("left_image", rect_l);
   b.set("right_raw", cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(0)));
   EXPECT_THROW(b.step(), RuntimeError);
+}
+
+// contour_hull against cv::convexHull on the contours of random blobs, discs and thin lines (1-px
+// spurs: points the contour passes twice): always the same hull points; the same indices where no
+// point repeats (a repeated point's index is cv::convexHull's sort's choice).
+TEST(Convexity, ContourHullHasTheHullPointsOfCvConvexHull) {
+  cv::RNG rng(17);
+  int compared = 0, unique = 0;
+  for (int it = 0; it < 400; ++it) {
+    cv::Mat m = cv::Mat::zeros(160, 160, CV_8UC1);
+    for (int k = rng.uniform(1, 6); k > 0; --k) {
+      const cv::Point a(rng.uniform(10, 150), rng.uniform(10, 150));
+      if (rng.uniform(0, 2) != 0)
+        cv::circle(m, a, rng.uniform(1, 35), 255, cv::FILLED);
+      else
+        cv::line(m, a, {rng.uniform(0, 160), rng.uniform(0, 160)}, 255, rng.uniform(1, 4));
+    }
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(m, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    for (const auto& c : contours) {
+      if (c.size() < 4) continue;
+      std::vector<int> want;
+      cv::convexHull(c, want, false, false);
+      std::sort(want.begin(), want.end());
+      const std::vector<int> got = nodes::contour_hull(c);
+      ASSERT_TRUE(std::is_sorted(got.begin(), got.end()));
+      const auto points = [&](const std::vector<int>& idx) {
+        std::set<std::pair<int, int>> s;
+        for (int i : idx) s.insert({c[i].x, c[i].y});
+        return s;
+      };
+      ASSERT_EQ(points(got), points(want)) << "contour of " << c.size() << " points";
+      ASSERT_EQ(got.size(), want.size());
+      std::set<std::pair<int, int>> seen;
+      bool repeats = false;
+      for (const cv::Point& p : c) repeats |= !seen.insert({p.x, p.y}).second;
+      if (!repeats) {
+        EXPECT_EQ(got, want);
+        ++unique;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 500);
+  EXPECT_GT(unique, 200);
 }
 
 }  // namespace
