@@ -90,21 +90,26 @@ void column_distances(const cv::Mat& fill, cv::Mat& g) {
 }
 
 // The lower envelope of the parabolas (x - q)^2 + g(q)^2 along one row (Felzenszwalb and
-// Huttenlocher), evaluated at the columns [x0, x1): the squared Euclidean distances there.
+// Huttenlocher), evaluated at the columns [x0, x1): the squared Euclidean distances there. Only the
+// roots q within D = max g over [x0, x1) of those columns can be a minimum there (d(x) <= g(x) <=
+// D, and the minimising q lies within d(x) of x), so the envelope is built over that range alone.
 class RowEnvelope {
  public:
   explicit RowEnvelope(int w) : v_(w), z_(w + 1), f2_(w) {}
   void run(const uint16_t* gr, int x0, int x1, int64_t* out) {
     const int w = static_cast<int>(f2_.size());
-    for (int x = 0; x < w; ++x) f2_[x] = int64_t(gr[x]) * gr[x];
+    int reach = 0;
+    for (int x = x0; x < x1; ++x) reach = std::max(reach, int(gr[x]));
+    const int lo = std::max(0, x0 - reach), hi = std::min(w, x1 + reach);
+    // f2_[q] = g(q)^2 + q^2: the parabola's value at 0 plus its root's square.
+    for (int q = lo; q < hi; ++q) f2_[q] = int64_t(gr[q]) * gr[q] + int64_t(q) * q;
     int k = 0;
-    v_[0] = 0;
+    v_[0] = lo;
     z_[0] = -1e300;
     z_[1] = 1e300;
-    for (int q = 1; q < w; ++q) {
+    for (int q = lo + 1; q < hi; ++q) {
       const auto meet = [&](int p) {  // where the parabolas rooted at p and q intersect
-        return static_cast<double>(f2_[q] + int64_t(q) * q - f2_[p] - int64_t(p) * p) /
-               (2.0 * (q - p));
+        return static_cast<double>(f2_[q] - f2_[p]) / (2.0 * (q - p));
       };
       double s = meet(v_[k]);
       while (s <= z_[k]) s = meet(v_[--k]);  // z[0] = -inf stops it
@@ -114,10 +119,10 @@ class RowEnvelope {
       z_[k + 1] = 1e300;
     }
     k = 0;
-    for (int q = 0; q < x1; ++q) {
+    for (int q = x0; q < x1; ++q) {
       while (z_[k + 1] < q) ++k;
-      if (q < x0) continue;
-      out[q - x0] = int64_t(q - v_[k]) * (q - v_[k]) + f2_[v_[k]];
+      const int64_t dq = q - v_[k];
+      out[q - x0] = dq * dq + f2_[v_[k]] - int64_t(v_[k]) * v_[k];
     }
   }
 
