@@ -206,6 +206,17 @@ DistancePeak box_distance_peak(const cv::Mat& fill, cv::Rect box, double plateau
   return peak;
 }
 
+void straight_runs_joined(const std::vector<cv::Point>& poly, std::vector<cv::Point>& out) {
+  out.clear();
+  const size_t n = poly.size();
+  for (size_t i = 0; i < n; ++i) {
+    const cv::Point& prev = poly[(i + n - 1) % n];
+    const cv::Point& next = poly[(i + 1) % n];
+    if (next - poly[i] != poly[i] - prev) out.push_back(poly[i]);
+  }
+  if (out.size() < 3) out = poly;  // degenerate: as it is
+}
+
 namespace {
 
 // Distance-transform maximum of the filled contour inside `box` (image coordinates).
@@ -217,9 +228,11 @@ void palm_centre(const std::vector<cv::Point>& contour, const std::vector<Defect
   cv::Mat fill = cv::Mat::zeros(roi.size(), CV_8UC1);
   // Each polygon filled on its own (their union; fillPoly's one call would fill by parity).
   // fillPoly is drawContours' filled raster without its conversion of every contour per call.
+  std::vector<cv::Point> corners;
   const auto fill_poly = [&](const std::vector<cv::Point>& poly) {
-    const cv::Point* pts = poly.data();
-    const int count = static_cast<int>(poly.size());
+    straight_runs_joined(poly, corners);
+    const cv::Point* pts = corners.data();
+    const int count = static_cast<int>(corners.size());
     cv::fillPoly(fill, &pts, &count, 1, cv::Scalar(255), cv::LINE_8, 0, -roi.tl());
   };
   fill_poly(contour);

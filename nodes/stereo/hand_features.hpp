@@ -111,6 +111,12 @@ struct DistancePeak {
   int count = 0;
 };
 DistancePeak box_distance_peak(const cv::Mat& fill, cv::Rect box, double plateau_px);
+
+// `poly` (a closed polygon) without the points inside straight runs of equal steps: the corners of
+// a pixel chain (findContours' CHAIN_APPROX_NONE) as CHAIN_APPROX_SIMPLE keeps them. fillPoly of
+// the corners gives the same pixels as of the whole chain (tested), with a fraction of the edges.
+// Fewer than 3 corners: `poly` as it is.
+void straight_runs_joined(const std::vector<cv::Point>& poly, std::vector<cv::Point>& out);
 // The features of a contour (exposed for tests and other graphs).
 // `image`: the image size; hull vertices on its border belong to a cut (the arm leaving the
 // image), never to a fingertip ({} = no such check).

@@ -782,5 +782,49 @@ TEST(Convexity, ContourHullHasTheHullPointsOfCvConvexHull) {
   EXPECT_GT(unique, 200);
 }
 
+// straight_runs_joined: fillPoly of the corners = fillPoly of the whole chain, on the contours of
+// random blobs and lines (spurs traced out and back) and on open pieces of them closed by a chord
+// (hand_features' notches).
+TEST(HandFeatures, StraightRunsJoinedFillTheSamePixels) {
+  cv::RNG rng(23);
+  int compared = 0;
+  size_t before = 0, after = 0;
+  for (int it = 0; it < 300; ++it) {
+    cv::Mat m = cv::Mat::zeros(160, 160, CV_8UC1);
+    for (int k = rng.uniform(1, 6); k > 0; --k) {
+      const cv::Point a(rng.uniform(10, 150), rng.uniform(10, 150));
+      if (rng.uniform(0, 2) != 0)
+        cv::ellipse(m, a, {rng.uniform(1, 40), rng.uniform(1, 40)}, rng.uniform(0, 180), 0, 360,
+                    255, cv::FILLED);
+      else
+        cv::line(m, a, {rng.uniform(0, 160), rng.uniform(0, 160)}, 255, rng.uniform(1, 4));
+    }
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(m, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    for (const auto& c : contours) {
+      std::vector<std::vector<cv::Point>> polys{c};
+      if (c.size() > 10) {  // a piece: from one index to another, closed by the chord
+        const int a = rng.uniform(0, static_cast<int>(c.size()));
+        const int len = rng.uniform(3, static_cast<int>(c.size()));
+        std::vector<cv::Point> piece;
+        for (int i = 0; i < len; ++i) piece.push_back(c[(a + i) % c.size()]);
+        polys.push_back(piece);
+      }
+      for (const auto& poly : polys) {
+        std::vector<cv::Point> corners;
+        nodes::straight_runs_joined(poly, corners);
+        cv::Mat want = cv::Mat::zeros(m.size(), CV_8UC1), got = want.clone();
+        cv::fillPoly(want, std::vector<std::vector<cv::Point>>{poly}, 255);
+        cv::fillPoly(got, std::vector<std::vector<cv::Point>>{corners}, 255);
+        ASSERT_EQ(cv::countNonZero(got != want), 0) << poly.size() << " points";
+        before += poly.size(), after += corners.size();
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 500);
+  EXPECT_LT(after * 10, before * 6);  // it does join runs (about half the points of round blobs)
+}
+
 }  // namespace
 }  // namespace hf
