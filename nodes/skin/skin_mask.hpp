@@ -25,7 +25,9 @@
 // contour grown by adapt_outer_px); a pixel eq. (1) rejects is skin when it lies in the loose box
 // adapt_cb_min..adapt_cb_max, adapt_cr_min..cr_max and the hand's normalised count of its bin is
 // at least adapt_ratio of the two counts' sum (a Bayes decision with equal priors). The clean-up
-// follows, as without it.
+// follows, as without it. The window's Cr and Cb come from the threshold's own pass
+// (skin_threshold_chroma), bit-identical to cvtColor's, and the mask equals the one computed from
+// cvtColor, fillPoly, erode and dilate.
 //
 // Inputs: image (Mat 8UC3 BGR, or 8UC1 mask), track (HandContour, optional)
 // Outputs: mask (Mat 8UC1, 255 = skin)
@@ -66,12 +68,23 @@ cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p);
 cv::Mat skin_threshold_fused(const cv::Mat& bgr, const SkinMaskParams& p, bool wide = true);
 // The clean-up alone (opening, then closing, by `route`) of an 8UC1 mask (non-zero = skin).
 cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p);
-// adapt's addition to an eq.-(1) mask `mask` (8UC1 0/255, in place) of the window whose
-// YCrCb conversion (cv::COLOR_BGR2YCrCb) is `ycrcb`: `hand` is the previous frame's hand contour
-// in the window's coordinates. No-op when either sample has fewer than 25 pixels (of the quarter
-// sampled).
-void skin_adapt(const cv::Mat& ycrcb, const std::vector<cv::Point>& hand, const SkinMaskParams& p,
-                cv::Mat& mask);
+// skin_threshold_fused, and from the same pass the image's chroma: `chroma` (16UC1, allocated
+// here) holds Cr << 8 | Cb per pixel, cv::COLOR_BGR2YCrCb's Cr and Cb exactly (adapt's input).
+cv::Mat skin_threshold_chroma(const cv::Mat& bgr, const SkinMaskParams& p, cv::Mat& chroma,
+                              bool wide = true);
+// adapt's addition to an eq.-(1) mask `mask` (8UC1 0/255, in place) of the window whose chroma
+// (skin_threshold_chroma's 16UC1 Cr << 8 | Cb) is `chroma`: `hand` is the previous frame's hand
+// contour in the window's coordinates. No-op when either sample has fewer than 25 pixels (of the
+// quarter sampled). wide: as for skin_threshold_fused (the decision by AVX2 byte shuffles where the
+// loose box holds at most 256 bins); the same mask either way.
+void skin_adapt(const cv::Mat& chroma, const std::vector<cv::Point>& hand, const SkinMaskParams& p,
+                cv::Mat& mask, bool wide = true);
+// adapt's samples for a window of size `window` at half resolution (pixel (x, y) stands for the
+// window's (2 x, 2 y)), 8UC1 0/255: inner = the contour `hand` filled (cv::fillPoly), eroded by a
+// square of 2 ((adapt_inner_px + 1) / 2) + 1 (the hand sample); outer = the fill dilated likewise
+// by adapt_outer_px (the background sample is where outer is 0). cv::erode/dilate's results.
+void skin_adapt_samples(cv::Size window, const std::vector<cv::Point>& hand,
+                        const SkinMaskParams& p, cv::Mat& inner, cv::Mat& outer);
 // Opening with an open_px ellipse, then closing with a close_px ellipse (<= 1 = skip), on a
 // bit-packed copy of `mask` (non-zero = set): morphologyEx's result with its default border.
 cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px);

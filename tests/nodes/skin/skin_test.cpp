@@ -356,6 +356,257 @@ TEST(SkinMask, AdaptTakesTheHandsOwnColoursButNotTheDesk) {
   EXPECT_ANY_THROW(NodeRunner("type: skin_mask\nparams: { adapt_cb_min: 140 }"));
 }
 
+// skin_threshold_chroma's plane against cvtColor on every 24-bit colour (and on random images of
+// odd widths, one narrower than an AVX2 step, for the rows' ends), by both the AVX2 and the 128-bit
+// code: Cr << 8 | Cb exactly, and the mask is inRange's on the conversion.
+TEST(SkinMask, ChromaPlaneEqualsCvtColorOnEveryColour) {
+  cv::Mat all(4096, 4096, CV_8UC3), odd(45, 67, CV_8UC3), narrow(29, 13, CV_8UC3);
+  for (int i = 0; i < (1 << 24); ++i) {
+    uchar* p = all.ptr<uchar>() + 3 * static_cast<size_t>(i);
+    p[0] = static_cast<uchar>(i & 255);
+    p[1] = static_cast<uchar>((i >> 8) & 255);
+    p[2] = static_cast<uchar>(i >> 16);
+  }
+  cv::RNG rng(5);
+  rng.fill(odd, cv::RNG::UNIFORM, 0, 256);
+  rng.fill(narrow, cv::RNG::UNIFORM, 0, 256);
+  nodes::SkinMaskParams p;
+  p.cb_min = 108;
+  for (const cv::Mat& img : {all, odd, narrow}) {
+    cv::Mat ycrcb, want_mask;
+    cv::cvtColor(img, ycrcb, cv::COLOR_BGR2YCrCb);
+    cv::inRange(ycrcb, cv::Scalar(0, p.cr_min, p.cb_min), cv::Scalar(255, p.cr_max, p.cb_max),
+                want_mask);
+    cv::Mat want(img.size(), CV_16UC1);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3b v = ycrcb.at<cv::Vec3b>(y, x);
+        want.at<uint16_t>(y, x) = static_cast<uint16_t>(v[1] << 8 | v[2]);
+      }
+    for (bool wide : {true, false}) {
+      cv::Mat chroma;
+      const cv::Mat mask = nodes::skin_threshold_chroma(img, p, chroma, wide);
+      ASSERT_EQ(chroma.type(), CV_16UC1);
+      EXPECT_EQ(cv::countNonZero(chroma != want), 0) << img.size() << " wide " << wide;
+      EXPECT_EQ(cv::countNonZero(mask != want_mask), 0) << img.size() << " wide " << wide;
+    }
+  }
+}
+
+// adapt written out plainly from cvtColor, as the header describes it: eq. (1) on the conversion,
+// plus the pixels in the loose box whose (Cr, Cb) bin the hand's sample (its contour, filled at
+// half resolution and eroded) outweighs the background's (outside the dilated fill) in; no
+// clean-up.
+cv::Mat adapt_reference(const cv::Mat& bgr, const std::vector<cv::Point>& hand,
+                        const nodes::SkinMaskParams& p) {
+  cv::Mat ycrcb, mask;
+  cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);
+  cv::inRange(ycrcb, cv::Scalar(0, p.cr_min, p.cb_min), cv::Scalar(255, p.cr_max, p.cb_max), mask);
+  const cv::Size half((bgr.cols + 1) / 2, (bgr.rows + 1) / 2);
+  std::vector<cv::Point> small;
+  for (const cv::Point& q : hand)
+    if (small.empty() || small.back() != cv::Point(q.x / 2, q.y / 2))
+      small.emplace_back(q.x / 2, q.y / 2);
+  cv::Mat fill = cv::Mat::zeros(half, CV_8UC1), inner, outer;
+  cv::fillPoly(fill, std::vector<std::vector<cv::Point>>{small}, 255);
+  const int ri = (p.adapt_inner_px + 1) / 2, ro = (p.adapt_outer_px + 1) / 2;
+  cv::erode(fill, inner, cv::getStructuringElement(cv::MORPH_RECT, {2 * ri + 1, 2 * ri + 1}));
+  cv::dilate(fill, outer, cv::getStructuringElement(cv::MORPH_RECT, {2 * ro + 1, 2 * ro + 1}));
+  const int bins = 255 / p.adapt_bin + 1;
+  const auto bin = [&](const cv::Vec3b& v) {
+    return v[1] / p.adapt_bin * bins + v[2] / p.adapt_bin;
+  };
+  std::vector<int> hand_h(bins * bins, 0), back_h(bins * bins, 0);
+  int hand_n = 0, back_n = 0;
+  for (int y = 0; y < half.height; ++y)
+    for (int x = 0; x < half.width; ++x) {
+      const int k = bin(ycrcb.at<cv::Vec3b>(2 * y, 2 * x));
+      if (inner.at<uchar>(y, x)) ++hand_h[k], ++hand_n;
+      if (!outer.at<uchar>(y, x)) ++back_h[k], ++back_n;
+    }
+  if (hand_n < 25 || back_n < 25) return mask;
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b v = ycrcb.at<cv::Vec3b>(y, x);
+      if (v[1] < p.adapt_cr_min || v[1] > p.cr_max || v[2] < p.adapt_cb_min ||
+          v[2] > p.adapt_cb_max)
+        continue;
+      const int k = bin(v);
+      const double a = static_cast<double>(hand_h[k]) / hand_n,
+                   b = static_cast<double>(back_h[k]) / back_n;
+      if (hand_h[k] > 0 && a >= p.adapt_ratio * (a + b)) mask.at<uchar>(y, x) = 255;
+    }
+  return mask;
+}
+
+// adapt's samples (its own fill of unit-step chains, the bit-packed erosion and dilation) against
+// cv::fillPoly, cv::erode and cv::dilate on the contour as given: contours of random blobs (chains
+// of unit steps) in windows of odd and even sizes, random closed walks of unit steps (crossing
+// themselves); and, for fillPoly's own path, a blob's contour shifted partly to negative
+// coordinates, polygons of longer steps often leaving the window, polygons with long edges; 1 x 1
+// kernels (the fill itself) and larger ones.
+TEST(SkinMask, AdaptSamplesEqualFillPolyErodeDilate) {
+  cv::RNG rng(9);
+  int checked = 0;
+  for (int i = 0; i < 60; ++i) {
+    const cv::Size win(rng.uniform(20, 400), rng.uniform(20, 300));
+    std::vector<std::vector<cv::Point>> shapes;
+    cv::Mat noise(win, CV_32F), blobs;
+    rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+    cv::GaussianBlur(noise, noise, {0, 0}, 1 + i % 7);
+    cv::threshold(noise, blobs, 0.5, 255, cv::THRESH_BINARY);
+    blobs.convertTo(blobs, CV_8U);
+    std::vector<std::vector<cv::Point>> found;
+    cv::findContours(blobs, found, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+    for (size_t k = 0; k < found.size() && k < 3; ++k) shapes.push_back(found[k]);
+    if (!found.empty()) {
+      shapes.push_back(found[0]);
+      for (cv::Point& q : shapes.back()) q -= cv::Point(win.width / 3, 7);
+    }
+    for (int j = 0; j < 5; ++j) {
+      std::vector<cv::Point> runs{{win.width / 2, win.height / 2}};
+      for (int k = 0; k < 12; ++k) {
+        const cv::Point v(rng.uniform(-3, 4), rng.uniform(-3, 4));
+        for (int n = rng.uniform(2, 6); n > 0; --n) runs.push_back(runs.back() + 2 * v);
+      }
+      shapes.push_back(runs);
+    }
+    for (int j = 0; j < 5; ++j) {  // random closed walks of unit steps (self-crossing)
+      const cv::Point start(rng.uniform(0, win.width), rng.uniform(0, win.height));
+      std::vector<cv::Point> walk{start};
+      const auto clamp = [&](cv::Point q) {
+        return cv::Point(std::clamp(q.x, 0, win.width - 1), std::clamp(q.y, 0, win.height - 1));
+      };
+      for (int k = rng.uniform(3, 400); k > 0; --k)
+        walk.push_back(clamp(walk.back() + 2 * cv::Point(rng.uniform(-1, 2), rng.uniform(-1, 2))));
+      while (std::abs(walk.back().x - start.x) > 2 || std::abs(walk.back().y - start.y) > 2) {
+        const cv::Point d = start - walk.back();
+        walk.push_back(walk.back() + 2 * cv::Point((d.x > 0) - (d.x < 0), (d.y > 0) - (d.y < 0)));
+      }
+      shapes.push_back(walk);
+    }
+    shapes.emplace_back();
+    for (int k = 0; k < 7; ++k)
+      shapes.back().emplace_back(rng.uniform(-20, win.width + 20),
+                                 rng.uniform(-20, win.height + 20));
+    const cv::Size half((win.width + 1) / 2, (win.height + 1) / 2);
+    for (const auto& hand : shapes) {
+      std::vector<cv::Point> small;
+      for (const cv::Point& q : hand) small.emplace_back(q.x / 2, q.y / 2);
+      cv::Mat fill = cv::Mat::zeros(half, CV_8UC1);
+      cv::fillPoly(fill, std::vector<std::vector<cv::Point>>{small}, 255);
+      for (int sized = 0; sized < 2; ++sized) {
+        nodes::SkinMaskParams p;
+        p.adapt_inner_px = sized * (i % 9), p.adapt_outer_px = sized * ((i * 5) % 13);
+        const int ri = (p.adapt_inner_px + 1) / 2, ro = (p.adapt_outer_px + 1) / 2;
+        cv::Mat want_in, want_out, got_in, got_out;
+        cv::erode(fill, want_in,
+                  cv::getStructuringElement(cv::MORPH_RECT, {2 * ri + 1, 2 * ri + 1}));
+        cv::dilate(fill, want_out,
+                   cv::getStructuringElement(cv::MORPH_RECT, {2 * ro + 1, 2 * ro + 1}));
+        nodes::skin_adapt_samples(win, hand, p, got_in, got_out);
+        ASSERT_EQ(got_in.size(), half);
+        ASSERT_EQ(cv::countNonZero(got_in != want_in), 0) << win << " shape " << checked;
+        ASSERT_EQ(cv::countNonZero(got_out != want_out), 0) << win << " shape " << checked;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+// adapt (threshold + chroma in one pass, the decision on the chroma plane) against the plain
+// reference, bit for bit: on synthetic-stereo frames (two skin tones) with the previous frame's
+// hand as the track, and on random colour images with skin-like colours in a hand-shaped contour,
+// for several bins, ratios and loose boxes (the AVX2 decision takes at most 256 bins of skin
+// colours: never with bin 1, not always with the wider boxes), by both widths; and the node (both
+// clean-up routes) against the reference + morphologyEx.
+TEST(SkinMask, AdaptEqualsThePlainReference) {
+  nodes::SkinMaskParams graph;  // graphs/ng2014_stereo_ar.yaml's
+  graph.cb_min = 108, graph.open_px = 11, graph.close_px = 5, graph.adapt = true;
+  std::vector<nodes::SkinMaskParams> params{graph};
+  for (const cv::Vec4d& v : {cv::Vec4d(1, 0.5, 77, 135), cv::Vec4d(3, 0.3, 60, 150),
+                             cv::Vec4d(7, 0.8, 77, 135), cv::Vec4d(4, 0.5, 0, 255)}) {
+    nodes::SkinMaskParams q = graph;
+    q.adapt_bin = static_cast<int>(v[0]), q.adapt_ratio = v[1];
+    q.adapt_cb_min = static_cast<int>(v[2]), q.adapt_cb_max = static_cast<int>(v[3]);
+    q.adapt_cr_min = static_cast<int>(v[2]) + 40;
+    params.push_back(q);
+  }
+  struct Case {
+    cv::Mat image;
+    HandContour hand;
+  };
+  std::vector<Case> cases;
+  for (int seed : {1, 3}) {
+    NodeRunner cam("type: synthetic_stereo\nparams: { sequence: palm_pose, seed: " +
+                   std::to_string(seed) + " }");
+    HandContour prev;
+    for (int f = 0; f < 24; ++f) {
+      cam.step();
+      if (f % 6 > 1) continue;  // pairs of consecutive frames
+      const cv::Mat img = cam.output("left").get<cv::Mat>().clone();
+      if (f % 6 == 1 && !prev.points.empty()) cases.push_back({img, prev});
+      prev = largest_contour(nodes::skin_mask_ycbcr(img, graph));
+    }
+  }
+  cv::RNG rng(3);
+  // (30 x 60: a window narrower than the decision's AVX2 step.)
+  for (const cv::Size s :
+       {cv::Size(640, 480), cv::Size(301, 257), cv::Size(77, 91), cv::Size(30, 60)}) {
+    cv::Mat silhouette;
+    cv::resize(hand_and_disk(false)(cv::Rect(100, 150, 220, 210)), silhouette, s, 0, 0,
+               cv::INTER_NEAREST);
+    cv::Mat ycrcb(s, CV_8UC3), img;
+    rng.fill(ycrcb, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat skin(s, CV_8UC3);
+    rng.fill(skin, cv::RNG::UNIFORM, cv::Scalar(60, 125, 80), cv::Scalar(240, 175, 135));
+    skin.copyTo(ycrcb, silhouette);
+    cv::cvtColor(ycrcb, img, cv::COLOR_YCrCb2BGR);
+    cases.push_back({img, largest_contour(silhouette)});
+  }
+  ASSERT_GE(cases.size(), 10u);
+  int added = 0;
+  for (const Case& c : cases) {
+    const cv::Rect win = track_window(&c.hand, graph.track_margin_px, c.image.size());
+    const cv::Mat img = c.image(win);
+    std::vector<cv::Point> hand(c.hand.points);
+    for (cv::Point& q : hand) q -= win.tl();
+    for (const nodes::SkinMaskParams& p : params) {
+      const cv::Mat want = adapt_reference(img, hand, p);
+      added += cv::countNonZero(want) - cv::countNonZero(nodes::skin_threshold_fused(img, p));
+      for (bool wide : {true, false}) {
+        cv::Mat chroma;
+        cv::Mat got = nodes::skin_threshold_chroma(img, p, chroma, wide);
+        nodes::skin_adapt(chroma, hand, p, got, wide);
+        ASSERT_EQ(cv::countNonZero(got != want), 0)
+            << img.size() << " bin " << p.adapt_bin << " ratio " << p.adapt_ratio << " wide "
+            << wide;
+      }
+    }
+    // The node: the window, then the clean-up.
+    cv::Mat want = cv::Mat::zeros(c.image.size(), CV_8UC1);
+    cv::Mat core = adapt_reference(img, hand, graph);
+    cv::morphologyEx(core, core, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, {11, 11}));
+    cv::morphologyEx(core, core, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+    core.copyTo(want(win));
+    for (const std::string route : {"fused", "opencv"}) {
+      NodeRunner node(
+          "type: skin_mask\nparams: { cb_min: 108, open_px: 11, close_px: 5, adapt: true, "
+          "route: " +
+          route + " }");
+      node.set("image", c.image);
+      node.set("track", c.hand);
+      node.step();
+      const cv::Mat& got = node.output("mask").get<cv::Mat>();
+      EXPECT_EQ(cv::countNonZero(got != want), 0) << c.image.size() << " " << route;
+    }
+  }
+  EXPECT_GT(added, 10000);  // adapt did add pixels: the comparison is not only eq. (1)'s
+}
+
 TEST(HandContour, WrongTypeIsAnError) {
   NodeRunner r("type: hand_contour");
   r.set("mask", cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(0)));
