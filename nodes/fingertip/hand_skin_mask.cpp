@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/mat.hpp"
 #include "core/registry.hpp"
+#include "nodes/skin/bit_image.hpp"
 #include "nodes/skin/skin_mask.hpp"
 
 namespace hf::nodes {

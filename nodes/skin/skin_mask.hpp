@@ -72,23 +72,6 @@ cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p);
 // here) holds Cr << 8 | Cb per pixel, cv::COLOR_BGR2YCrCb's Cr and Cb exactly (adapt's input).
 cv::Mat skin_threshold_chroma(const cv::Mat& bgr, const SkinMaskParams& p, cv::Mat& chroma,
                               bool wide = true);
-// adapt's addition to an eq.-(1) mask `mask` (8UC1 0/255, in place) of the window whose chroma
-// (skin_threshold_chroma's 16UC1 Cr << 8 | Cb) is `chroma`: `hand` is the previous frame's hand
-// contour in the window's coordinates. No-op when either sample has fewer than 25 pixels (of the
-// quarter sampled). wide: as for skin_threshold_fused (the decision by AVX2 byte shuffles where the
-// loose box holds at most 256 bins); the same mask either way.
-void skin_adapt(const cv::Mat& chroma, const std::vector<cv::Point>& hand, const SkinMaskParams& p,
-                cv::Mat& mask, bool wide = true);
-// adapt's samples for a window of size `window` at half resolution (pixel (x, y) stands for the
-// window's (2 x, 2 y)), 8UC1 0/255: inner = the contour `hand` filled (cv::fillPoly), eroded by a
-// square of 2 ((adapt_inner_px + 1) / 2) + 1 (the hand sample); outer = the fill dilated likewise
-// by adapt_outer_px (the background sample is where outer is 0). cv::erode/dilate's results.
-void skin_adapt_samples(cv::Size window, const std::vector<cv::Point>& hand,
-                        const SkinMaskParams& p, cv::Mat& inner, cv::Mat& outer);
-// Opening with an open_px ellipse, then closing with a close_px ellipse (<= 1 = skip), on a
-// bit-packed copy of `mask` (non-zero = set): morphologyEx's result with its default border.
-cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px);
-
 class SkinMask final : public Node {
  public:
   using Params = SkinMaskParams;

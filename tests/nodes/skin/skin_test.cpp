@@ -4,7 +4,9 @@
 
 #include "core/mat.hpp"
 #include "core/node_runner.hpp"
+#include "nodes/skin/bit_image.hpp"
 #include "nodes/skin/convexity.hpp"
+#include "nodes/skin/skin_adapt.hpp"
 #include "nodes/skin/skin_mask.hpp"
 #include "nodes/stereo/stereo_types.hpp"
 #include "tests/common/contours.hpp"
