@@ -103,32 +103,37 @@ class RowEnvelope {
     const int lo = std::max(0, x0 - reach), hi = std::min(w, x1 + reach);
     // f2_[q] = g(q)^2 + q^2: the parabola's value at 0 plus its root's square.
     for (int q = lo; q < hi; ++q) f2_[q] = int64_t(gr[q]) * gr[q] + int64_t(q) * q;
+    // The intersections as fractions num / den (den > 0), compared by cross-multiplying: exact in
+    // 64 bits (|num| < 2^33, den < 2^14 for the images here) and several times faster than the
+    // division a double intersection takes. z_[0] is -infinity: the loop stops at k = 0.
     int k = 0;
     v_[0] = lo;
-    z_[0] = -1e300;
-    z_[1] = 1e300;
     for (int q = lo + 1; q < hi; ++q) {
+      Frac s;
       const auto meet = [&](int p) {  // where the parabolas rooted at p and q intersect
-        return static_cast<double>(f2_[q] - f2_[p]) / (2.0 * (q - p));
+        s = {f2_[q] - f2_[p], 2 * int64_t(q - p)};
       };
-      double s = meet(v_[k]);
-      while (s <= z_[k]) s = meet(v_[--k]);  // z[0] = -inf stops it
+      meet(v_[k]);
+      while (k > 0 && s.num * z_[k].den <= z_[k].num * s.den) meet(v_[--k]);
       ++k;
       v_[k] = q;
       z_[k] = s;
-      z_[k + 1] = 1e300;
     }
+    const int last = k;  // z_[last + 1] is +infinity
     k = 0;
     for (int q = x0; q < x1; ++q) {
-      while (z_[k + 1] < q) ++k;
+      while (k < last && z_[k + 1].num < int64_t(q) * z_[k + 1].den) ++k;
       const int64_t dq = q - v_[k];
       out[q - x0] = dq * dq + f2_[v_[k]] - int64_t(v_[k]) * v_[k];
     }
   }
 
  private:
+  struct Frac {
+    int64_t num = 0, den = 1;
+  };
   std::vector<int> v_;
-  std::vector<double> z_;
+  std::vector<Frac> z_;
   std::vector<int64_t> f2_;
 };
 
