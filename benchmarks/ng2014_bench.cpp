@@ -201,14 +201,16 @@ void BM_Rectify(benchmark::State& state) {
     const cv::Mat& in = f.left[i++ % f.left.size()];
     if (route == 0) {
       cv::remap(in, out, m.map1, m.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-    } else {
+    } else if (route == 1) {
       m.fast.apply(in, out);
+    } else {  // a track window of a hand's size (348 x 432, about the palm_pose hands + 32 px)
+      m.fast.apply(in, out, cv::Rect(146, 24, 348, 432) & cv::Rect({0, 0}, in.size()));
     }
     benchmark::DoNotOptimize(out.data);
   }
-  state.SetLabel(route == 0 ? "cv::remap" : "BilinearRemap");
+  state.SetLabel(route == 0 ? "cv::remap" : route == 1 ? "BilinearRemap" : "BilinearRemap window");
 }
-BENCHMARK(BM_Rectify)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Rectify)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_PalmPeak(benchmark::State& state) {
   // The filled hand contours of the frames and their palm boxes, as hand_features builds them.
