@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -44,14 +45,17 @@ void pack_row(const uint8_t* s, int n, BitImage& b, int y) {
 // One erosion (Dilate = false) or dilation with `kernel` (8UC1, anchor at its centre, each row
 // one run of ones or empty), OpenCV's semantics: dst(x, y) = min/max over the kernel's ones of
 // src(x + i - ax, y + j - ay), pixels outside the image neutral (255 for erode, 0 for dilate).
-// Horizontal pass: per distinct row run, the AND (OR) of the shifted source rows, each run built
-// from the widest run it contains (the ellipse's runs are nested: one shift per column offset);
-// vertical pass: the AND (OR) of the kernel rows' runs.
+// Horizontal pass: per distinct row run, the AND (OR) of the shifted source, each run built from
+// the widest run it contains (the ellipse's runs are nested: one shift per column offset); vertical
+// pass: the AND (OR) of the kernel rows' runs. Built twice, for AVX2 and the baseline (GCC's
+// target_clones picks one when the program loads): the long loops vectorise 4 words a step.
 template <bool Dilate>
-void morph_bits(const BitImage& src, BitImage& dst, const cv::Mat& kernel) {
+__attribute__((target_clones("avx2", "default"))) void morph_bits(const BitImage& src,
+                                                                  BitImage& dst,
+                                                                  const cv::Mat& kernel) {
   constexpr uint64_t kFill = Dilate ? 0 : ~uint64_t(0);
   const auto op = [](uint64_t a, uint64_t b) { return Dilate ? a | b : a & b; };
-  const int ax = kernel.cols / 2, ay = kernel.rows / 2, nw = src.words;
+  const int ax = kernel.cols / 2, ay = kernel.rows / 2;
   struct Span {
     int from, to;   // column offsets relative to the anchor
     int base = -1;  // index of the widest earlier span inside this one, -1 = none
@@ -85,52 +89,41 @@ void morph_bits(const BitImage& src, BitImage& dst, const cv::Mat& kernel) {
       const Span &in = spans[order[j]], &out = spans[order[i]];
       if (in.from >= out.from && in.to <= out.to) spans[order[i]].base = order[j];
     }
-  int dmin = 0, dmax = 0;
-  for (const Span& sp : spans) dmin = std::min(dmin, sp.from), dmax = std::max(dmax, sp.to);
-  const int nd = dmax - dmin + 1;
-  std::vector<uint64_t> sh(static_cast<size_t>(nd) * nw);
+  // Both passes run over the whole image as one array of rows * stride words (the guard words
+  // too: they get meaningless values, which set_border replaces before the next operation), so
+  // each loop is long and vectorises, where per-row loops of a few words cost their overhead.
+  const size_t n = src.bits.size(), stride = size_t(src.stride);
+  const uint64_t* c = src.bits.data();
   // Every word is written before it is read: no zero-filling.
-  const std::unique_ptr<uint64_t[]> h(new uint64_t[spans.size() * size_t(src.rows) * nw]);
-  const auto hrow = [&](int s, int y) { return h.get() + (size_t(s) * src.rows + y) * nw; };
-  for (int y = 0; y < src.rows; ++y) {
-    const uint64_t* in = src.row(y);
-    // Pixel x + dx of the row for the 64 pixels of each data word (|dx| < 64; the guard words
-    // hold the border), one branch-free loop per dx.
-    for (int dx = dmin; dx <= dmax; ++dx) {
-      uint64_t* __restrict o = sh.data() + size_t(dx - dmin) * nw;
-      const uint64_t* __restrict c = in + 1;
-      if (dx > 0) {
-        for (int k = 0; k < nw; ++k) o[k] = (c[k] >> dx) | (c[k + 1] << (64 - dx));
-      } else if (dx < 0) {
-        for (int k = 0; k < nw; ++k) o[k] = (c[k] << -dx) | (c[k - 1] >> (64 + dx));
-      } else {
-        std::copy_n(c, nw, o);
-      }
+  const std::unique_ptr<uint64_t[]> h(new uint64_t[spans.size() * n]);
+  const auto plane = [&](int s) { return h.get() + size_t(s) * n; };
+  for (int s : order) {
+    const Span& sp = spans[s];
+    uint64_t* __restrict o = plane(s);
+    if (sp.base >= 0) {
+      std::copy_n(plane(sp.base), n, o);
+    } else {
+      std::fill_n(o, n, kFill);
     }
-    for (int s : order) {
-      const Span& sp = spans[s];
-      uint64_t* o = hrow(s, y);
-      if (sp.base >= 0) {
-        std::copy_n(hrow(sp.base, y), nw, o);
+    for (int dx = sp.from; dx <= sp.to; ++dx) {  // the offsets not in the base yet
+      if (sp.base >= 0 && dx >= spans[sp.base].from && dx <= spans[sp.base].to) continue;
+      // Pixel x + dx for the 64 pixels of each word (|dx| < 64; the guard words hold the border).
+      if (dx > 0) {
+        for (size_t i = 0; i + 1 < n; ++i) o[i] = op(o[i], (c[i] >> dx) | (c[i + 1] << (64 - dx)));
+      } else if (dx < 0) {
+        for (size_t i = 1; i < n; ++i) o[i] = op(o[i], (c[i] << -dx) | (c[i - 1] >> (64 + dx)));
       } else {
-        std::fill_n(o, nw, kFill);
-      }
-      for (int dx = sp.from; dx <= sp.to; ++dx) {  // the offsets not in the base yet
-        if (sp.base >= 0 && dx >= spans[sp.base].from && dx <= spans[sp.base].to) continue;
-        const uint64_t* v = sh.data() + size_t(dx - dmin) * nw;
-        for (int k = 0; k < nw; ++k) o[k] = op(o[k], v[k]);
+        for (size_t i = 0; i < n; ++i) o[i] = op(o[i], c[i]);
       }
     }
   }
-  for (int y = 0; y < src.rows; ++y) {
-    uint64_t* out = dst.row(y) + 1;
-    std::fill_n(out, nw, kFill);
-    for (const auto& [dy, s] : rows) {
-      const int yy = y + dy;
-      if (yy < 0 || yy >= src.rows) continue;  // outside the image: neutral
-      const uint64_t* v = hrow(s, yy);
-      for (int k = 0; k < nw; ++k) out[k] = op(out[k], v[k]);
-    }
+  uint64_t* __restrict out = dst.bits.data();
+  std::fill_n(out, n, kFill);
+  for (const auto& [dy, s] : rows) {  // rows outside the image: neutral
+    const int y0 = std::max(0, -dy), y1 = std::min(src.rows, src.rows - dy);
+    if (y0 >= y1) continue;  // the kernel row lies outside the image for every row
+    const uint64_t* v = plane(s) + dy * static_cast<std::ptrdiff_t>(stride);
+    for (size_t i = size_t(y0) * stride; i < size_t(y1) * stride; ++i) out[i] = op(out[i], v[i]);
   }
 }
 
