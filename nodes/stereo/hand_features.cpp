@@ -90,13 +90,14 @@ void column_distances(const cv::Mat& fill, cv::Mat& g) {
 }
 
 // The lower envelope of the parabolas (x - q)^2 + g(q)^2 along one row (Felzenszwalb and
-// Huttenlocher), evaluated at the columns [x0, x1): the squared Euclidean distances there. Only the
+// Huttenlocher), evaluated at the columns [x0, x1): the squared Euclidean distances there (as
+// floats: what the square roots take). Only the
 // roots q within D = max g over [x0, x1) of those columns can be a minimum there (d(x) <= g(x) <=
 // D, and the minimising q lies within d(x) of x), so the envelope is built over that range alone.
 class RowEnvelope {
  public:
   explicit RowEnvelope(int w) : v_(w), z_(w + 1), f2_(w) {}
-  void run(const uint16_t* gr, int x0, int x1, int64_t* out) {
+  void run(const uint16_t* gr, int x0, int x1, float* out) {
     const int w = static_cast<int>(f2_.size());
     int reach = 0;
     for (int x = x0; x < x1; ++x) reach = std::max(reach, int(gr[x]));
@@ -124,7 +125,7 @@ class RowEnvelope {
     for (int q = x0; q < x1; ++q) {
       while (k < last && z_[k + 1].num < int64_t(q) * z_[k + 1].den) ++k;
       const int64_t dq = q - v_[k];
-      out[q - x0] = dq * dq + f2_[v_[k]] - int64_t(v_[k]) * v_[k];
+      out[q - x0] = static_cast<float>(dq * dq + f2_[v_[k]] - int64_t(v_[k]) * v_[k]);
     }
   }
 
@@ -150,11 +151,11 @@ cv::Mat box_distance_transform(const cv::Mat& fill, cv::Rect box) {
   column_distances(fill, g);
   cv::Mat out(box.size(), CV_32F);
   RowEnvelope env(fill.cols);
-  std::vector<int64_t> d2(box.width);
+  std::vector<float> d2(box.width);
   for (int y = box.y; y < box.y + box.height; ++y) {
     env.run(g.ptr<uint16_t>(y), box.x, box.x + box.width, d2.data());
     float* o = out.ptr<float>(y - box.y);
-    for (int i = 0; i < box.width; ++i) o[i] = std::sqrt(static_cast<float>(d2[i]));
+    for (int i = 0; i < box.width; ++i) o[i] = std::sqrt(d2[i]);
   }
   return out;
 }
@@ -165,18 +166,47 @@ DistancePeak box_distance_peak(const cv::Mat& fill, cv::Rect box, double plateau
   cv::Mat g;
   column_distances(fill, g);
   RowEnvelope env(fill.cols);
-  std::vector<int64_t> d2(box.width);
+  std::vector<float> d2(box.width);
   // rows[y - box.y]: the exact distances of a box row (empty = not computed).
   std::vector<std::vector<float>> rows(box.height);
   float max_v = 0;
+  const int w = box.width;
   const auto exact = [&](int r) {
-    env.run(g.ptr<uint16_t>(box.y + r), box.x, box.x + box.width, d2.data());
+    env.run(g.ptr<uint16_t>(box.y + r), box.x, box.x + w, d2.data());
     std::vector<float>& d = rows[r];
-    d.resize(box.width);
-    for (int i = 0; i < box.width; ++i) {
-      d[i] = std::sqrt(static_cast<float>(d2[i]));
-      max_v = std::max(max_v, d[i]);
+    d.resize(w);
+    float m = max_v;
+    int i = 0;
+#if CV_SIMD128
+    cv::v_float32x4 vm = cv::v_setall_f32(m);
+    for (; i + 4 <= w; i += 4) {  // sqrtps rounds as sqrtf does: the same values
+      const cv::v_float32x4 v = cv::v_sqrt(cv::v_load(d2.data() + i));
+      cv::v_store(d.data() + i, v);
+      vm = cv::v_max(vm, v);
     }
+    m = cv::v_reduce_max(vm);
+#endif
+    for (; i < w; ++i) {
+      d[i] = std::sqrt(d2[i]);
+      m = std::max(m, d[i]);
+    }
+    max_v = m;
+  };
+  // The bound of row r (see below) from the exact rows a and b.
+  const auto row_bound = [&](int a, int b, int r) {
+    const float *da = rows[a].data(), *db = rows[b].data();
+    const float ua = static_cast<float>(r - a), ub = static_cast<float>(b - r);
+    float bound = 0;
+    int i = 0;
+#if CV_SIMD128
+    cv::v_float32x4 vb = cv::v_setzero_f32();
+    const cv::v_float32x4 va4 = cv::v_setall_f32(ua), vb4 = cv::v_setall_f32(ub);
+    for (; i + 4 <= w; i += 4)
+      vb = cv::v_max(vb, cv::v_min(cv::v_load(da + i) + va4, cv::v_load(db + i) + vb4));
+    bound = cv::v_reduce_max(vb);
+#endif
+    for (; i < w; ++i) bound = std::max(bound, std::min(da[i] + ua, db[i] + ub));
+    return bound;
   };
   // Every kStride-th row exactly; a row between two such rows a < r < b cannot exceed, at any
   // column, min(d_a + (r - a), d_b + (b - r)) (the distance changes by at most 1 per pixel of
@@ -189,13 +219,10 @@ DistancePeak box_distance_peak(const cv::Mat& fill, cv::Rect box, double plateau
   constexpr float kSlack = 1e-3f;  // float rounding of the square roots
   for (size_t k = 0; k + 1 < coarse.size(); ++k) {
     const int a = coarse[k], b = coarse[k + 1];
-    for (int r = a + 1; r < b; ++r) {
-      float bound = 0;
-      const float *da = rows[a].data(), *db = rows[b].data();
-      const float ua = static_cast<float>(r - a), ub = static_cast<float>(b - r);
-      for (int i = 0; i < box.width; ++i) bound = std::max(bound, std::min(da[i] + ua, db[i] + ub));
-      if (bound + kSlack >= static_cast<float>(static_cast<double>(max_v) - plateau_px)) exact(r);
-    }
+    for (int r = a + 1; r < b; ++r)
+      if (row_bound(a, b, r) + kSlack >=
+          static_cast<float>(static_cast<double>(max_v) - plateau_px))
+        exact(r);
   }
   peak.max = max_v;
   const float level = static_cast<float>(static_cast<double>(max_v) - plateau_px);
