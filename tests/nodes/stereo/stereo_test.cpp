@@ -737,23 +737,31 @@ TEST(StereoTriangulate, RawRightViewEqualsRectifiedRightImage) {
   EXPECT_THROW(b.step(), RuntimeError);
 }
 
-// contour_hull against cv::convexHull on the contours of random blobs, discs and thin lines (1-px
+// The outer contours (every pixel) of 1-5 filled ellipses and lines 1-3 px wide in 160 x 160 (a
+// contour traces a 1-px line out and back: points it passes twice).
+std::vector<std::vector<cv::Point>> random_blob_contours(cv::RNG& rng) {
+  cv::Mat m = cv::Mat::zeros(160, 160, CV_8UC1);
+  for (int k = rng.uniform(1, 6); k > 0; --k) {
+    const cv::Point a(rng.uniform(10, 150), rng.uniform(10, 150));
+    if (rng.uniform(0, 2) != 0)
+      cv::ellipse(m, a, {rng.uniform(1, 40), rng.uniform(1, 40)}, rng.uniform(0, 180), 0, 360, 255,
+                  cv::FILLED);
+    else
+      cv::line(m, a, {rng.uniform(0, 160), rng.uniform(0, 160)}, 255, rng.uniform(1, 4));
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(m, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  return contours;
+}
+
+// contour_hull against cv::convexHull on the contours of random blobs and thin lines (1-px
 // spurs: points the contour passes twice): always the same hull points; the same indices where no
 // point repeats (a repeated point's index is cv::convexHull's sort's choice).
 TEST(Convexity, ContourHullHasTheHullPointsOfCvConvexHull) {
   cv::RNG rng(17);
   int compared = 0, unique = 0;
   for (int it = 0; it < 400; ++it) {
-    cv::Mat m = cv::Mat::zeros(160, 160, CV_8UC1);
-    for (int k = rng.uniform(1, 6); k > 0; --k) {
-      const cv::Point a(rng.uniform(10, 150), rng.uniform(10, 150));
-      if (rng.uniform(0, 2) != 0)
-        cv::circle(m, a, rng.uniform(1, 35), 255, cv::FILLED);
-      else
-        cv::line(m, a, {rng.uniform(0, 160), rng.uniform(0, 160)}, 255, rng.uniform(1, 4));
-    }
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(m, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    const auto contours = random_blob_contours(rng);
     for (const auto& c : contours) {
       if (c.size() < 4) continue;
       std::vector<int> want;
@@ -790,17 +798,7 @@ TEST(HandFeatures, StraightRunsJoinedFillTheSamePixels) {
   int compared = 0;
   size_t before = 0, after = 0;
   for (int it = 0; it < 300; ++it) {
-    cv::Mat m = cv::Mat::zeros(160, 160, CV_8UC1);
-    for (int k = rng.uniform(1, 6); k > 0; --k) {
-      const cv::Point a(rng.uniform(10, 150), rng.uniform(10, 150));
-      if (rng.uniform(0, 2) != 0)
-        cv::ellipse(m, a, {rng.uniform(1, 40), rng.uniform(1, 40)}, rng.uniform(0, 180), 0, 360,
-                    255, cv::FILLED);
-      else
-        cv::line(m, a, {rng.uniform(0, 160), rng.uniform(0, 160)}, 255, rng.uniform(1, 4));
-    }
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(m, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    const auto contours = random_blob_contours(rng);
     for (const auto& c : contours) {
       std::vector<std::vector<cv::Point>> polys{c};
       if (c.size() > 10) {  // a piece: from one index to another, closed by the chord
@@ -813,7 +811,7 @@ TEST(HandFeatures, StraightRunsJoinedFillTheSamePixels) {
       for (const auto& poly : polys) {
         std::vector<cv::Point> corners;
         nodes::straight_runs_joined(poly, corners);
-        cv::Mat want = cv::Mat::zeros(m.size(), CV_8UC1), got = want.clone();
+        cv::Mat want = cv::Mat::zeros(160, 160, CV_8UC1), got = want.clone();
         cv::fillPoly(want, std::vector<std::vector<cv::Point>>{poly}, 255);
         cv::fillPoly(got, std::vector<std::vector<cv::Point>>{corners}, 255);
         ASSERT_EQ(cv::countNonZero(got != want), 0) << poly.size() << " points";
