@@ -72,6 +72,8 @@ cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p);
 // here) holds Cr << 8 | Cb per pixel, cv::COLOR_BGR2YCrCb's Cr and Cb exactly (adapt's input).
 cv::Mat skin_threshold_chroma(const cv::Mat& bgr, const SkinMaskParams& p, cv::Mat& chroma,
                               bool wide = true);
+// adapt itself: skin_adapt.hpp; the bit-packed clean-up (binary_open_close): bit_image.hpp.
+
 class SkinMask final : public Node {
  public:
   using Params = SkinMaskParams;
