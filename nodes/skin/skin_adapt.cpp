@@ -12,16 +12,9 @@
 #endif
 
 #include "nodes/skin/bit_image.hpp"
+#include "nodes/types/cpu.hpp"
 
 namespace hf::nodes {
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define HF_ADAPT_AVX2 1
-namespace {
-// (cpu_init first: this runs among the static constructors.)
-const bool kAdaptAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
-}  // namespace
-#endif
 
 namespace {
 
@@ -73,7 +66,7 @@ struct AdaptBits {
   int mul = 0, rb_lo = 0, bb_lo = 0, nc = 0;
 };
 
-#ifdef HF_ADAPT_AVX2
+#ifdef HF_X86_AVX2
 // add_adapted_row on every row of `chroma` with AVX2, 32 pixels per step: the bin index k of each
 // pixel in 16-bit lanes, narrowed to bytes; bit k by byte shuffles (byte k >> 3 of the 32 from two
 // 16-byte tables, then the bit k & 7), and only inside the box. d |= the decision for every pixel
@@ -258,14 +251,14 @@ void skin_adapt(const cv::Mat& chroma, const std::vector<cv::Point>& hand, const
   if (cr_hi < 0) return;  // no colour to add
   const AdaptTable t{
       skin.data() + size_t(cr_lo - cr0) * w + (cb_lo - cb0), w, cr_lo, cr_hi, cb_lo, cb_hi};
-#ifdef HF_ADAPT_AVX2
+#ifdef HF_X86_AVX2
   // The per-bin form for the AVX2 rows, when the box's bins number at most 256 and the division
   // by a multiplication is exact on 0..255 (adapt_bin >= 2).
   AdaptBits bits;
   bits.mul = (65536 + wb - 1) / wb, bits.rb_lo = cr_lo / wb, bits.bb_lo = cb_lo / wb;
   bits.nc = cb_hi / wb - bits.bb_lo + 1;
   const int bit_rows = cr_hi / wb - bits.rb_lo + 1;
-  bool exact = wide && kAdaptAvx2 && wb >= 2 && bit_rows * bits.nc <= 256;
+  bool exact = wide && cpu_has_avx2() && wb >= 2 && bit_rows * bits.nc <= 256;
   for (int v = 0; exact && v < 256; ++v) exact = (v * bits.mul) >> 16 == v / wb;
   if (exact) {
     for (int r = 0; r < bit_rows; ++r)

@@ -15,6 +15,7 @@
 #include "nodes/skin/bit_image.hpp"
 #include "nodes/skin/skin_adapt.hpp"
 #include "nodes/stereo/stereo_types.hpp"
+#include "nodes/types/cpu.hpp"
 
 namespace hf::nodes {
 
@@ -162,8 +163,7 @@ void threshold_row(const uint8_t* s, int n, std::array<int16_t, 2> bd, std::arra
   }
 }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define HF_SKIN_AVX2 1
+#ifdef HF_X86_AVX2
 // One channel of 16 BGR pixels (48 bytes in v0..v2) as 16-bit lanes, by the shuffles m0..m2.
 __attribute__((target("avx2"))) inline __m256i gather_channel(__m128i v0, __m128i v1, __m128i v2,
                                                               __m128i m0, __m128i m1, __m128i m2) {
@@ -247,8 +247,6 @@ __attribute__((target("avx2"))) void threshold_row_avx2(const uint8_t* s, int n,
     }
   }
 }
-// (cpu_init first: this runs among the static constructors.)
-const bool kSkinAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
 #endif
 
 }  // namespace
@@ -267,8 +265,8 @@ cv::Mat threshold_image(const cv::Mat& bgr, const SkinMaskParams& p, cv::Mat* ch
     const uint8_t* s = bgr.ptr<uint8_t>(y);
     uint8_t* d = mask.ptr<uint8_t>(y);
     uint16_t* c = Chroma ? chroma->ptr<uint16_t>(y) : nullptr;
-#ifdef HF_SKIN_AVX2
-    if (wide && kSkinAvx2) {
+#ifdef HF_X86_AVX2
+    if (wide && cpu_has_avx2()) {
       threshold_row_avx2<Chroma>(s, bgr.cols, bd, rd, d, c);
       continue;
     }

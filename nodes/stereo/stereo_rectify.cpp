@@ -15,6 +15,7 @@
 #include "core/registry.hpp"
 #include "nodes/stereo/calibration_file.hpp"
 #include "nodes/stereo/stereo_types.hpp"
+#include "nodes/types/cpu.hpp"
 
 namespace hf::nodes {
 
@@ -62,8 +63,7 @@ const BilinearTable& bilinear_table() {
   }
 }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define HF_RECTIFY_AVX2 1
+#ifdef HF_X86_AVX2
 // One output pixel whose four taps are inside (the odd last pixel of a run below) (8 bytes readable
 // at both tap rows). Writes 4 bytes (the 4th is the next pixel's, written after).
 inline void bilinear_pixel(const uint8_t* p, size_t step, int frac, uint8_t* d) {
@@ -148,8 +148,6 @@ __attribute__((target("avx2"))) void bilinear_run_avx2(const uint8_t* s, size_t 
   }
   for (; i < n; ++i, d += 3) bilinear_pixel(s + (tap[i] >> 10), step, tap[i] & 1023, d);
 }
-// (cpu_init first: this runs among the static constructors.)
-const bool kHasAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
 #endif
 
 // cv::remap (linear, constant border) of the pixels of `roi`, the rest of `out` 0.
@@ -262,8 +260,8 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
   const cv::Rect all({0, 0}, size_);
   if (roi.empty()) roi = all;
   CV_Assert((roi & all) == roi);
-#ifdef HF_RECTIFY_AVX2
-  const bool fast = packed_ && kHasAvx2;
+#ifdef HF_X86_AVX2
+  const bool fast = packed_ && cpu_has_avx2();
 #else
   const bool fast = false;
 #endif
@@ -289,7 +287,7 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
       }
       if (i >= n) break;
       const size_t b = std::min(r->second, n);
-#ifdef HF_RECTIFY_AVX2
+#ifdef HF_X86_AVX2
       bilinear_run_avx2(s, step, tap_.data() + i, weight_.data() + i, b - i, d + 3 * i);
 #endif
       i = b;
