@@ -90,10 +90,10 @@ void column_distances(const cv::Mat& fill, cv::Mat& g) {
 }
 
 // The lower envelope of the parabolas (x - q)^2 + g(q)^2 along one row (Felzenszwalb and
-// Huttenlocher), evaluated at the columns [x0, x1): the squared Euclidean distances there (as
-// floats: what the square roots take). Only the
-// roots q within D = max g over [x0, x1) of those columns can be a minimum there (d(x) <= g(x) <=
-// D, and the minimising q lies within d(x) of x), so the envelope is built over that range alone.
+// Huttenlocher), evaluated at the columns [x0, x1): the squared Euclidean distances there, as
+// floats (what the square roots take). Only the roots q within D = max g over [x0, x1) of those
+// columns can be a minimum there (d(x) <= g(x) <= D, and the minimising q lies within d(x) of x),
+// so the envelope is built over that range alone.
 class RowEnvelope {
  public:
   explicit RowEnvelope(int w) : v_(w), z_(w + 1), f2_(w) {}

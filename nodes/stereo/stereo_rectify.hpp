@@ -62,6 +62,7 @@ class BilinearRemap {
   bool packed_ = false;
   std::vector<uint32_t> tap_;
   // Per pixel the bilinear weights' bytes 32 - tx, tx, 32 - ty, ty (the vector code's operands).
+  // Derivable from tap_'s fraction, but reading them measured ~10% faster than computing them.
   std::vector<uint32_t> weight_;
   // The maximal runs [begin, end) of row-major pixels whose taps are all inside.
   std::vector<std::pair<size_t, size_t>> runs_;
