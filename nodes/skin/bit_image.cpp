@@ -206,36 +206,11 @@ void set_border(BitImage& im, bool ones) {
   }
 }
 
-// One erosion (Dilate = false) or dilation of `src` by a (2 r + 1)-square (r < 64) into `dst`:
-// per row the AND (OR) of the row shifted by -r..r (guard words and bits past the last column
-// neutral: set_border), then of the 2 r + 1 rows' results (rows outside the image neutral), i.e.
-// cv::erode/dilate's result with the default border. (morph_bits does any kernel but costs
-// several loops per row, which on adapt's narrow images weigh more than the words.)
+// morph_bits with the (2 r + 1)-square (r < 64: the shifts reach one word to either side).
 template <bool Dilate>
 void square_bits(const BitImage& src, BitImage& dst, int r) {
-  constexpr uint64_t kFill = Dilate ? 0 : ~uint64_t(0);
-  const auto op = [](uint64_t a, uint64_t b) { return Dilate ? a | b : a & b; };
-  const int nw = src.words;
-  std::vector<uint64_t> h(size_t(src.rows) * nw);
-  for (int y = 0; y < src.rows; ++y) {
-    const uint64_t* c = src.row(y) + 1;
-    uint64_t* o = h.data() + size_t(y) * nw;
-    for (int k = 0; k < nw; ++k) {
-      uint64_t a = c[k];
-      for (int d = 1; d <= r; ++d)  // pixels x + d and x - d
-        a = op(op(a, (c[k] >> d) | (c[k + 1] << (64 - d))), (c[k] << d) | (c[k - 1] >> (64 - d)));
-      o[k] = a;
-    }
-  }
-  for (int y = 0; y < src.rows; ++y) {
-    uint64_t* out = dst.row(y) + 1;
-    const int y0 = std::max(0, y - r), y1 = std::min(src.rows - 1, y + r);
-    for (int k = 0; k < nw; ++k) {
-      uint64_t a = kFill;
-      for (int j = y0; j <= y1; ++j) a = op(a, h[size_t(j) * nw + k]);
-      out[k] = a;
-    }
-  }
+  CV_Assert(r >= 0 && r < 64);
+  morph_bits<Dilate>(src, dst, cv::Mat::ones(2 * r + 1, 2 * r + 1, CV_8UC1));
 }
 
 // cv::fillPoly's result (LINE_8, no shift) for the closed polygon `pts` into `b` (all zeros),
