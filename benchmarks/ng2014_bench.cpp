@@ -191,14 +191,23 @@ struct RectifyMaps {
     fast.build(map1, map2);
   }
 };
+// Arg 1: the route (0 cv::remap, 1 BilinearRemap, 2 its track window); arg 2: 1 = cold input, the
+// frames copied to 48 MB (more than this machine's 32 MB L3) as a camera's new frames are, and as
+// the preloaded dataset graph reads them; 0 = the 8 frames, warm in the cache.
 void BM_Rectify(benchmark::State& state) {
   const Frames& f = frames();
   static const RectifyMaps m;
+  static const std::vector<cv::Mat> cold = [&f] {
+    std::vector<cv::Mat> v;
+    for (size_t k = 0; k < 52; ++k) v.push_back(f.left[k % f.left.size()].clone());
+    return v;
+  }();
+  const std::vector<cv::Mat>& input = state.range(1) == 1 ? cold : f.left;
   const int route = static_cast<int>(state.range(0));
   size_t i = 0;
   for (auto _ : state) {
     cv::Mat out;
-    const cv::Mat& in = f.left[i++ % f.left.size()];
+    const cv::Mat& in = input[i++ % input.size()];
     if (route == 0) {
       cv::remap(in, out, m.map1, m.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
     } else if (route == 1) {
@@ -208,10 +217,16 @@ void BM_Rectify(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(out.data);
   }
-  state.SetLabel(route == 0 ? "cv::remap" : route == 1 ? "BilinearRemap" : "BilinearRemap window");
+  state.SetLabel(std::string(route == 0   ? "cv::remap"
+                             : route == 1 ? "BilinearRemap"
+                                          : "BilinearRemap window") +
+                 (state.range(1) == 1 ? ", cold input" : ""));
 }
-BENCHMARK(BM_Rectify)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Rectify)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 
+constexpr double kPlateauPx = 12;  // hand_features' plateau_px in graphs/ng2014_stereo_ar.yaml
 void BM_PalmPeak(benchmark::State& state) {
   // The filled hand contours of the frames and their palm boxes, as hand_features builds them.
   struct Case {
@@ -240,12 +255,12 @@ void BM_PalmPeak(benchmark::State& state) {
   for (auto _ : state) {
     const Case& k = cases[i++ % cases.size()];
     if (pruned) {
-      benchmark::DoNotOptimize(hf::nodes::box_distance_peak(k.fill, k.box, 1.0));
+      benchmark::DoNotOptimize(hf::nodes::box_distance_peak(k.fill, k.box, kPlateauPx));
     } else {
       const cv::Mat dist = hf::nodes::box_distance_transform(k.fill, k.box);
       double max_v = 0;
       cv::minMaxLoc(dist, nullptr, &max_v);
-      benchmark::DoNotOptimize(cv::moments(dist >= static_cast<float>(max_v - 1.0), true));
+      benchmark::DoNotOptimize(cv::moments(dist >= static_cast<float>(max_v - kPlateauPx), true));
     }
   }
   state.SetLabel(pruned ? "box_distance_peak" : "whole box transform");

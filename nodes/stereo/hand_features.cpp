@@ -4,11 +4,15 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#ifdef __x86_64__
+#include <immintrin.h>
+#endif
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/registry.hpp"
 #include "nodes/skin/convexity.hpp"
+#include "nodes/types/cpu.hpp"
 
 namespace hf::nodes {
 
@@ -53,47 +57,73 @@ constexpr uint16_t kFar = 65535;  // no background in the column (saturates ther
 
 // g(x, y): the distance from (x, y) to the nearest background pixel of column x (0 on background;
 // outside the image counts as foreground, as in OpenCV; kFar when the column has none), 16 bits
-// (an image is far less than 65535 rows high), 8 columns per vector operation.
-void column_distances(const cv::Mat& fill, cv::Mat& g) {
+// (an image is far less than 65535 rows high). Plain loops, which the compiler vectorises: built
+// for AVX2 (16 columns per operation) and the baseline, chosen at load time.
+__attribute__((target_clones("avx2", "default"))) void column_distances(const cv::Mat& fill,
+                                                                         cv::Mat& g) {
   const int w = fill.cols, h = fill.rows;
   g.create(h, w, CV_16U);
   for (int y = 0; y < h; ++y) {  // downward: distance to the nearest background above or here
     const uint8_t* f = fill.ptr<uint8_t>(y);
     uint16_t* gr = g.ptr<uint16_t>(y);
-    const uint16_t* up = y > 0 ? g.ptr<uint16_t>(y - 1) : nullptr;
-    int x = 0;
-#if CV_SIMD128
-    const cv::v_uint16x8 one = cv::v_setall_u16(1), far = cv::v_setall_u16(kFar),
-                         zero = cv::v_setall_u16(0);
-    for (; x + 8 <= w; x += 8) {
-      const cv::v_uint16x8 fg = cv::v_load_expand(f + x) != zero;
-      // + saturates for 16 bits: kFar stays kFar
-      const cv::v_uint16x8 d = up ? cv::v_load(up + x) + one : far;
-      cv::v_store(gr + x, d & fg);
+    if (y == 0) {
+      for (int x = 0; x < w; ++x) gr[x] = f[x] == 0 ? 0 : kFar;
+      continue;
     }
-#endif
-    for (; x < w; ++x)
-      gr[x] = f[x] == 0 ? 0 : (up ? static_cast<uint16_t>(std::min(up[x] + 1, int(kFar))) : kFar);
+    const uint16_t* up = g.ptr<uint16_t>(y - 1);
+    for (int x = 0; x < w; ++x) {
+      const uint16_t u = up[x];
+      const uint16_t next = u == kFar ? kFar : static_cast<uint16_t>(u + 1);  // kFar stays
+      gr[x] = f[x] == 0 ? 0 : next;
+    }
   }
   for (int y = h - 2; y >= 0; --y) {  // upward: or below
     uint16_t* gr = g.ptr<uint16_t>(y);
     const uint16_t* down = g.ptr<uint16_t>(y + 1);
-    int x = 0;
-#if CV_SIMD128
-    const cv::v_uint16x8 one = cv::v_setall_u16(1);
-    for (; x + 8 <= w; x += 8)
-      cv::v_store(gr + x, cv::v_min(cv::v_load(gr + x), cv::v_load(down + x) + one));
-#endif
-    for (; x < w; ++x)
-      gr[x] = static_cast<uint16_t>(std::min<int>(gr[x], std::min(down[x] + 1, int(kFar))));
+    for (int x = 0; x < w; ++x) {
+      const uint16_t u = down[x];
+      const uint16_t next = u == kFar ? kFar : static_cast<uint16_t>(u + 1);
+      gr[x] = std::min(gr[x], next);
+    }
   }
 }
+
+#ifdef HF_X86_AVX2
+// The squared distances of n columns of one row as the direct minimum over the roots q of
+// (x - q)^2 + g(q)^2, 8 columns at a time: q goes outwards from x, dx = |x - q| = 0, 1, 2, ...,
+// until dx^2 reaches every column's best so far (no farther root can be smaller). g2: g(q)^2 from
+// `pad` columns before the first to pad + 8 after the last (2^30 outside the image: no root
+// there); pad >= every column's g, which bounds its dx. The same integers as the envelope, with
+// no data-dependent branch per root (the envelope's stack pops mispredict: ~30 cycles per root).
+__attribute__((target("avx2"))) void row_direct_avx2(const int32_t* g2, int pad, int n,
+                                                     float* out) {
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  for (int i = 0; i < n; i += 8) {
+    const int32_t* c = g2 + pad + i;
+    __m256i best = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c));
+    // Lanes past the last column: 0, so they never keep the loop going.
+    best = _mm256_and_si256(best, _mm256_cmpgt_epi32(_mm256_set1_epi32(n - i), lane));
+    for (int dx = 1;; ++dx) {
+      const __m256i d2 = _mm256_set1_epi32(dx * dx);
+      if (_mm256_movemask_epi8(_mm256_cmpgt_epi32(best, d2)) == 0) break;
+      const __m256i l = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c - dx));
+      const __m256i r = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + dx));
+      best = _mm256_min_epi32(best, _mm256_add_epi32(_mm256_min_epi32(l, r), d2));
+    }
+    alignas(32) float o[8];
+    _mm256_store_ps(o, _mm256_cvtepi32_ps(best));
+    std::copy(o, o + std::min(8, n - i), out + i);
+  }
+}
+#endif
 
 // The lower envelope of the parabolas (x - q)^2 + g(q)^2 along one row (Felzenszwalb and
 // Huttenlocher), evaluated at the columns [x0, x1): the squared Euclidean distances there, as
 // floats (what the square roots take). Only the roots q within D = max g over [x0, x1) of those
 // columns can be a minimum there (d(x) <= g(x) <= D, and the minimising q lies within d(x) of x),
-// so the envelope is built over that range alone.
+// so the envelope is built over that range alone. With AVX2 the same minima come from
+// row_direct_avx2 (about 3x faster on the palm boxes), unless a column in reach has no
+// background (kFar: its g^2 would overflow 32 bits).
 class RowEnvelope {
  public:
   explicit RowEnvelope(int w) : v_(w), z_(w + 1), f2_(w) {}
@@ -102,6 +132,19 @@ class RowEnvelope {
     int reach = 0;
     for (int x = x0; x < x1; ++x) reach = std::max(reach, int(gr[x]));
     const int lo = std::max(0, x0 - reach), hi = std::min(w, x1 + reach);
+#ifdef HF_X86_AVX2
+    if (cpu_has_avx2() && reach < kFar) {
+      const int b0 = x0 - reach, b1 = x1 + reach + 8, i0 = std::max(0, b0), i1 = std::min(w, b1);
+      g2_.assign(size_t(b1 - b0), 1 << 30);
+      int32_t* g2 = g2_.data() - b0;  // indexed by column
+      int top = 0;
+      for (int q = i0; q < i1; ++q) {
+        top = std::max(top, int(gr[q]));
+        g2[q] = int32_t(gr[q]) * gr[q];
+      }
+      if (top < kFar) return row_direct_avx2(g2_.data(), reach, x1 - x0, out);
+    }
+#endif
     // f2_[q] = g(q)^2 + q^2: the parabola's value at 0 plus its root's square.
     for (int q = lo; q < hi; ++q) f2_[q] = int64_t(gr[q]) * gr[q] + int64_t(q) * q;
     // The intersections as fractions num / den (den > 0), compared by cross-multiplying: exact in
@@ -136,6 +179,7 @@ class RowEnvelope {
   std::vector<int> v_;
   std::vector<Frac> z_;
   std::vector<int64_t> f2_;
+  std::vector<int32_t> g2_;  // row_direct_avx2's g^2
 };
 
 }  // namespace
@@ -166,74 +210,75 @@ DistancePeak box_distance_peak(const cv::Mat& fill, cv::Rect box, double plateau
   cv::Mat g;
   column_distances(fill, g);
   RowEnvelope env(fill.cols);
-  std::vector<float> d2(box.width);
-  // rows[y - box.y]: the exact distances of a box row (empty = not computed).
-  std::vector<std::vector<float>> rows(box.height);
-  float max_v = 0;
   const int w = box.width;
-  const auto exact = [&](int r) {
-    env.run(g.ptr<uint16_t>(box.y + r), box.x, box.x + w, d2.data());
-    std::vector<float>& d = rows[r];
-    d.resize(w);
+  std::vector<float> d2(w);
+  // The exact distances of box row r on its columns [span[r].first, span[r].second) (empty = not
+  // computed), at dist[r * w + i].
+  std::vector<float> dist(size_t(box.height) * w);
+  std::vector<std::pair<int, int>> span(box.height, {0, 0});
+  float max_v = 0;
+  const auto exact = [&](int r, int i0, int i1) {
+    env.run(g.ptr<uint16_t>(box.y + r), box.x + i0, box.x + i1, d2.data());
+    span[r] = {i0, i1};
+    float* o = dist.data() + size_t(r) * w + i0;
+    const int n = i1 - i0;
     float m = max_v;
     int i = 0;
 #if CV_SIMD128
     cv::v_float32x4 vm = cv::v_setall_f32(m);
-    for (; i + 4 <= w; i += 4) {  // sqrtps rounds as sqrtf does: the same values
+    for (; i + 4 <= n; i += 4) {  // sqrtps rounds as sqrtf does: the same values
       const cv::v_float32x4 v = cv::v_sqrt(cv::v_load(d2.data() + i));
-      cv::v_store(d.data() + i, v);
+      cv::v_store(o + i, v);
       vm = cv::v_max(vm, v);
     }
     m = cv::v_reduce_max(vm);
 #endif
-    for (; i < w; ++i) {
-      d[i] = std::sqrt(d2[i]);
-      m = std::max(m, d[i]);
+    for (; i < n; ++i) {
+      o[i] = std::sqrt(d2[i]);
+      m = std::max(m, o[i]);
     }
     max_v = m;
   };
-  // The bound of row r (see below) from the exact rows a and b.
-  const auto row_bound = [&](int a, int b, int r) {
-    const float *da = rows[a].data(), *db = rows[b].data();
-    const float ua = static_cast<float>(r - a), ub = static_cast<float>(b - r);
-    float bound = 0;
-    int i = 0;
-#if CV_SIMD128
-    cv::v_float32x4 vb = cv::v_setzero_f32();
-    const cv::v_float32x4 va4 = cv::v_setall_f32(ua), vb4 = cv::v_setall_f32(ub);
-    for (; i + 4 <= w; i += 4)
-      vb = cv::v_max(vb, cv::v_min(cv::v_load(da + i) + va4, cv::v_load(db + i) + vb4));
-    bound = cv::v_reduce_max(vb);
-#endif
-    for (; i < w; ++i) bound = std::max(bound, std::min(da[i] + ua, db[i] + ub));
-    return bound;
-  };
   // Every kStride-th row exactly; a row between two such rows a < r < b cannot exceed, at any
   // column, min(d_a + (r - a), d_b + (b - r)) (the distance changes by at most 1 per pixel of
-  // displacement), so only rows whose bound reaches the plateau are computed.
+  // displacement), so only the span of columns of row r whose bound reaches the plateau is
+  // computed, and only on the rows where there is one. The maximum only grows, and the level
+  // with it, so a column left out stays below the final plateau.
   constexpr int kStride = 8;
   std::vector<int> coarse;
   for (int r = 0; r < box.height; r += kStride) coarse.push_back(r);
   if (coarse.back() != box.height - 1) coarse.push_back(box.height - 1);
-  for (int r : coarse) exact(r);
+  for (int r : coarse) exact(r, 0, w);
   constexpr float kSlack = 1e-3f;  // float rounding of the square roots
   for (size_t k = 0; k + 1 < coarse.size(); ++k) {
     const int a = coarse[k], b = coarse[k + 1];
-    for (int r = a + 1; r < b; ++r)
-      if (row_bound(a, b, r) + kSlack >=
-          static_cast<float>(static_cast<double>(max_v) - plateau_px))
-        exact(r);
+    const float *da = dist.data() + size_t(a) * w, *db = dist.data() + size_t(b) * w;
+    for (int r = a + 1; r < b; ++r) {
+      const float reach = static_cast<float>(static_cast<double>(max_v) - plateau_px) - kSlack;
+      const float ua = static_cast<float>(r - a), ub = static_cast<float>(b - r);
+      const auto reaches = [&](int i) { return std::min(da[i] + ua, db[i] + ub) >= reach; };
+      int i0 = 0, i1 = w;
+      while (i0 < w && !reaches(i0)) ++i0;
+      if (i0 == w) continue;
+      while (!reaches(i1 - 1)) --i1;
+      exact(r, i0, i1);
+    }
   }
   peak.max = max_v;
   const float level = static_cast<float>(static_cast<double>(max_v) - plateau_px);
   double sx = 0, sy = 0;
-  for (int r = 0; r < box.height; ++r)
-    for (int i = 0; i < static_cast<int>(rows[r].size()); ++i)
-      if (rows[r][i] >= level) {
-        sx += box.x + i;
-        sy += box.y + r;
-        ++peak.count;
-      }
+  for (int r = 0; r < box.height; ++r) {
+    const float* d = dist.data() + size_t(r) * w;
+    int64_t row_x = 0, row_n = 0;
+    for (int i = span[r].first; i < span[r].second; ++i) {
+      const bool in = d[i] >= level;
+      row_x += in ? i : 0;
+      row_n += in;
+    }
+    sx += double(row_x) + double(row_n) * box.x;
+    sy += double(row_n) * (box.y + r);
+    peak.count += static_cast<int>(row_n);
+  }
   if (peak.count > 0) peak.centroid = {sx / peak.count, sy / peak.count};
   return peak;
 }

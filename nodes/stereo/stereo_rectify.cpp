@@ -96,9 +96,13 @@ inline void bilinear_pixel(const uint8_t* p, size_t step, int frac, uint8_t* d) 
 // kPrefetch ahead is prefetched: the input is usually not in the cache (a camera's new frame), and
 // the taps' rows curve across pages, which the hardware prefetcher follows badly: 1.4-1.5x on
 // preloaded frames, and the two stages another 1.4x (2026-12-20, a harness against cv::remap).
+// `next`, `next_n`: the taps of the run that follows (a track window's next row), whose first
+// pixels are prefetched during this run's last ones.
 __attribute__((target("avx2"))) void bilinear_run_avx2(const uint8_t* s, size_t step,
                                                        const uint32_t* tap, const uint32_t* wt,
-                                                       size_t n, uint8_t* d) {
+                                                       size_t n, uint8_t* d,
+                                                       const uint32_t* next = nullptr,
+                                                       size_t next_n = 0) {
   constexpr size_t kPrefetch = 64;
   constexpr int8_t z = -1;  // pshufb: zero
   const __m256i pairs = _mm256_broadcastsi128_si256(
@@ -120,11 +124,11 @@ __attribute__((target("avx2"))) void bilinear_run_avx2(const uint8_t* s, size_t 
     return _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)),
                               _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + step)));
   };
-  size_t i = 0;
-  // The 16-byte store reaches 4 bytes past the 4 pixels, into two the next step writes.
-  for (; i + 6 <= n; i += 4, d += 12) {
-    if (i + kPrefetch < n) {
-      const char* q = reinterpret_cast<const char*>(s + (tap[i + kPrefetch] >> 10));
+  // Four pixels from i on, the taps at `ahead` (if any) prefetched. The 16-byte store reaches 4
+  // bytes past the 4 pixels, into two the next step writes.
+  const auto four = [&](size_t i, const uint32_t* ahead) __attribute__((target("avx2"))) {
+    if (ahead) {
+      const char* q = reinterpret_cast<const char*>(s + (*ahead >> 10));
       _mm_prefetch(q, _MM_HINT_T0);
       _mm_prefetch(q + step, _MM_HINT_T0);
     }
@@ -143,9 +147,17 @@ __attribute__((target("avx2"))) void bilinear_run_avx2(const uint8_t* s, size_t 
     // Lane 0: pixels 0 and 2, lane 1: 1 and 3, one dword (B G R 0) each after packing.
     const __m256i p16 = _mm256_packs_epi32(va, vb);
     const __m256i p8 = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(p16, p16), order);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(d),
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(d + 3 * i),
                      _mm_shuffle_epi8(_mm256_castsi256_si128(p8), compact));
+  };
+  size_t i = 0;
+  for (; i + 6 <= n && i + kPrefetch < n; i += 4) four(i, tap + i + kPrefetch);
+  // The last kPrefetch pixels: the next run's first ones are prefetched (if any).
+  for (; i + 6 <= n; i += 4) {
+    const size_t k = i + kPrefetch - n;
+    four(i, k < next_n ? next + k : nullptr);
   }
+  d += 3 * i;
   for (; i < n; ++i, d += 3) bilinear_pixel(s + (tap[i] >> 10), step, tap[i] & 1023, d);
 }
 #endif
@@ -274,7 +286,7 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
   uint8_t* d = out.ptr<uint8_t>();
   // Pixels [i, n) of the row-major image, or [i0, i1) of one row of the window: the inside runs
   // (found once, in build) by the vector code, the pixels between them the general way.
-  const auto run = [&](size_t i, size_t n) {
+  const auto run = [&](size_t i, size_t n, size_t next = 0, size_t next_n = 0) {
     auto r =
         std::upper_bound(runs_.begin(), runs_.end(), i,
                          [](size_t v, const std::pair<size_t, size_t>& q) { return v < q.second; });
@@ -288,7 +300,10 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
       if (i >= n) break;
       const size_t b = std::min(r->second, n);
 #ifdef HF_X86_AVX2
-      bilinear_run_avx2(s, step, tap_.data() + i, weight_.data() + i, b - i, d + 3 * i);
+      // The prefetch runs on into the next window row when this run ends the row.
+      const bool last = b == n && next_n > 0 && (tap_[next] >> 10) != kGeneral;
+      bilinear_run_avx2(s, step, tap_.data() + i, weight_.data() + i, b - i, d + 3 * i,
+                        last ? tap_.data() + next : nullptr, last ? next_n : 0);
 #endif
       i = b;
       ++r;
@@ -297,7 +312,8 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
   if (roi == all) return run(0, tap_.size());
   for (int y = roi.y; y < roi.y + roi.height; ++y) {
     const size_t i0 = size_t(y) * size_.width + roi.x;
-    run(i0, i0 + roi.width);
+    const bool more = y + 1 < roi.y + roi.height;
+    run(i0, i0 + roi.width, i0 + size_.width, more ? size_t(roi.width) : 0);
   }
   // After the window: a run's last pixel writes 4 bytes, one into the pixel after the window.
   zero_outside(out, roi);

@@ -208,7 +208,7 @@ TEST(HandFeatures, BoxDistanceTransformEqualsOpenCvs) {
 
 // box_distance_peak (the envelope only on the rows that can reach the plateau) against the maximum
 // and the plateau centroid of the full in-box transform, on the same random masks and boxes, and
-// plateaus of 0, 1 and 3 px.
+// plateaus of 0, 1, 3 and 12 px (graphs/ng2014_stereo_ar.yaml's).
 TEST(HandFeatures, BoxDistancePeakEqualsTheFullTransformsPeak) {
   cv::RNG rng(11);
   const cv::Size sizes[] = {{208, 355}, {1, 1}, {37, 1}, {1, 23}, {64, 64}, {301, 97}};
@@ -219,7 +219,7 @@ TEST(HandFeatures, BoxDistancePeakEqualsTheFullTransformsPeak) {
                                 {s.width / 3, s.height / 4, (s.width + 1) / 2, (s.height + 1) / 2},
                                 {s.width - 1, 0, 1, s.height}};
       for (const cv::Rect& b : boxes)
-        for (double plateau : {0.0, 1.0, 3.0}) {
+        for (double plateau : {0.0, 1.0, 3.0, 12.0}) {
           const cv::Mat dist = nodes::box_distance_transform(fill, b);
           double max_v = 0;
           cv::minMaxLoc(dist, nullptr, &max_v);
