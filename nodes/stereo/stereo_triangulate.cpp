@@ -1,6 +1,9 @@
 #include "nodes/stereo/stereo_triangulate.hpp"
 
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <cstdint>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -55,6 +58,61 @@ cv::Point3d reproject_eq2(const cv::Matx44d& Q, cv::Point2d left, double dispari
   return {h[0] / h[3], h[1] / h[3], h[2] / h[3]};
 }
 
+void match_ccoeff_normed(const cv::Mat& image, const cv::Mat& templ, cv::Mat& result) {
+  CV_Assert(image.type() == CV_8UC1 && templ.type() == CV_8UC1 && templ.rows <= image.rows &&
+            templ.cols <= image.cols && !templ.empty());
+  result.create(image.rows - templ.rows + 1, image.cols - templ.cols + 1, CV_32F);
+  const int th = templ.rows, tw = templ.cols;
+  const double area = double(th) * tw, inv_area = 1.0 / area;
+  int64_t ts = 0, ts2 = 0;
+  for (int y = 0; y < th; ++y)
+    for (int x = 0; x < tw; ++x) {
+      const int v = templ.at<uint8_t>(y, x);
+      ts += v;
+      ts2 += v * v;
+    }
+  // As OpenCV: the template's mean and variance (meanStdDev), all 1 for a flat template.
+  const double t_mean = double(ts) * inv_area;
+  const double t_var = std::max(double(ts2) * inv_area - t_mean * t_mean, 0.0);
+  if (t_var < DBL_EPSILON) {
+    result.setTo(1);
+    return;
+  }
+  const double t_norm = std::sqrt(t_var) / std::sqrt(inv_area);
+  for (int ry = 0; ry < result.rows; ++ry) {
+    float* out = result.ptr<float>(ry);
+    for (int rx = 0; rx < result.cols; ++rx) {
+      int64_t cc = 0, ws = 0, ws2 = 0;
+      for (int y = 0; y < th; ++y) {
+        const uint8_t* a = image.ptr<uint8_t>(ry + y) + rx;
+        const uint8_t* b = templ.ptr<uint8_t>(y);
+        int row_cc = 0, row_s = 0, row_s2 = 0;  // < 2^31 for rows up to 33000 px
+        for (int x = 0; x < tw; ++x) {
+          row_cc += a[x] * b[x];
+          row_s += a[x];
+          row_s2 += a[x] * a[x];
+        }
+        cc += row_cc;
+        ws += row_s;
+        ws2 += row_s2;
+      }
+      const double wnd_mean2 = double(ws) * double(ws) * inv_area;
+      double num = double(cc) - double(ws) * t_mean;
+      const double wnd_sum2 = double(ws2), diff2 = std::max(wnd_sum2 - wnd_mean2, 0.0);
+      const double t = diff2 <= std::min(0.5, 10 * FLT_EPSILON * wnd_sum2)
+                           ? 0.0  // a flat window (OpenCV: "avoid rounding errors")
+                           : std::sqrt(diff2) * t_norm;
+      if (std::abs(num) < t)
+        num /= t;
+      else if (std::abs(num) < t * 1.125)
+        num = num > 0 ? 1 : -1;
+      else
+        num = 0;
+      out[rx] = static_cast<float>(num);
+    }
+  }
+}
+
 double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p, double d0,
                         int range, int patch, PatchChannel channel) {
   const int h = patch / 2;
@@ -79,7 +137,7 @@ double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p
     return g;
   };
   cv::Mat score;
-  cv::matchTemplate(in_channel(right, strip), in_channel(left, tpl), score, cv::TM_CCOEFF_NORMED);
+  match_ccoeff_normed(in_channel(right, strip), in_channel(left, tpl), score);
   double best = 0;
   cv::Point at;
   cv::minMaxLoc(score, nullptr, &best, nullptr, &at);

@@ -72,6 +72,12 @@ enum class PatchChannel { grey, cr };
 // d0 when the patch leaves an image or the correlation is flat. The images are grey (8UC1) or BGR
 // (8UC3: only the patch and the search strip are converted, to grey or to Cr by `channel`; an
 // 8UC1 pair is correlated as it is).
+// cv::matchTemplate(image, templ, result, TM_CCOEFF_NORMED) for 8UC1 inputs (templ no larger than
+// image), with the same normalisation and its special cases, but the sums exact in integers
+// (OpenCV correlates by a DFT in float, so its scores differ in the 6th-7th digit) and no DFT plans
+// for the tiny patches refinement correlates (~10x faster there). result: 32FC1.
+void match_ccoeff_normed(const cv::Mat& image, const cv::Mat& templ, cv::Mat& result);
+
 double refine_disparity(const cv::Mat& left, const cv::Mat& right, cv::Point2d p, double d0,
                         int range, int patch, PatchChannel channel = PatchChannel::grey);
 

@@ -645,6 +645,33 @@ TEST(StereoTriangulate, CrPatchFollowsTheChromaTextureNotTheGreyLevels) {
               0.3);
 }
 
+// match_ccoeff_normed against cv::matchTemplate(TM_CCOEFF_NORMED) on random, smooth, flat and
+// partly flat patches and strips (OpenCV's float DFT: scores equal to ~1e-5), and a flat template
+// (all 1 in both).
+TEST(StereoTriangulate, MatchCcoeffNormedEqualsMatchTemplate) {
+  cv::RNG rng(21);
+  for (int k = 0; k < 60; ++k) {
+    const int th = rng.uniform(1, 20), tw = rng.uniform(1, 20);
+    cv::Mat image(th + rng.uniform(0, 6), tw + rng.uniform(0, 30), CV_8UC1), templ(th, tw, CV_8UC1);
+    rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+    rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
+    if (k % 3 == 1) {  // smooth, as a skin patch
+      cv::GaussianBlur(image, image, {5, 5}, 2);
+      cv::GaussianBlur(templ, templ, {5, 5}, 2);
+    }
+    if (k % 5 == 2) image(cv::Rect(0, 0, image.cols / 2, image.rows)).setTo(90);  // flat windows
+    if (k % 7 == 3) templ.setTo(130);                                              // flat template
+    cv::Mat want, got;
+    cv::matchTemplate(image, templ, want, cv::TM_CCOEFF_NORMED);
+    nodes::match_ccoeff_normed(image, templ, got);
+    ASSERT_EQ(got.size(), want.size()) << k;
+    ASSERT_EQ(got.type(), CV_32FC1);
+    double err = 0;
+    cv::minMaxLoc(cv::abs(got - want), nullptr, &err);
+    EXPECT_LE(err, 1e-4) << k << " " << image.size() << " " << templ.size();
+  }
+}
+
 TEST(StereoTriangulate, PatchRefinementRecoversAKnownShift) {
   cv::Mat left(200, 300, CV_8UC1);
   cv::RNG(11).fill(left, cv::RNG::UNIFORM, 0, 256);
