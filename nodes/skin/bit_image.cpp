@@ -258,15 +258,24 @@ double count_bits(const BitImage& im) {
 }
 
 cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px) {
+  cv::Mat out;
+  binary_open_close(mask, open_px, close_px, out);
+  return out;
+}
+
+void binary_open_close(const cv::Mat& mask, int open_px, int close_px, cv::Mat& out) {
   CV_Assert(mask.type() == CV_8UC1);
-  if (open_px <= 1 && close_px <= 1) return mask != 0;
+  if (open_px <= 1 && close_px <= 1) {
+    out.create(mask.size(), CV_8UC1);
+    cv::compare(mask, 0, out, cv::CMP_NE);
+    return;
+  }
   check_kernels(open_px, close_px);
   BitImage a(mask.rows, mask.cols, 0), b(mask.rows, mask.cols, 0);
   pack(mask, a);
   open_close_bits(a, b, open_px, close_px);
-  cv::Mat out(mask.size(), CV_8UC1);
+  out.create(mask.size(), CV_8UC1);
   unpack(a, out);
-  return out;
 }
 
 template void square_bits<false>(const BitImage&, BitImage&, int);

@@ -40,5 +40,8 @@ double count_bits(const BitImage& im);
 // Opening with an open_px ellipse, then closing with a close_px ellipse (<= 1 = skip), on a
 // bit-packed copy of `mask` (non-zero = set): morphologyEx's result with its default border.
 cv::Mat binary_open_close(const cv::Mat& mask, int open_px, int close_px);
+// The same into `out` (0/255, 8UC1): allocated unless it has the mask's size already (e.g. a
+// window of a larger image, written in place).
+void binary_open_close(const cv::Mat& mask, int open_px, int close_px, cv::Mat& out);
 
 }  // namespace hf::nodes

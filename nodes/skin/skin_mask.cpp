@@ -290,8 +290,14 @@ cv::Mat skin_threshold_chroma(const cv::Mat& bgr, const SkinMaskParams& p, cv::M
 }
 
 cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p) {
+  cv::Mat out;
+  skin_clean_up(mask, p, out);
+  return out;
+}
+
+void skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p, cv::Mat& dst) {
   CV_Assert(mask.type() == CV_8UC1);
-  if (p.route == "fused") return binary_open_close(mask, p.open_px, p.close_px);
+  if (p.route == "fused") return binary_open_close(mask, p.open_px, p.close_px, dst);
   cv::Mat out = mask != 0;
   if (p.open_px > 1)
     cv::morphologyEx(out, out, cv::MORPH_OPEN,
@@ -299,7 +305,8 @@ cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p) {
   if (p.close_px > 1)
     cv::morphologyEx(out, out, cv::MORPH_CLOSE,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, {p.close_px, p.close_px}));
-  return out;
+  dst.create(mask.size(), CV_8UC1);
+  out.copyTo(dst);
 }
 
 cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p) {
@@ -324,10 +331,10 @@ void SkinMask::process(ProcessContext& ctx) {
   const HandContour* prev = ctx.get<HandContour>("track");
   const cv::Rect roi = track_window(prev, p_.track_margin_px, in.size());
   // An 8UC1 input is thresholded already (e.g. on the raw view): clean-up only. adapt needs the
-  // previous hand, i.e. a window.
-  const auto segment = [&](const cv::Mat& img) {
-    if (img.type() != CV_8UC3) return skin_clean_up(img, p_);
-    if (!p_.adapt || roi.empty()) return skin_mask_ycbcr(img, p_);
+  // previous hand, i.e. a window. The result goes into `out` (the window of the output mask).
+  const auto segment = [&](const cv::Mat& img, cv::Mat& out) {
+    if (img.type() != CV_8UC3) return skin_clean_up(img, p_, out);
+    if (!p_.adapt || roi.empty()) return skin_mask_ycbcr(img, p_).copyTo(out);
     // Eq. (1) and the window's chroma in one pass (the fused threshold), the addition, then the
     // clean-up.
     cv::Mat chroma;
@@ -335,12 +342,16 @@ void SkinMask::process(ProcessContext& ctx) {
     std::vector<cv::Point> hand(prev->points);
     for (cv::Point& q : hand) q -= roi.tl();
     skin_adapt(chroma, hand, p_, m);
-    return skin_clean_up(m, p_);
+    skin_clean_up(m, p_, out);
   };
-  if (roi.empty()) return ctx.emit("mask", segment(in));
-  cv::Mat mask(in.size(), CV_8UC1);
-  segment(in(roi)).copyTo(mask(roi));
-  zero_outside(mask, roi);
+  cv::Mat mask;
+  if (roi.empty()) {
+    segment(in, mask);
+  } else {
+    mask = buffers_.get(in.size(), CV_8UC1, roi);  // 0 outside the window
+    cv::Mat window = mask(roi);
+    segment(in(roi), window);
+  }
   ctx.emit("mask", std::move(mask));
 }
 

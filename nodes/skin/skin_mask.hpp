@@ -45,6 +45,7 @@
 #include <string>
 
 #include "core/node.hpp"
+#include "nodes/stereo/stereo_types.hpp"
 
 namespace hf::nodes {
 
@@ -68,6 +69,8 @@ cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p);
 cv::Mat skin_threshold_fused(const cv::Mat& bgr, const SkinMaskParams& p, bool wide = true);
 // The clean-up alone (opening, then closing, by `route`) of an 8UC1 mask (non-zero = skin).
 cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p);
+// The same into `out` (allocated unless it has the mask's size: a window written in place).
+void skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p, cv::Mat& out);
 // skin_threshold_fused, and from the same pass the image's chroma: `chroma` (16UC1, allocated
 // here) holds Cr << 8 | Cb per pixel, cv::COLOR_BGR2YCrCb's Cr and Cb exactly (adapt's input).
 cv::Mat skin_threshold_chroma(const cv::Mat& bgr, const SkinMaskParams& p, cv::Mat& chroma,
@@ -83,6 +86,7 @@ class SkinMask final : public Node {
 
  private:
   Params p_;
+  WindowBuffers buffers_;  // the output masks with a track window
 };
 
 }  // namespace hf::nodes

@@ -162,13 +162,34 @@ __attribute__((target("avx2"))) void bilinear_run_avx2(const uint8_t* s, size_t 
 }
 #endif
 
-// cv::remap (linear, constant border) of the pixels of `roi`, the rest of `out` 0.
+// cv::remap (linear, constant border) of the pixels of `roi`, the rest of `out` 0 (or, with
+// keep_outside, as it is).
 void remap_window(const cv::Mat& in, cv::Mat& out, const cv::Mat& map1, const cv::Mat& map2,
-                  const cv::Rect& roi) {
+                  const cv::Rect& roi, bool keep_outside = false) {
   out.create(map1.size(), in.type());
   cv::Mat dst = out(roi);
   cv::remap(in, dst, map1(roi), map2(roi), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  if (roi.size() != out.size()) zero_outside(out, roi);
+  if (!keep_outside && roi.size() != out.size()) zero_outside(out, roi);
+}
+
+// The row-major pixels [i0, i1) of `out` by the nearest source pixel (idx: its index per output
+// pixel, -1 = outside the image: 0).
+void nearest_span(const cv::Mat& src, const int32_t* idx, size_t i0, size_t i1, cv::Mat& out) {
+  const uint8_t* s = src.ptr<uint8_t>();
+  if (src.elemSize() == 1) {
+    uint8_t* d = out.ptr<uint8_t>();
+    for (size_t i = i0; i < i1; ++i) d[i] = idx[i] >= 0 ? s[idx[i]] : 0;
+    return;
+  }
+  uint8_t* d = out.ptr<uint8_t>() + 3 * i0;
+  for (size_t i = i0; i < i1; ++i, d += 3) {
+    if (idx[i] < 0) {
+      d[0] = d[1] = d[2] = 0;
+      continue;
+    }
+    const uint8_t* q = s + 3 * size_t(idx[i]);
+    d[0] = q[0], d[1] = q[1], d[2] = q[2];
+  }
 }
 
 }  // namespace
@@ -267,7 +288,7 @@ void BilinearRemap::build(const cv::Mat& map1, const cv::Mat& map2) {
   }
 }
 
-void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
+void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi, bool keep_outside) const {
   CV_Assert(in.type() == CV_8UC3 && in.size() == size_);
   const cv::Rect all({0, 0}, size_);
   if (roi.empty()) roi = all;
@@ -278,7 +299,8 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
   const bool fast = false;
 #endif
   // Without AVX2 the per-pixel 128-bit code is no faster than cv::remap.
-  if (!fast) return remap_window(in, out, map1_, map2_, roi);
+  if (!fast) return remap_window(in, out, map1_, map2_, roi, keep_outside);
+  CV_Assert(!keep_outside || (out.size() == size_ && out.type() == CV_8UC3));
   out.create(size_, CV_8UC3);
   const cv::Mat src = in.isContinuous() ? in : in.clone();
   const uint8_t* s = src.ptr<uint8_t>();
@@ -310,13 +332,24 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi) const {
     }
   };
   if (roi == all) return run(0, tap_.size());
+  // A run's last pixel writes 4 bytes, one into the pixel after the window's row: kept, the
+  // first byte of each such pixel outside the window is put back after.
+  std::vector<std::pair<size_t, uint8_t>> spill;
+  const size_t n = tap_.size();
+  if (keep_outside)
+    for (int y = roi.y; y < roi.y + roi.height; ++y) {
+      const size_t after = size_t(y) * size_.width + roi.x + roi.width;  // row-major
+      const cv::Point at(static_cast<int>(after % size_.width),
+                         static_cast<int>(after / size_.width));
+      if (after < n && !roi.contains(at)) spill.emplace_back(after, d[3 * after]);
+    }
   for (int y = roi.y; y < roi.y + roi.height; ++y) {
     const size_t i0 = size_t(y) * size_.width + roi.x;
     const bool more = y + 1 < roi.y + roi.height;
     run(i0, i0 + roi.width, i0 + size_.width, more ? size_t(roi.width) : 0);
   }
-  // After the window: a run's last pixel writes 4 bytes, one into the pixel after the window.
-  zero_outside(out, roi);
+  if (!keep_outside) return zero_outside(out, roi);
+  for (const auto& [i, v] : spill) d[3 * i] = v;
 }
 
 void StereoRectify::process(ProcessContext& ctx) {
@@ -331,31 +364,16 @@ void StereoRectify::process(ProcessContext& ctx) {
   cv::Rect roi = track_window(ctx.get<HandContour>("track"), p_.track_margin_px, size_);
   if (roi.empty()) roi = all;
   cv::Mat out;
+  const cv::Mat src = in.isContinuous() ? in : in.clone();
+  const size_t w = size_t(size_.width);
   if (p_.interpolation == "nearest") {
     out.create(size_, in.type());
-    const cv::Mat src = in.isContinuous() ? in : in.clone();
-    const int32_t* idx = source_.data();
-    const size_t w = size_t(size_.width), px = in.elemSize();
-    const uint8_t* s = src.ptr<uint8_t>();
-    for (int y = roi.y; y < roi.y + roi.height; ++y) {
-      const size_t i0 = y * w + roi.x, i1 = i0 + roi.width;
-      uint8_t* d = out.ptr<uint8_t>() + i0 * px;
-      if (px == 1) {
-        for (size_t i = i0; i < i1; ++i) *d++ = idx[i] >= 0 ? s[idx[i]] : 0;
-        continue;
-      }
-      for (size_t i = i0; i < i1; ++i, d += 3) {
-        if (idx[i] < 0) {
-          d[0] = d[1] = d[2] = 0;
-          continue;
-        }
-        const uint8_t* q = s + 3 * size_t(idx[i]);
-        d[0] = q[0], d[1] = q[1], d[2] = q[2];
-      }
-    }
+    for (int y = roi.y; y < roi.y + roi.height; ++y)
+      nearest_span(src, source_.data(), y * w + roi.x, y * w + roi.x + roi.width, out);
     if (roi != all) zero_outside(out, roi);
   } else if (in.type() == CV_8UC3) {
-    remap_.apply(in, out, roi);
+    if (roi != all) out = buffers_.get(size_, CV_8UC3, roi);  // 0 outside the window
+    remap_.apply(src, out, roi, roi != all);
   } else {
     remap_window(in, out, map1_, map2_, roi);
   }

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/node.hpp"
+#include "nodes/stereo/stereo_types.hpp"
 
 namespace hf::nodes {
 
@@ -50,7 +51,9 @@ class BilinearRemap {
  public:
   void build(const cv::Mat& map1, const cv::Mat& map2);
   // roi: only the output pixels inside it (the rest of `out` is 0); empty = all.
-  void apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi = {}) const;
+  // keep_outside: `out` is allocated (the view's size, 8UC3) and its pixels outside roi stay as
+  // they are (0 already from WindowBuffers, or rectified otherwise): only the window is written.
+  void apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi = {}, bool keep_outside = false) const;
 
  private:
   // Per pixel, the top-left tap's byte offset << 10 | the map's fraction index (32 ty + tx):
@@ -88,6 +91,7 @@ class StereoRectify final : public Node {
   cv::Mat map1_, map2_;
   std::vector<int32_t> source_;  // nearest: the source pixel of each output pixel, -1 = outside
   BilinearRemap remap_;          // linear, 8UC3
+  WindowBuffers buffers_;        // linear, 8UC3, with a track window
   cv::Size size_;
 };
 

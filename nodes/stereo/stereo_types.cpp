@@ -1,5 +1,6 @@
 #include "nodes/stereo/stereo_types.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
@@ -34,6 +35,55 @@ void zero_outside(cv::Mat& m, const cv::Rect& r) {
     std::memset(row, 0, px * r.x);
     std::memset(row + px * (r.x + r.width), 0, px * (m.cols - r.x - r.width));
   }
+}
+
+namespace {
+
+// Sets the pixels of `old` outside `now` to 0.
+void clear_left_behind(cv::Mat& m, const cv::Rect& old, const cv::Rect& now) {
+  const size_t px = m.elemSize();
+  for (int y = old.y; y < old.y + old.height; ++y) {
+    uint8_t* row = m.ptr<uint8_t>(y);
+    const int a = old.x, b = old.x + old.width;
+    if (y < now.y || y >= now.y + now.height) {
+      std::memset(row + px * a, 0, px * (b - a));
+      continue;
+    }
+    const int l = std::min(b, now.x), r = std::max(a, now.x + now.width);
+    if (l > a) std::memset(row + px * a, 0, px * (l - a));
+    if (b > r) std::memset(row + px * r, 0, px * (b - r));
+  }
+}
+
+bool held_elsewhere(const cv::Mat& m) {
+  return !m.u || __atomic_load_n(&m.u->refcount, __ATOMIC_ACQUIRE) != 1;
+}
+
+}  // namespace
+
+cv::Mat WindowBuffers::get(cv::Size size, int type, const cv::Rect& window) {
+  CV_Assert((window & cv::Rect({0, 0}, size)) == window);
+  cv::Mat out;
+  cv::Rect old;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (Buffer& b : buffers_)
+      if (b.mat.size() == size && b.mat.type() == type && !held_elsewhere(b.mat)) {
+        out = b.mat;  // now held twice: no other get() takes it
+        old = b.window;
+        b.window = window;
+        break;
+      }
+  }
+  if (!out.empty()) {
+    clear_left_behind(out, old, window);
+    return out;
+  }
+  out.create(size, type);
+  zero_outside(out, window);
+  std::lock_guard<std::mutex> lock(mu_);
+  if (buffers_.size() < kBuffers) buffers_.push_back({out, window});
+  return out;
 }
 
 void to_json(nlohmann::json& j, const HandContour& c) {

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <mutex>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -31,6 +32,29 @@ struct HandContour {
 cv::Rect track_window(const HandContour* c, int margin_px, cv::Size image);
 // Sets every pixel of m outside r to 0 (r inside m), without touching r.
 void zero_outside(cv::Mat& m, const cv::Rect& r);
+
+// The output images of a node that writes only a window of them (stereo_rectify and skin_mask
+// with `track`; 0 outside), kept from frame to frame. get() hands out an image of that size and
+// type that is 0 outside `window`; the window's pixels are left for the caller to write, all of
+// them. A buffer no packet holds any more (its cv::Mat reference count is back to this pool's
+// own) is reused, and only the part of its last window that the new window leaves is cleared:
+// the windows of successive frames mostly overlap, so this replaces clearing (and allocating)
+// the whole image every frame. Otherwise (every buffer still in use downstream) a new one is
+// made, and kept while fewer than kBuffers are. Thread-safe: parallel nodes call it from several
+// frames at once.
+class WindowBuffers {
+ public:
+  cv::Mat get(cv::Size size, int type, const cv::Rect& window);
+
+ private:
+  static constexpr size_t kBuffers = 4;
+  struct Buffer {
+    cv::Mat mat;
+    cv::Rect window;  // where it may be non-zero
+  };
+  std::mutex mu_;
+  std::vector<Buffer> buffers_;
+};
 
 // Sec. III-C features of one view. thumb/middle index into `tips` (-1 = not labelled).
 struct HandFeatures2D {

@@ -511,6 +511,39 @@ TEST(TrackWindow, BoxPlusMarginClippedEmptyWithoutAHand) {
   EXPECT_EQ(cv::countNonZero(m({1, 1, 3, 2}).clone().reshape(1) == 7), 3 * 2 * 3);
 }
 
+// WindowBuffers: every image it hands out is 0 outside its window, over a random walk of windows
+// (overlapping, disjoint, the whole image, a single pixel) while random earlier images are still
+// held (as packets downstream hold them: those are never handed out again until released, and
+// their contents stay as written); buffers come back once released.
+TEST(WindowBuffers, ZeroOutsideTheWindowAndNeverAnImageStillHeld) {
+  WindowBuffers pool;
+  cv::RNG rng(17);
+  const cv::Size size(97, 61);
+  std::vector<std::pair<cv::Mat, cv::Mat>> held;  // (image, its contents when written)
+  std::set<const uint8_t*> seen;
+  for (int k = 0; k < 400; ++k) {
+    cv::Rect w(rng.uniform(0, size.width), rng.uniform(0, size.height), 0, 0);
+    w.width = rng.uniform(1, size.width - w.x + 1);
+    w.height = rng.uniform(1, size.height - w.y + 1);
+    if (k % 37 == 0) w = cv::Rect({0, 0}, size);
+    if (k % 41 == 0) w = cv::Rect(size.width - 1, size.height - 1, 1, 1);
+    const int type = k % 5 == 0 ? CV_8UC1 : CV_8UC3;
+    cv::Mat m = pool.get(size, type, w);
+    ASSERT_EQ(m.size(), size);
+    ASSERT_EQ(m.type(), type);
+    for (const auto& h : held) ASSERT_NE(h.first.data, m.data) << k;
+    cv::Mat outside = m.clone();
+    outside(w).setTo(cv::Scalar::all(0));
+    ASSERT_EQ(cv::norm(outside, cv::NORM_INF), 0) << k << " " << w;
+    rng.fill(m(w), cv::RNG::UNIFORM, 1, 256);  // the caller writes the whole window
+    seen.insert(m.data);
+    held.emplace_back(m, m.clone());
+    while (held.size() > size_t(rng.uniform(0, 4))) held.erase(held.begin() + rng.uniform(0, int(held.size())));
+    for (const auto& h : held) ASSERT_EQ(cv::norm(h.first, h.second, cv::NORM_INF), 0) << k;
+  }
+  EXPECT_LE(seen.size(), 20u);  // reused: not one allocation per image
+}
+
 HandFeatures2D features_at(cv::Point2d palm, cv::Point2d middle, cv::Point2d thumb) {
   HandFeatures2D f;
   f.palm = palm;
