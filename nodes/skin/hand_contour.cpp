@@ -78,7 +78,7 @@ void HandContourNode::process(ProcessContext& ctx) {
   HandContour c;
   c.points = std::move(contours[best]);
   c.perimeter = best_perimeter;
-  c.area = cv::contourArea(c.points);
+  c.area = best_area;  // contourArea of these points, computed above
   if (by_defects) {
     c.finger_defects = best_defects;
     c.hull = std::move(best_hull);
