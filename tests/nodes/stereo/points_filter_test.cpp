@@ -62,7 +62,9 @@ TEST(PointsFilter, FollowsMotionBypassesAndRestartsAfterAGap) {
     off.step();
     EXPECT_EQ(off.get<HandFeatures3D>("points")->palm, p);
     last = r.get<HandFeatures3D>("points")->palm;
-    if (i > 20) EXPECT_LT(p.x - last.x, 15.0) << "frame " << i;  // lag below 15 mm
+    if (i > 20) {
+      EXPECT_LT(p.x - last.x, 15.0) << "frame " << i;  // lag below 15 mm
+    }
     EXPECT_LE(last.x, p.x + 1e-9);
   }
   r.set_media_time(60 / 30.0 + 0.5);  // 0.5 s without a hand
