@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/registry.hpp"
+#include "nodes/skin/bit_image.hpp"
 #include "nodes/skin/convexity.hpp"
 #include "nodes/types/cpu.hpp"
 
@@ -302,7 +303,7 @@ void palm_centre(const std::vector<cv::Point>& contour, const std::vector<Defect
                  cv::Rect box, double plateau_px, HandFeatures2D& f) {
   const cv::Rect bounds = cv::boundingRect(contour);
   const cv::Rect roi(bounds.x - 1, bounds.y - 1, bounds.width + 2, bounds.height + 2);
-  cv::Mat fill = cv::Mat::zeros(roi.size(), CV_8UC1);
+  cv::Mat fill(roi.size(), CV_8UC1);
   // Each polygon filled on its own (their union; fillPoly's one call would fill by parity).
   // fillPoly is drawContours' filled raster without its conversion of every contour per call.
   std::vector<cv::Point> corners;
@@ -312,7 +313,19 @@ void palm_centre(const std::vector<cv::Point>& contour, const std::vector<Defect
     const int count = static_cast<int>(corners.size());
     cv::fillPoly(fill, &pts, &count, 1, cv::Scalar(255), cv::LINE_8, 0, -roi.tl());
   };
-  fill_poly(contour);
+  // The contour itself (unit steps, from findContours) by fill_unit_polygon: fillPoly's pixels
+  // in O(points + rows) on bits, several times faster than fillPoly's edge lists.
+  {
+    BitImage bits(roi.height, roi.width, 0);
+    std::vector<cv::Point> local(contour);
+    for (cv::Point& q : local) q -= roi.tl();
+    if (fill_unit_polygon(local, bits)) {
+      unpack(bits, fill);
+    } else {
+      fill.setTo(0);
+      fill_poly(contour);
+    }
+  }
   const int n = static_cast<int>(contour.size());
   std::vector<cv::Point> piece;
   for (const Defect& d : notches) {
