@@ -357,8 +357,9 @@ cv::Point2f apex_along(const std::vector<cv::Point2f>& pts, cv::Point2f palm, cv
   const cv::Point2f across(-axis.y, axis.x);
   float t_max = -1e9f;
   for (const auto& q : pts) t_max = std::max(t_max, (q - palm).dot(axis));
-  // Least squares t = a2 u^2 + a1 u + a0 by its normal equations (3 x 3; SVD: the minimum-norm
-  // solution when the points leave it singular, as an SVD of the points' system gives).
+  // Least squares t = a2 u^2 + a1 u + a0 by its normal equations (3 x 3): by Cholesky (N is
+  // symmetric, positive definite unless the points leave it singular); when it is not, by SVD:
+  // the minimum-norm solution, as an SVD of the points' system gives.
   cv::Matx33d N = cv::Matx33d::zeros();
   cv::Vec3d r(0, 0, 0);
   int rows = 0;
@@ -372,7 +373,10 @@ cv::Point2f apex_along(const std::vector<cv::Point2f>& pts, cv::Point2f palm, cv
   }
   double s_apex = 0, t_apex = t_max;
   cv::Vec3d x;
-  if (rows >= 4 && cv::solve(N, r, x, cv::DECOMP_SVD) && x[0] < 0) {
+  const auto fit = [&] {
+    return cv::solve(N, r, x, cv::DECOMP_CHOLESKY) || cv::solve(N, r, x, cv::DECOMP_SVD);
+  };
+  if (rows >= 4 && fit() && x[0] < 0) {
     const double a2 = x[0], a1 = x[1], a0 = x[2];
     s_apex = -a1 / (2 * a2);
     t_apex = a0 - a1 * a1 / (4 * a2);
