@@ -222,9 +222,7 @@ void BM_Rectify(benchmark::State& state) {
                                           : "BilinearRemap window") +
                  (state.range(1) == 1 ? ", cold input" : ""));
 }
-BENCHMARK(BM_Rectify)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Rectify)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 constexpr double kPlateauPx = 12;  // hand_features' plateau_px in graphs/ng2014_stereo_ar.yaml
 void BM_PalmPeak(benchmark::State& state) {

@@ -61,7 +61,7 @@ constexpr uint16_t kFar = 65535;  // no background in the column (saturates ther
 // (an image is far less than 65535 rows high). Plain loops, which the compiler vectorises: built
 // for AVX2 (16 columns per operation) and the baseline, chosen at load time.
 __attribute__((target_clones("avx2", "default"))) void column_distances(const cv::Mat& fill,
-                                                                         cv::Mat& g) {
+                                                                        cv::Mat& g) {
   const int w = fill.cols, h = fill.rows;
   g.create(h, w, CV_16U);
   for (int y = 0; y < h; ++y) {  // downward: distance to the nearest background above or here

@@ -6,8 +6,8 @@
 #pragma once
 
 #include <array>
-#include <nlohmann/json.hpp>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <vector>
 

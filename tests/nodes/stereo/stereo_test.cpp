@@ -538,7 +538,8 @@ TEST(WindowBuffers, ZeroOutsideTheWindowAndNeverAnImageStillHeld) {
     rng.fill(m(w), cv::RNG::UNIFORM, 1, 256);  // the caller writes the whole window
     seen.insert(m.data);
     held.emplace_back(m, m.clone());
-    while (held.size() > size_t(rng.uniform(0, 4))) held.erase(held.begin() + rng.uniform(0, int(held.size())));
+    while (held.size() > size_t(rng.uniform(0, 4)))
+      held.erase(held.begin() + rng.uniform(0, int(held.size())));
     for (const auto& h : held) ASSERT_EQ(cv::norm(h.first, h.second, cv::NORM_INF), 0) << k;
   }
   EXPECT_LE(seen.size(), 20u);  // reused: not one allocation per image
@@ -693,7 +694,7 @@ TEST(StereoTriangulate, MatchCcoeffNormedEqualsMatchTemplate) {
       cv::GaussianBlur(templ, templ, {5, 5}, 2);
     }
     if (k % 5 == 2) image(cv::Rect(0, 0, image.cols / 2, image.rows)).setTo(90);  // flat windows
-    if (k % 7 == 3) templ.setTo(130);                                              // flat template
+    if (k % 7 == 3) templ.setTo(130);                                             // flat template
     cv::Mat want, got;
     cv::matchTemplate(image, templ, want, cv::TM_CCOEFF_NORMED);
     nodes::match_ccoeff_normed(image, templ, got);
