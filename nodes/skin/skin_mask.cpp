@@ -334,7 +334,15 @@ void SkinMask::process(ProcessContext& ctx) {
   // previous hand, i.e. a window. The result goes into `out` (the window of the output mask).
   const auto segment = [&](const cv::Mat& img, cv::Mat& out) {
     if (img.type() != CV_8UC3) return skin_clean_up(img, p_, out);
-    if (!p_.adapt || roi.empty()) return skin_mask_ycbcr(img, p_).copyTo(out);
+    if (!p_.adapt || roi.empty()) {
+      cv::Mat m = skin_mask_ycbcr(img, p_);
+      if (out.empty()) {
+        out = m;
+      } else {
+        m.copyTo(out);
+      }
+      return;
+    }
     // Eq. (1) and the window's chroma in one pass (the fused threshold), the addition, then the
     // clean-up.
     cv::Mat chroma;
