@@ -15,7 +15,9 @@
 // in the previous frame (its bounding box + track_margin_px, see track_window()) is segmented,
 // the rest of the mask is 0; no hand there = the whole image. The window is segmented as an image
 // of its own (its edges are image borders to the clean-up), so the mask equals the full one except
-// within a kernel of the window's edges, which the margin keeps away from the hand.
+// within a kernel of the window's edges, which the margin keeps away from the hand. The windowed
+// masks come from WindowBuffers (stereo_types.hpp): a released mask is reused, only what the last
+// window leaves is cleared, and the clean-up writes straight into the window.
 //
 // adapt (off by default; needs track and an 8UC3 image): eq. (1)'s fixed box misses skin whose
 // chroma the lighting moved out of it (highlights below cb_min, a darker or redder skin tone),

@@ -16,7 +16,9 @@
 // track_window()), the rest of the output is 0; no hand there = the whole view. The window's
 // pixels are the full rectification's bit for bit. For views whose rectified image is only
 // searched for the hand (the right view of ng2014_stereo_ar.yaml; the left one is also drawn on),
-// with skin_mask's and hand_contour's `track` on the same window.
+// with skin_mask's and hand_contour's `track` on the same window. The windowed outputs (linear,
+// 8UC3) come from WindowBuffers: a released image is reused and only what the last window
+// leaves is cleared.
 //
 // Inputs: image (Mat 8UC3 or 8UC1, the calibrated size), track (HandContour, optional)
 // Outputs: image (Mat, same type, rectified)
