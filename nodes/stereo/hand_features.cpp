@@ -124,7 +124,7 @@ __attribute__((target("avx2"))) void row_direct_avx2(const int32_t* g2, int pad,
 // columns can be a minimum there (d(x) <= g(x) <= D, and the minimising q lies within d(x) of x),
 // so the envelope is built over that range alone. With AVX2 the same minima come from
 // row_direct_avx2 (about 3x faster on the palm boxes), unless a column in reach has no
-// background (kFar: its g^2 would overflow 32 bits).
+// background (kFar) or is 2^14 or more from it (its g^2 would overflow the 32-bit lanes).
 class RowEnvelope {
  public:
   explicit RowEnvelope(int w) : v_(w), z_(w + 1), f2_(w) {}
@@ -134,16 +134,19 @@ class RowEnvelope {
     for (int x = x0; x < x1; ++x) reach = std::max(reach, int(gr[x]));
     const int lo = std::max(0, x0 - reach), hi = std::min(w, x1 + reach);
 #ifdef HF_X86_AVX2
-    if (cpu_has_avx2() && reach < kFar) {
+    // g < 2^14 keeps g^2 + dx^2 (dx <= reach <= g) within 31 bits.
+    constexpr int kDirectMax = 1 << 14;
+    if (cpu_has_avx2() && reach < kDirectMax) {
       const int b0 = x0 - reach, b1 = x1 + reach + 8, i0 = std::max(0, b0), i1 = std::min(w, b1);
       g2_.assign(size_t(b1 - b0), 1 << 30);
       int32_t* g2 = g2_.data() - b0;  // indexed by column
       int top = 0;
       for (int q = i0; q < i1; ++q) {
-        top = std::max(top, int(gr[q]));
-        g2[q] = int32_t(gr[q]) * gr[q];
+        const int g = gr[q];
+        top = std::max(top, g);
+        g2[q] = g < kDirectMax ? g * g : 1 << 30;
       }
-      if (top < kFar) return row_direct_avx2(g2_.data(), reach, x1 - x0, out);
+      if (top < kDirectMax) return row_direct_avx2(g2_.data(), reach, x1 - x0, out);
     }
 #endif
     // f2_[q] = g(q)^2 + q^2: the parabola's value at 0 plus its root's square.

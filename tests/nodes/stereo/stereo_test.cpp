@@ -520,7 +520,6 @@ TEST(WindowBuffers, ZeroOutsideTheWindowAndNeverAnImageStillHeld) {
   cv::RNG rng(17);
   const cv::Size size(97, 61);
   std::vector<std::pair<cv::Mat, cv::Mat>> held;  // (image, its contents when written)
-  std::set<const uint8_t*> seen;
   for (int k = 0; k < 400; ++k) {
     cv::Rect w(rng.uniform(0, size.width), rng.uniform(0, size.height), 0, 0);
     w.width = rng.uniform(1, size.width - w.x + 1);
@@ -536,13 +535,17 @@ TEST(WindowBuffers, ZeroOutsideTheWindowAndNeverAnImageStillHeld) {
     outside(w).setTo(cv::Scalar::all(0));
     ASSERT_EQ(cv::norm(outside, cv::NORM_INF), 0) << k << " " << w;
     rng.fill(m(w), cv::RNG::UNIFORM, 1, 256);  // the caller writes the whole window
-    seen.insert(m.data);
     held.emplace_back(m, m.clone());
     while (held.size() > size_t(rng.uniform(0, 4)))
       held.erase(held.begin() + rng.uniform(0, int(held.size())));
     for (const auto& h : held) ASSERT_EQ(cv::norm(h.first, h.second, cv::NORM_INF), 0) << k;
   }
-  EXPECT_LE(seen.size(), 20u);  // reused: not one allocation per image
+  // A released image comes back: the pool's own buffer, not a new allocation.
+  held.clear();
+  cv::Mat a = pool.get(size, CV_8UC3, {5, 5, 10, 10});
+  const uint8_t* at = a.data;
+  a.release();
+  EXPECT_EQ(pool.get(size, CV_8UC3, {0, 0, 3, 3}).data, at);
 }
 
 HandFeatures2D features_at(cv::Point2d palm, cv::Point2d middle, cv::Point2d thumb) {
