@@ -64,8 +64,8 @@ const BilinearTable& bilinear_table() {
 }
 
 #ifdef HF_X86_AVX2
-// One output pixel whose four taps are inside (the odd last pixel of a run below) (8 bytes readable
-// at both tap rows). Writes 4 bytes (the 4th is the next pixel's, written after).
+// One output pixel whose four taps are inside (the odd last pixels of a run below) (8 bytes
+// readable at both tap rows). Writes its 3 bytes only: nothing past a run's end is touched.
 inline void bilinear_pixel(const uint8_t* p, size_t step, int frac, uint8_t* d) {
   const int16_t* w = bilinear_table().w[frac];
 #if CV_SIMD128
@@ -77,7 +77,7 @@ inline void bilinear_pixel(const uint8_t* p, size_t step, int frac, uint8_t* d) 
   const cv::v_int32x4 sum = (a + cv::v_extract<3>(a, b) + cv::v_setall_s32(1 << 13)) >> 14;
   const cv::v_uint16x8 s16 = cv::v_pack_u(sum, sum);
   const uint32_t px = cv::v_reinterpret_as_u32(cv::v_pack(s16, s16)).get0();
-  std::memcpy(d, &px, 4);
+  std::memcpy(d, &px, 3);
 #else
   const uint8_t* q = p + step;
   for (int c = 0; c < 3; ++c)
@@ -332,24 +332,12 @@ void BilinearRemap::apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi, bool ke
     }
   };
   if (roi == all) return run(0, tap_.size());
-  // A run's last pixel writes 4 bytes, one into the pixel after the window's row: kept, the
-  // first byte of each such pixel outside the window is put back after.
-  std::vector<std::pair<size_t, uint8_t>> spill;
-  const size_t n = tap_.size();
-  if (keep_outside)
-    for (int y = roi.y; y < roi.y + roi.height; ++y) {
-      const size_t after = size_t(y) * size_.width + roi.x + roi.width;  // row-major
-      const cv::Point at(static_cast<int>(after % size_.width),
-                         static_cast<int>(after / size_.width));
-      if (after < n && !roi.contains(at)) spill.emplace_back(after, d[3 * after]);
-    }
   for (int y = roi.y; y < roi.y + roi.height; ++y) {
     const size_t i0 = size_t(y) * size_.width + roi.x;
     const bool more = y + 1 < roi.y + roi.height;
     run(i0, i0 + roi.width, i0 + size_.width, more ? size_t(roi.width) : 0);
   }
-  if (!keep_outside) return zero_outside(out, roi);
-  for (const auto& [i, v] : spill) d[3 * i] = v;
+  if (!keep_outside) zero_outside(out, roi);
 }
 
 void StereoRectify::process(ProcessContext& ctx) {
@@ -364,16 +352,16 @@ void StereoRectify::process(ProcessContext& ctx) {
   cv::Rect roi = track_window(ctx.get<HandContour>("track"), p_.track_margin_px, size_);
   if (roi.empty()) roi = all;
   cv::Mat out;
-  const cv::Mat src = in.isContinuous() ? in : in.clone();
-  const size_t w = size_t(size_.width);
   if (p_.interpolation == "nearest") {
+    const cv::Mat src = in.isContinuous() ? in : in.clone();
+    const size_t w = size_t(size_.width);
     out.create(size_, in.type());
     for (int y = roi.y; y < roi.y + roi.height; ++y)
       nearest_span(src, source_.data(), y * w + roi.x, y * w + roi.x + roi.width, out);
     if (roi != all) zero_outside(out, roi);
   } else if (in.type() == CV_8UC3) {
     if (roi != all) out = buffers_.get(size_, CV_8UC3, roi);  // 0 outside the window
-    remap_.apply(src, out, roi, roi != all);
+    remap_.apply(in, out, roi, roi != all);
   } else {
     remap_window(in, out, map1_, map2_, roi);
   }

@@ -54,7 +54,7 @@ class BilinearRemap {
   void build(const cv::Mat& map1, const cv::Mat& map2);
   // roi: only the output pixels inside it (the rest of `out` is 0); empty = all.
   // keep_outside: `out` is allocated (the view's size, 8UC3) and its pixels outside roi stay as
-  // they are (0 already from WindowBuffers, or rectified otherwise): only the window is written.
+  // they are (0 already, from WindowBuffers): only the window is written.
   void apply(const cv::Mat& in, cv::Mat& out, cv::Rect roi = {}, bool keep_outside = false) const;
 
  private:
