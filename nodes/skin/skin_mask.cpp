@@ -289,6 +289,19 @@ cv::Mat skin_threshold_chroma(const cv::Mat& bgr, const SkinMaskParams& p, cv::M
   return threshold_image<true>(bgr, p, &chroma, wide);
 }
 
+namespace {
+
+// `m` as `out`: shared when `out` is empty, else copied into it (a window written in place).
+void give(const cv::Mat& m, cv::Mat& out) {
+  if (out.empty()) {
+    out = m;
+  } else {
+    m.copyTo(out);
+  }
+}
+
+}  // namespace
+
 cv::Mat skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p) {
   cv::Mat out;
   skin_clean_up(mask, p, out);
@@ -305,8 +318,7 @@ void skin_clean_up(const cv::Mat& mask, const SkinMaskParams& p, cv::Mat& dst) {
   if (p.close_px > 1)
     cv::morphologyEx(out, out, cv::MORPH_CLOSE,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, {p.close_px, p.close_px}));
-  dst.create(mask.size(), CV_8UC1);
-  out.copyTo(dst);
+  give(out, dst);
 }
 
 cv::Mat skin_mask_ycbcr(const cv::Mat& bgr, const SkinMaskParams& p) {
@@ -334,15 +346,7 @@ void SkinMask::process(ProcessContext& ctx) {
   // previous hand, i.e. a window. The result goes into `out` (the window of the output mask).
   const auto segment = [&](const cv::Mat& img, cv::Mat& out) {
     if (img.type() != CV_8UC3) return skin_clean_up(img, p_, out);
-    if (!p_.adapt || roi.empty()) {
-      cv::Mat m = skin_mask_ycbcr(img, p_);
-      if (out.empty()) {
-        out = m;
-      } else {
-        m.copyTo(out);
-      }
-      return;
-    }
+    if (!p_.adapt || roi.empty()) return give(skin_mask_ycbcr(img, p_), out);
     // Eq. (1) and the window's chroma in one pass (the fused threshold), the addition, then the
     // clean-up.
     cv::Mat chroma;
