@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <opencv2/core/utility.hpp>
 
 void nlohmann::adl_serializer<cv::Mat>::to_json(json& j, const cv::Mat& m) {
@@ -49,6 +50,15 @@ const cv::Mat& require_mat(const ProcessContext& ctx, std::string_view port, int
   if (!m) throw RuntimeError(what + " is empty");
   check_mat(*m, cv_type, what);
   return *m;
+}
+
+cv::Mat writable_mat(ProcessContext& ctx, std::string_view port, int cv_type) {
+  const cv::Mat& m = require_mat(ctx, port, cv_type);
+  // The pixels are this header's alone (u->refcount counts the headers sharing them); the packet
+  // must be too, which take() checks.
+  if (m.u != nullptr && m.u->refcount == 1)
+    if (std::optional<cv::Mat> own = ctx.take<cv::Mat>(port)) return std::move(*own);
+  return m.clone();
 }
 
 }  // namespace hf

@@ -29,6 +29,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,6 +48,8 @@ struct PortSpec {
   std::string doc;
   std::string like;  // outputs only: the output's type is that of this input port ("" = `type`)
   bool optional = false;  // inputs only: may be left unconnected (then always empty)
+  // Inputs only: the node may take the value instead of copying it (ProcessContext::take).
+  bool takes = false;
 };
 
 class Node;
@@ -103,9 +106,10 @@ struct NodeEnv {
 // One frame's view of a node's ports, given to process().
 class ProcessContext {
  public:
+  // `owned`: per input, the packet this node may take (see take()), or null; null = none.
   ProcessContext(const NodeSpec& spec, const Timestamp& ts, const Packet* const* inputs,
-                 Packet* outputs)
-      : spec_(spec), ts_(ts), inputs_(inputs), outputs_(outputs) {}
+                 Packet* outputs, Packet* const* owned = nullptr)
+      : spec_(spec), ts_(ts), inputs_(inputs), outputs_(outputs), owned_(owned) {}
 
   int64_t frame() const { return ts_.frame; }
   const Timestamp& timestamp() const { return ts_; }
@@ -125,6 +129,19 @@ class ProcessContext {
     const T* v = get<T>(port);
     if (!v) throw RuntimeError("input '" + std::string(port) + "' is empty");
     return *v;
+  }
+
+  // The input's value moved out of its packet, with no copy, when nothing else can see it: the
+  // spec marks the input `.takes()`, the graph proves this node the frame's last reader of that
+  // output (every other reader is one of its ancestors, and no @prev edge reads it; the
+  // scheduler checks at start) and no other packet shares the value. Else nullopt, and the caller
+  // copies. Afterwards the input is empty (references to its value dangle).
+  template <class T>
+  std::optional<T> take(std::string_view port) {
+    const int i = input_slot(port);
+    Packet* p = owned_ ? owned_[i] : nullptr;
+    if (p == nullptr || !p->sole_owner() || !p->holds<T>()) return std::nullopt;
+    return p->release<T>();
   }
 
   void emit(std::string_view port, Packet p) { outputs_[output_slot(port)] = std::move(p); }
@@ -159,6 +176,7 @@ class ProcessContext {
   Timestamp ts_;
   const Packet* const* inputs_;
   Packet* outputs_;
+  Packet* const* owned_;
   bool end_of_stream_ = false;
 };
 
@@ -216,6 +234,16 @@ class SpecBuilder {
   SpecBuilder& output(std::string name, std::string doc) {
     spec_.outputs.push_back({std::move(name), type_name<T>(), std::move(doc), ""});
     return *this;
+  }
+  // Input `name` (declared before) may be taken: process() may move its value out, e.g. to draw
+  // into an image instead of drawing into a copy (ProcessContext::take, writable_mat).
+  SpecBuilder& takes(std::string_view name) {
+    for (PortSpec& p : spec_.inputs)
+      if (p.name == name) {
+        p.takes = true;
+        return *this;
+      }
+    throw std::logic_error("SpecBuilder::takes: no input '" + std::string(name) + "'");
   }
   // An output whose type is whatever is connected to input `like_input`.
   SpecBuilder& output_like(std::string name, std::string like_input, std::string doc) {

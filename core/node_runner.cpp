@@ -56,8 +56,13 @@ bool NodeRunner::step() {
     if (inputs_[i].frame() != ts.frame) inputs_[i] = Packet::empty(ts);
     ins[i] = &inputs_[i];
   }
+  // The runner holds the inputs for this step only, so the node may take those its spec says it
+  // takes (a value the test still holds elsewhere is shared, and then copied).
+  std::vector<Packet*> owned(inputs_.size());
+  for (size_t i = 0; i < inputs_.size(); ++i)
+    owned[i] = spec_->inputs[i].takes ? &inputs_[i] : nullptr;
   for (auto& o : outputs_) o = Packet();
-  ProcessContext ctx(*spec_, ts, ins.data(), outputs_.data());
+  ProcessContext ctx(*spec_, ts, ins.data(), outputs_.data(), owned.data());
   node_->process(ctx);
   if (ctx.ended()) return false;
   for (auto& o : outputs_)

@@ -86,7 +86,8 @@ class Packet {
   static Packet make(T value, Timestamp ts) {
     using V = std::decay_t<T>;
     Packet p;
-    p.data_ = std::make_shared<const V>(std::move(value));
+    // Not const: a value only one packet holds can be released (moved out) by its last reader.
+    p.data_ = std::make_shared<V>(std::move(value));
     p.ops_ = &type_ops<V>();
     p.ts_ = ts;
     return p;
@@ -120,6 +121,19 @@ class Packet {
     if (empty()) return nullptr;
     if (!holds<T>()) throw_bad_type(type_name<T>());
     return static_cast<const T*>(data_.get());
+  }
+
+  // True when no other packet shares this one's value (copying a packet shares it).
+  bool sole_owner() const { return data_ != nullptr && data_.use_count() == 1; }
+  // Moves the value out and leaves the packet empty (same timestamp). Only for a value nothing
+  // else can see any more: ProcessContext::take checks that. Throws like get().
+  template <class T>
+  T release() {
+    if (!holds<T>()) throw_bad_type(type_name<T>());
+    T v = std::move(*static_cast<T*>(const_cast<void*>(data_.get())));
+    data_.reset();
+    ops_ = nullptr;
+    return v;
   }
 
   bool has_json() const { return ops_ && ops_->to_json; }

@@ -180,6 +180,9 @@ struct RtNode {
   int index = 0;
   bool source = false;
   std::vector<int> input_slots;  // -1: unconnected optional input
+  // Per input, whether process() may take its packet (ProcessContext::take): the spec says the
+  // node takes it and grant_takes() proved it the frame's last reader. Empty: none.
+  std::vector<char> owns;
   int out_base = 0, n_out = 0;
   int deps = 0;
   bool gated = false, serial = false, sink = true;
@@ -293,6 +296,7 @@ struct Scheduler::Impl {
   Msg* find_frame(int64_t f) { return frames.find(f); }
   void build_runtime();
   void fuse_chains();
+  void grant_takes();
   void wire(flow::graph& fg);
   void unwire();
   void connect(RtNode& from, flow::receiver<Msg>& to);
@@ -372,6 +376,56 @@ void Scheduler::Impl::build_runtime() {
   for (auto& rt : nodes)
     if (!rt->source && rt->sink) ++n_sinks;
   fuse_chains();
+  grant_takes();
+}
+
+// A node may take an input (NodeSpec: PortSpec::takes) when it is surely that output's last
+// reader in every frame: each other same-frame reader is one of its ancestors (so it finished
+// before this node started), no @prev edge reads the output (its adapter copies the value into
+// the next frame at some point after the producer ran), and the node reads it on no other input.
+// Whether anything else still shares the value is checked per frame (Packet::sole_owner).
+void Scheduler::Impl::grant_takes() {
+  const int n = static_cast<int>(nodes.size());
+  std::vector<std::set<int>> preds(n);
+  std::vector<std::vector<int>> readers(n_slots);  // same-frame readers of each output slot
+  for (auto& rt : nodes)
+    for (size_t i = 0; i < rt->cfg->inputs.size(); ++i) {
+      const ValidInput& in = rt->cfg->inputs[i];
+      if (in.from_node < 0 || in.prev) continue;
+      preds[rt->index].insert(in.from_node);
+      readers[rt->input_slots[i]].push_back(rt->index);
+    }
+  std::vector<char> prev_read(n_slots, 0);
+  for (auto& e : prev_edges) prev_read[nodes[e->from_node]->out_base + e->from_output] = 1;
+  for (auto& rt : nodes) {
+    const auto& ports = rt->cfg->spec->inputs;
+    if (std::none_of(ports.begin(), ports.end(), [](const PortSpec& p) { return p.takes; }))
+      continue;
+    std::vector<char> ancestor(n, 0);  // same-frame ancestors of rt
+    std::vector<int> todo(preds[rt->index].begin(), preds[rt->index].end());
+    while (!todo.empty()) {
+      const int a = todo.back();
+      todo.pop_back();
+      if (ancestor[a]) continue;
+      ancestor[a] = 1;
+      todo.insert(todo.end(), preds[a].begin(), preds[a].end());
+    }
+    rt->owns.assign(ports.size(), 0);
+    for (size_t i = 0; i < ports.size(); ++i) {
+      const ValidInput& in = rt->cfg->inputs[i];
+      if (!ports[i].takes || in.from_node < 0 || in.prev) continue;
+      const int slot = rt->input_slots[i];
+      int own_reads = 0;
+      bool last = !prev_read[slot];
+      for (int r : readers[slot]) {
+        if (r == rt->index)
+          ++own_reads;
+        else if (!ancestor[r])
+          last = false;
+      }
+      rt->owns[i] = last && own_reads == 1;
+    }
+  }
 }
 
 void Scheduler::Impl::fuse_chains() {
@@ -705,8 +759,12 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
       (tracer || static_cast<uint64_t>(frame) % n.stride.load(std::memory_order_relaxed) == 0);
   const int64_t t0 = timed ? now_ns() : 0;
   Packet* outs = &st->slots[n.out_base];
+  Packet* owned[kMaxPorts];
+  if (!n.owns.empty())
+    for (size_t i = 0; i < n.owns.size(); ++i)
+      owned[i] = n.owns[i] ? &st->slots[n.input_slots[i]] : nullptr;
   if (!skip) {
-    ProcessContext ctx(*n.cfg->spec, st->ts, ins, outs);
+    ProcessContext ctx(*n.cfg->spec, st->ts, ins, outs, n.owns.empty() ? nullptr : owned);
     try {
       n.node->process(ctx);
     } catch (const std::exception& e) {

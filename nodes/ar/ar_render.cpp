@@ -18,6 +18,7 @@ NodeSpec ArRender::spec() {
       .optional_input<HandFramePose>("pose", "hand pose with projected cube and axes")
       .optional_input<HandFeatures2D>("features", "left-view features to mark")
       .output<cv::Mat>("image", "8UC3 augmented image")
+      .takes("image")
       .param(&Params::thickness, "thickness", "line thickness (px)", 1, 20)
       .parallel()
       .example(
@@ -27,8 +28,9 @@ NodeSpec ArRender::spec() {
 }
 
 void ArRender::process(ProcessContext& ctx) {
-  const cv::Mat& in = require_mat(ctx, "image", CV_8UC3);
-  cv::Mat out = in.clone();
+  // Drawn into the input itself where the graph allows it (the last reader of the rectified
+  // view, as in ng2014_stereo_ar.yaml), else into a copy.
+  cv::Mat out = writable_mat(ctx, "image", CV_8UC3);
   const int t = p_.thickness;
   if (const auto* f = ctx.get<HandFeatures2D>("features")) {
     for (const auto& d : f->defects) cv::circle(out, d, 4, {255, 255, 0}, cv::FILLED);

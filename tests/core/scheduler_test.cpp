@@ -4,6 +4,8 @@
 #include <fstream>
 #include <set>
 
+#include "core/mat.hpp"
+#include "core/node_runner.hpp"
 #include "core/profiler.hpp"
 #include "core/scheduler.hpp"
 #include "nodes/generic/null_sink.hpp"
@@ -420,6 +422,81 @@ nodes:
     ASSERT_GE(frames.size(), 17u);
     for (int64_t i = 0; i < 17; ++i) EXPECT_EQ(frames[i], i);
   }
+}
+
+// Taking an input (ProcessContext::take, writable_mat): granted only to the frame's last reader.
+// Here every other reader of src.image (the probe) is the stamp's ancestor, so each frame's image
+// is drawn on in place, and the probe never sees the stamp's write.
+TEST(Scheduler, LastReaderTakesItsInputWithoutACopy) {
+  const ValidGraph g = graph_from_yaml(R"(
+graph: take
+scheduler: { threads: 2, max_in_flight: 4 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 200, width: 16, height: 8, pattern: black } }
+  - { id: probe, type: test_pixel_probe, inputs: { image: src.image }, params: { work_us: 50 } }
+  - { id: stamp, type: test_stamp, inputs: { image: src.image, after: probe.done } }
+  - { id: check, type: test_pixel_probe, inputs: { image: stamp.image } }
+)");
+  Scheduler s(g, {});
+  const RunReport r = with_timeout([&] { return s.run(); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(node_as<Stamp>(s, "stamp").taken.load(), 200);
+  EXPECT_EQ(node_as<PixelProbe>(s, "probe").altered.load(), 0);
+  EXPECT_EQ(node_as<PixelProbe>(s, "check").altered.load(), 200);  // the stamp's output
+}
+
+// A reader that may run alongside (a sibling, not an ancestor) or an @prev reader (which gets the
+// value in the next frame) rules the take out: the stamp copies, and no reader sees its write.
+TEST(Scheduler, NoTakeWhileAnotherReaderMayStillSeeTheValue) {
+  for (const char* probe_input : {"src.image", "src.image@prev, also: check.done"}) {
+    const ValidGraph g = graph_from_yaml(std::string(R"(
+graph: take
+scheduler: { threads: 2, max_in_flight: 4 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 200, width: 16, height: 8, pattern: black } }
+  - { id: stamp, type: test_stamp, inputs: { image: src.image } }
+  - { id: probe, type: test_pixel_probe, inputs: { image: )") + probe_input + R"( },
+      params: { work_us: 50 } }
+  - { id: check, type: test_pixel_probe, inputs: { image: stamp.image } }
+)");
+    Scheduler s(g, {});
+    const RunReport r = with_timeout([&] { return s.run(); });
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(node_as<Stamp>(s, "stamp").taken.load(), 0) << probe_input;
+    EXPECT_GE(node_as<PixelProbe>(s, "probe").seen.load(), 199) << probe_input;
+    EXPECT_EQ(node_as<PixelProbe>(s, "probe").altered.load(), 0) << probe_input;
+    EXPECT_EQ(node_as<PixelProbe>(s, "check").altered.load(), 200) << probe_input;
+  }
+}
+
+// Where the graph grants the take, a value another packet or Mat header still shares is copied.
+TEST(Scheduler, SharedValueIsCopiedEvenWhereATakeIsGranted) {
+  {  // the delay re-emits src's packet: src.image and delay.out share one value
+    const ValidGraph g = graph_from_yaml(R"(
+graph: take
+scheduler: { threads: 2, max_in_flight: 4 }
+nodes:
+  - { id: src, type: test_source, params: { frames: 100, width: 16, height: 8, pattern: black } }
+  - { id: delay, type: test_random_delay, inputs: { in: src.image }, params: { max_us: 20 } }
+  - { id: stamp, type: test_stamp, inputs: { image: delay.out } }
+)");
+    Scheduler s(g, {});
+    const RunReport r = with_timeout([&] { return s.run(); });
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(node_as<Stamp>(s, "stamp").taken.load(), 0);
+  }
+  // The NodeRunner holds the inputs for one step: a Mat only its packet holds is taken; one the
+  // test keeps (another header on the pixels) is copied and stays as it was.
+  NodeRunner runner("type: test_stamp");
+  runner.set("image", cv::Mat(8, 16, CV_8UC3, cv::Scalar::all(0)));
+  ASSERT_TRUE(runner.step());
+  EXPECT_EQ(dynamic_cast<Stamp&>(runner.node()).taken.load(), 1);
+  const cv::Mat kept(8, 16, CV_8UC3, cv::Scalar::all(0));
+  runner.set("image", kept);
+  ASSERT_TRUE(runner.step());
+  EXPECT_EQ(dynamic_cast<Stamp&>(runner.node()).taken.load(), 1);
+  EXPECT_EQ(kept.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(runner.output("image").get<cv::Mat>().at<cv::Vec3b>(0, 0), cv::Vec3b(255, 255, 255));
 }
 
 }  // namespace

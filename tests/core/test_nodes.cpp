@@ -3,6 +3,7 @@
 #include <chrono>
 #include <thread>
 
+#include "core/mat.hpp"
 #include "core/registry.hpp"
 #include "nodes/generic/identity.hpp"
 
@@ -191,6 +192,43 @@ void SerialProbe::process(ProcessContext& ctx) {
   ctx.emit("out", ctx.input(0));
 }
 
+NodeSpec Stamp::spec() {
+  return SpecBuilder<Stamp>("test_stamp", "test")
+      .summary("test: writes pixel (0, 0) of its image, taken where possible")
+      .input<cv::Mat>("image", "8UC3")
+      .optional_input<AnyType>("after", "only orders this node after another")
+      .output<cv::Mat>("image", "the image with pixel (0, 0) = 255")
+      .takes("image")
+      .parallel()
+      .build();
+}
+void Stamp::process(ProcessContext& ctx) {
+  const uint8_t* before = require_mat(ctx, "image").data;
+  cv::Mat out = writable_mat(ctx, "image", CV_8UC3);
+  if (out.data == before) ++taken;
+  out.at<cv::Vec3b>(0, 0) = {255, 255, 255};
+  ctx.emit("image", std::move(out));
+}
+
+NodeSpec PixelProbe::spec() {
+  return SpecBuilder<PixelProbe>("test_pixel_probe", "test")
+      .summary("test: counts images whose pixel (0, 0) is not 0")
+      .input<cv::Mat>("image", "8UC3")
+      .optional_input<AnyType>("also", "only orders this node after another")
+      .output<int64_t>("done", "a token")
+      .param(&RecorderParams::work_us, "work_us", "busy-wait before reading", 0, 1e7)
+      .parallel()
+      .build();
+}
+void PixelProbe::process(ProcessContext& ctx) {
+  nodes::busy_wait_us(p_.work_us);
+  const cv::Mat* m = ctx.get<cv::Mat>("image");
+  if (!m) return;  // frame 0 of an @prev input
+  ++seen;
+  if (m->at<cv::Vec3b>(0, 0) != cv::Vec3b(0, 0, 0)) ++altered;
+  ctx.emit("done", ctx.frame());
+}
+
 NodeSpec FlushCounter::spec() {
   return SpecBuilder<FlushCounter>("test_flush_counter", "test")
       .summary("test: counts packets, emits the count on the flush frame")
@@ -210,6 +248,8 @@ void FlushCounter::process(ProcessContext& ctx) {
 }
 
 HF_REGISTER_NODE(FlushCounter)
+HF_REGISTER_NODE(Stamp)
+HF_REGISTER_NODE(PixelProbe)
 HF_REGISTER_NODE(ParallelProbe)
 HF_REGISTER_NODE(SerialProbe)
 HF_REGISTER_NODE(Recorder)

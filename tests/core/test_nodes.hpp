@@ -126,6 +126,31 @@ class Join2 final : public Node {
   std::vector<std::array<int64_t, 3>> pairs;
 };
 
+// Parallel: writes 255 into pixel (0, 0) of its input image by writable_mat (so the input is
+// taken where the graph allows it) and emits it; `taken` counts the frames whose image was the
+// input's own (no copy). `after` (any, optional) only orders it after another node.
+class Stamp final : public Node {
+ public:
+  using Params = NoParams;
+  static NodeSpec spec();
+  void process(ProcessContext& ctx) override;
+  std::atomic<int> taken{0};
+};
+// Parallel: reads its image after spinning work_us, counts the frames whose pixel (0, 0) is not
+// 0 (a Stamp's write seen by another reader) and emits a token. `also` (any, optional) only
+// orders it after another node.
+class PixelProbe final : public Node {
+ public:
+  using Params = RecorderParams;
+  static NodeSpec spec();
+  explicit PixelProbe(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+  std::atomic<int> seen{0}, altered{0};
+
+ private:
+  Params p_;
+};
+
 // Counts frames between an instrumented source and sink, across all graphs in the process.
 struct InFlight {
   static std::atomic<int> now, peak;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <string>
 
 #include "core/plugin.hpp"
 
@@ -18,8 +19,9 @@ std::string load_error(const std::string& path) {
 
 TEST(PluginLoader, WrongAbiVersionIsRefused) {
   const std::string e = load_error(std::string(TEST_PLUGIN_DIR) + "/bad_abi_plugin.so");
-  EXPECT_NE(e.find("plugin was built for plugin ABI version 42, this handflow has version 1; "
-                   "rebuild the plugin"),
+  const int v = hf::kPluginAbiVersion;  // the bad plugin claims v + 41
+  EXPECT_NE(e.find("plugin was built for plugin ABI version " + std::to_string(v + 41) +
+                   ", this handflow has version " + std::to_string(v) + "; rebuild the plugin"),
             std::string::npos)
       << e;
 }
