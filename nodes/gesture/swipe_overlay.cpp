@@ -19,6 +19,7 @@ NodeSpec SwipeOverlay::spec() {
       .optional_input<Fingertip>("tip", "the fingertip")
       .optional_input<SwipeEvent>("event", "swipe events")
       .output<cv::Mat>("image", "8UC3 overlay")
+      .takes("image")
       .param(&Params::show_s, "show_s", "how long a command stays on screen (s)", 0, 100)
       .param(&Params::thickness, "thickness", "line thickness (px)", 1, 20)
       .example(
@@ -28,7 +29,7 @@ NodeSpec SwipeOverlay::spec() {
 }
 
 void SwipeOverlay::process(ProcessContext& ctx) {
-  cv::Mat out = require_mat(ctx, "image", CV_8UC3).clone();
+  cv::Mat out = writable_mat(ctx, "image", CV_8UC3);  // no copy where the graph allows it
   const double t = ctx.timestamp().media_time_s;
   if (const auto* r = ctx.get<ScreenQuad>("region")) {
     static const char* kNames[4] = {"TL", "TR", "BR", "BL"};

@@ -24,6 +24,7 @@ NodeSpec Overlay::spec() {
       .optional_input<FingerClusters>("clusters", "finger clusters")
       .optional_input<cv::Mat>("model", "8UC3 render of the 3D model, placed on the right")
       .output<cv::Mat>("image", "8UC3 overlay (with the model on the right when connected)")
+      .takes("image")
       .param(&Params::depth_max_mm, "depth_max_mm", "depth mapped to the end of the colour map", 1,
              100000)
       .parallel()
@@ -38,7 +39,7 @@ void Overlay::process(ProcessContext& ctx) {
   const cv::Mat& in = require_mat(ctx, "image");
   cv::Mat img;
   if (in.type() == CV_8UC3) {
-    img = in.clone();
+    img = writable_mat(ctx, "image");  // no copy where the graph allows it; `in` dangles after
   } else if (in.type() == CV_16UC1) {
     cv::Mat g;
     in.convertTo(g, CV_8UC1, -255.0 / p_.depth_max_mm, 255);
