@@ -138,7 +138,9 @@ void BM_Node(benchmark::State& state, Stage stage) {
         c.pose.set("points", c.points.output("points"));
         break;
       case Stage::render:
-        c.render.set("image", c.l.rect.output("image"));
+        // A copy only the render holds, as in the graph, where it is the rectified view's last
+        // reader and draws into it (writable_mat) instead of into a copy.
+        c.render.set("image", c.l.rect.output("image").get<cv::Mat>().clone());
         c.render.set("pose", c.pose.output("pose"));
         c.render.set("features", c.l.features.output("features"));
         break;
@@ -169,13 +171,31 @@ void BM_Node(benchmark::State& state, Stage stage) {
     }
   }
 }
-BENCHMARK_CAPTURE(BM_Node, stereo_rectify, Stage::rectify)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Node, skin_mask, Stage::skin)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Node, hand_contour, Stage::contour)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Node, hand_features, Stage::features)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Node, stereo_triangulate, Stage::triangulate)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Node, hand_pose, Stage::pose)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Node, ar_render, Stage::render)->Unit(benchmark::kMicrosecond);
+// A fixed count: the untimed chain before the node costs ~3 ms an iteration, and for the
+// microsecond nodes (hand_pose) the library's own choice (0.5 s of timed work) meant 250,000
+// iterations, a quarter of an hour.
+constexpr int kNodeIterations = 1000;
+BENCHMARK_CAPTURE(BM_Node, stereo_rectify, Stage::rectify)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kNodeIterations);
+BENCHMARK_CAPTURE(BM_Node, skin_mask, Stage::skin)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kNodeIterations);
+BENCHMARK_CAPTURE(BM_Node, hand_contour, Stage::contour)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kNodeIterations);
+BENCHMARK_CAPTURE(BM_Node, hand_features, Stage::features)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kNodeIterations);
+BENCHMARK_CAPTURE(BM_Node, stereo_triangulate, Stage::triangulate)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kNodeIterations);
+BENCHMARK_CAPTURE(BM_Node, hand_pose, Stage::pose)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kNodeIterations);
+BENCHMARK_CAPTURE(BM_Node, ar_render, Stage::render)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kNodeIterations);
 
 // Baselines beside the two hot spots, on the same frames: the rectification as cv::remap (fixed-
 // point maps, INTER_LINEAR) against stereo_rectify's BilinearRemap (the same pixels), and the palm
