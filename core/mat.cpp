@@ -4,8 +4,8 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <optional>
 #include <opencv2/core/utility.hpp>
+#include <optional>
 
 void nlohmann::adl_serializer<cv::Mat>::to_json(json& j, const cv::Mat& m) {
   j = {{"rows", m.rows}, {"cols", m.cols}, {"type", cv::typeToString(m.type())}};

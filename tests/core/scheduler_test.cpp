@@ -455,7 +455,8 @@ scheduler: { threads: 2, max_in_flight: 4 }
 nodes:
   - { id: src, type: test_source, params: { frames: 200, width: 16, height: 8, pattern: black } }
   - { id: stamp, type: test_stamp, inputs: { image: src.image } }
-  - { id: probe, type: test_pixel_probe, inputs: { image: )") + probe_input + R"( },
+  - { id: probe, type: test_pixel_probe, inputs: { image: )") +
+                                         probe_input + R"( },
       params: { work_us: 50 } }
   - { id: check, type: test_pixel_probe, inputs: { image: stamp.image } }
 )");

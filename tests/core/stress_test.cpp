@@ -101,5 +101,70 @@ TEST(Stress, TwoHundredRandomGraphsDeliverEveryFrame) {
   }
 }
 
+// Random DAGs of image pass-throughs, probes and stamps that take their input where the graph
+// lets them (ProcessContext::take): a stamp writes pixel (0, 0) of the image it gets, and no probe
+// may ever see that write, whatever the topology, thread count or frames in flight. The probes
+// and stamps are ordered after random earlier probes (so some stamps are their image's last
+// reader and take it, others copy).
+TEST(Stress, TakenInputsAreNeverSeenByAnotherReader) {
+  std::mt19937 rng(20261221);
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  int taken = 0, copied = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int frames = pick(20, 60);
+    std::ostringstream y;
+    y << "graph: take\nscheduler: { threads: " << pick(1, 2) << ", max_in_flight: " << pick(1, 6)
+      << " }\nnodes:\n"
+      << "  - { id: src, type: test_source, params: { frames: " << frames
+      << ", width: 4, height: 4, pattern: black } }\n";
+    std::vector<std::string> images{"src.image"}, tokens;
+    std::vector<std::string> probes, stamps;
+    const char* pass[] = {"identity", "test_random_delay"};
+    const int inner = pick(2, 10);
+    for (int i = 0; i < inner; ++i) {
+      const std::string id = "n" + std::to_string(i);
+      const std::string image = images[pick(0, static_cast<int>(images.size()) - 1)];
+      const int kind = pick(0, 2);
+      if (kind == 0) {  // a pass-through (shares the packet: a take of its output must copy)
+        y << "  - { id: " << id << ", type: " << pass[pick(0, 1)] << ", inputs: { in: " << image
+          << " } }\n";
+        images.push_back(id + ".out");
+        continue;
+      }
+      const bool ordered = !tokens.empty() && pick(0, 1);
+      const std::string after = ordered ? tokens[pick(0, static_cast<int>(tokens.size()) - 1)] : "";
+      if (kind == 1) {
+        y << "  - { id: " << id << ", type: test_pixel_probe, inputs: { image: " << image
+          << (ordered ? ", also: " + after : "") << " }, params: { work_us: " << pick(0, 50)
+          << " } }\n";
+        probes.push_back(id);
+        tokens.push_back(id + ".done");
+      } else {
+        y << "  - { id: " << id << ", type: test_stamp, inputs: { image: " << image
+          << (ordered ? ", after: " + after : "") << " } }\n";
+        stamps.push_back(id);
+      }
+    }
+    const std::string yaml = y.str();
+    SCOPED_TRACE("trial " + std::to_string(trial) + "\n" + yaml);
+    if (stamps.empty() && probes.empty()) continue;
+    const ValidGraph g = graph_from_yaml(yaml);
+    Scheduler s(g, {});
+    const RunReport r = with_timeout([&] { return s.run(); }, 30);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    for (const auto& id : probes) {
+      EXPECT_EQ(node_as<PixelProbe>(s, id).seen.load(), frames) << id;
+      EXPECT_EQ(node_as<PixelProbe>(s, id).altered.load(), 0) << id;
+    }
+    for (const auto& id : stamps) {
+      const int t = node_as<Stamp>(s, id).taken.load();
+      taken += t;
+      copied += frames - t;
+    }
+  }
+  EXPECT_GT(taken, 0);  // both ways were exercised
+  EXPECT_GT(copied, 0);
+}
+
 }  // namespace
 }  // namespace hf::test
