@@ -44,8 +44,9 @@ std::string catalogue_text(const std::vector<const NodeSpec*>& specs, bool detai
     o << "\nInputs:\n";
     if (s->inputs.empty()) o << "  (none: a source)\n";
     for (const auto& p : s->inputs)
-      o << "  " << p.name << " : " << p.type << (p.optional ? " (optional)" : "") << "  " << p.doc
-        << "\n";
+      o << "  " << p.name << " : " << p.type << (p.optional ? " (optional)" : "")
+        << (p.takes ? " (taken, not copied, when this node is its last reader)" : "") << "  "
+        << p.doc << "\n";
     o << "Outputs:\n";
     if (s->outputs.empty()) o << "  (none: a sink)\n";
     for (const auto& p : s->outputs)
@@ -86,8 +87,9 @@ std::string catalogue_markdown(const std::vector<const NodeSpec*>& specs) {
       if (s->flush) o << "Flushes at the end of the stream: yes\n\n";
       o << "| port | direction | type | description |\n|---|---|---|---|\n";
       for (const auto& p : s->inputs)
-        o << "| `" << p.name << "` | in" << (p.optional ? " (optional)" : "") << " | " << p.type
-          << " | " << p.doc << " |\n";
+        o << "| `" << p.name << "` | in" << (p.optional ? " (optional)" : "")
+          << (p.takes ? " (taken when last reader)" : "") << " | " << p.type << " | " << p.doc
+          << " |\n";
       for (const auto& p : s->outputs)
         o << "| `" << p.name << "` | out | " << (p.like.empty() ? p.type : "as `" + p.like + "`")
           << " | " << p.doc << " |\n";
@@ -117,8 +119,11 @@ nlohmann::json catalogue_json(const std::vector<const NodeSpec*>& specs) {
         {"example", s->example}};
     n["inputs"] = nlohmann::json::array();
     for (const auto& p : s->inputs)
-      n["inputs"].push_back(
-          {{"name", p.name}, {"type", p.type}, {"doc", p.doc}, {"optional", p.optional}});
+      n["inputs"].push_back({{"name", p.name},
+                             {"type", p.type},
+                             {"doc", p.doc},
+                             {"optional", p.optional},
+                             {"takes", p.takes}});
     n["outputs"] = nlohmann::json::array();
     for (const auto& p : s->outputs)
       n["outputs"].push_back(
