@@ -144,6 +144,8 @@ nodes:
     type: hand_pose
     inputs: { points: smooth.points }
     params: { calibration: stereo_rig.yml, cube_mm: 50, axes_mm: 100 }
+  # The render is the rectified left view's last reader (skin_left and points are its
+  # ancestors), so it draws into that image instead of a copy (core/README.md, "Taking an input").
   - id: render
     type: ar_render
     inputs: { image: rect_left.image, pose: pose.pose, features: features_left.features }
