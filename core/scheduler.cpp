@@ -180,6 +180,7 @@ struct RtNode {
   int index = 0;
   bool source = false;
   std::vector<int> input_slots;  // -1: unconnected optional input
+  std::vector<int> preds;        // the nodes it reads in the same frame (not @prev), ascending
   // Per input, whether process() may take its packet (ProcessContext::take): the spec says the
   // node takes it and grant_takes() proved it the frame's last reader. Empty: none.
   std::vector<char> owns;
@@ -360,6 +361,7 @@ void Scheduler::Impl::build_runtime() {
         rt->drop_capacity =
             rt->drop_capacity ? std::min(rt->drop_capacity, in.capacity) : in.capacity;
     }
+    rt->preds.assign(preds.begin(), preds.end());
     rt->deps += static_cast<int>(preds.size());
     for (int p : preds) nodes[p]->sink = false;
     rt->gated = rt->deps > 1 || rt->drop_capacity > 0;
@@ -386,14 +388,11 @@ void Scheduler::Impl::build_runtime() {
 // Whether anything else still shares the value is checked per frame (Packet::sole_owner).
 void Scheduler::Impl::grant_takes() {
   const int n = static_cast<int>(nodes.size());
-  std::vector<std::set<int>> preds(n);
   std::vector<std::vector<int>> readers(n_slots);  // same-frame readers of each output slot
   for (auto& rt : nodes)
     for (size_t i = 0; i < rt->cfg->inputs.size(); ++i) {
       const ValidInput& in = rt->cfg->inputs[i];
-      if (in.from_node < 0 || in.prev) continue;
-      preds[rt->index].insert(in.from_node);
-      readers[rt->input_slots[i]].push_back(rt->index);
+      if (in.from_node >= 0 && !in.prev) readers[rt->input_slots[i]].push_back(rt->index);
     }
   std::vector<char> prev_read(n_slots, 0);
   for (auto& e : prev_edges) prev_read[nodes[e->from_node]->out_base + e->from_output] = 1;
@@ -402,13 +401,13 @@ void Scheduler::Impl::grant_takes() {
     if (std::none_of(ports.begin(), ports.end(), [](const PortSpec& p) { return p.takes; }))
       continue;
     std::vector<char> ancestor(n, 0);  // same-frame ancestors of rt
-    std::vector<int> todo(preds[rt->index].begin(), preds[rt->index].end());
+    std::vector<int> todo = rt->preds;
     while (!todo.empty()) {
       const int a = todo.back();
       todo.pop_back();
       if (ancestor[a]) continue;
       ancestor[a] = 1;
-      todo.insert(todo.end(), preds[a].begin(), preds[a].end());
+      todo.insert(todo.end(), nodes[a]->preds.begin(), nodes[a]->preds.end());
     }
     rt->owns.assign(ports.size(), 0);
     for (size_t i = 0; i < ports.size(); ++i) {
@@ -432,11 +431,8 @@ void Scheduler::Impl::fuse_chains() {
   const size_t n = nodes.size();
   std::vector<int> readers(n, 0), only_pred(n, -1);
   for (auto& rt : nodes) {
-    std::set<int> preds;
-    for (const ValidInput& in : rt->cfg->inputs)
-      if (in.from_node >= 0 && !in.prev) preds.insert(in.from_node);
-    for (int p : preds) ++readers[p];
-    if (preds.size() == 1 && rt->deps == 1) only_pred[rt->index] = *preds.begin();
+    for (int p : rt->preds) ++readers[p];
+    if (rt->preds.size() == 1 && rt->deps == 1) only_pred[rt->index] = rt->preds.front();
   }
   for (auto& e : prev_edges) ++readers[e->from_node];
   auto parallel_worker = [](const RtNode& r) { return !r.source && !r.serial; };
@@ -510,11 +506,8 @@ void Scheduler::Impl::wire(flow::graph& fg) {
     }
   }
   for (auto& up : nodes) {
-    std::set<int> preds;
-    for (const ValidInput& in : up->cfg->inputs)
-      if (in.from_node >= 0 && !in.prev) preds.insert(in.from_node);
     if (up->fused_into) continue;
-    for (int p : preds) connect(*nodes[p], up->entry());
+    for (int p : up->preds) connect(*nodes[p], up->entry());
   }
   for (auto& up : prev_edges) {
     PrevEdge& e = *up;
