@@ -52,11 +52,14 @@ const cv::Mat& require_mat(const ProcessContext& ctx, std::string_view port, int
   return *m;
 }
 
+bool only_header(const cv::Mat& m) {
+  return m.u != nullptr && __atomic_load_n(&m.u->refcount, __ATOMIC_ACQUIRE) == 1;
+}
+
 cv::Mat writable_mat(ProcessContext& ctx, std::string_view port, int cv_type) {
   const cv::Mat& m = require_mat(ctx, port, cv_type);
-  // The pixels are this header's alone (u->refcount counts the headers sharing them); the packet
-  // must be too, which take() checks.
-  if (m.u != nullptr && m.u->refcount == 1)
+  // The pixels are this header's alone; the packet must be too, which take() checks.
+  if (only_header(m))
     if (std::optional<cv::Mat> own = ctx.take<cv::Mat>(port)) return std::move(*own);
   return m.clone();
 }

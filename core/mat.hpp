@@ -26,6 +26,9 @@ std::string describe_mat(const cv::Mat& m);
 // The Mat on `port`, checked: present, non-empty, and of `cv_type` (e.g. CV_8UC3; -1 = any
 // type). Throws RuntimeError: "input 'depth': expected a 16UC1 image, got 640x480 8UC3".
 const cv::Mat& require_mat(const ProcessContext& ctx, std::string_view port, int cv_type = -1);
+// True when `m` is the only header on its pixels (cv::Mat's reference count is 1; false for
+// pixels it does not own). Another thread may drop a reference at any time: read atomically.
+bool only_header(const cv::Mat& m);
 // The Mat on `port` (checked as require_mat does) as an image this node may write: the input's
 // own Mat when it may be taken (ProcessContext::take: the spec marks the port `.takes()`, this
 // node is the frame's last reader) and no other Mat shares its pixels; else a deep copy. So a

@@ -4,6 +4,8 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
+#include "core/mat.hpp"
+
 namespace hf {
 
 namespace {
@@ -55,10 +57,6 @@ void clear_left_behind(cv::Mat& m, const cv::Rect& old, const cv::Rect& now) {
   }
 }
 
-bool held_elsewhere(const cv::Mat& m) {
-  return !m.u || __atomic_load_n(&m.u->refcount, __ATOMIC_ACQUIRE) != 1;
-}
-
 }  // namespace
 
 cv::Mat WindowBuffers::get(cv::Size size, int type, const cv::Rect& window) {
@@ -68,7 +66,7 @@ cv::Mat WindowBuffers::get(cv::Size size, int type, const cv::Rect& window) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     for (Buffer& b : buffers_)
-      if (b.mat.size() == size && b.mat.type() == type && !held_elsewhere(b.mat)) {
+      if (b.mat.size() == size && b.mat.type() == type && only_header(b.mat)) {
         out = b.mat;  // now held twice: no other get() takes it
         old = b.window;
         b.window = window;
