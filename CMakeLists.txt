@@ -30,7 +30,7 @@ if(HANDFLOW_SANITIZE)
   add_link_options(-fsanitize=${HANDFLOW_SANITIZE})
 endif()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui calib3d features2d photo video)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui calib3d features2d photo video ximgproc)
 find_package(TBB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)

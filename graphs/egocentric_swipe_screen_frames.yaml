@@ -1,48 +1,36 @@
 graph: egocentric_swipe_screen_frames
 description: >
-  The screen-corner chain of graphs/egocentric_swipe.yaml on the 8 real ESP32 frames of a laptop
-  screen (../shared/data/esp32-cam/screen-frames/): writes the detected corners (corners.jsonl,
-  one line per frame in file-name order; value null = no plausible screen) and an overlay PNG per
-  frame. Still images: the per-frame refined corners, no smoothing over frames.
+  The screen region of the egocentric system on still frames (default: the 8 real ESP32 frames of
+  a laptop in ../shared/data/esp32-cam/screen-frames/; any glob with --set camera.uri=...):
+  line segments (FastLineDetector on a 4x downscaled copy) -> candidate quadrilaterals of two
+  near-horizontal and two near-vertical lines -> each moved onto the lit picture's edge and
+  checked on grey-level profiles along every side and at every corner (nodes/screen/display_quad.hpp).
+  Writes corners.jsonl (one line per image in file-name order; value.corners = [tl, tr, br, bl],
+  value null = no convincing screen) and an overlay PNG per image. `handflow eval` scores it
+  against tests/data/screen_frames_labels.json. The seed's own chain (Canny, Hough, intersections,
+  Harris) is graphs/egocentric_swipe_screen_frames.seed_chain.yaml.
 scheduler: { threads: 1, max_in_flight: 1 }
 nodes:
   - id: camera
     type: video_source
     params: { uri: "${HANDFLOW_DATA:-../shared/data}/esp32-cam/screen-frames/*.jpg" }
-  - id: edges
-    type: canny_edges
+  - id: grey
+    type: to_grey
     inputs: { image: camera.image }
-    params: { blur_ksize: 5, low: 50, high: 150 }
-  - id: hough
-    type: hough_lines
-    inputs: { edges: edges.edges }
-    params: { rho: 1, theta_deg: 1, threshold: 80, min_length_frac: 0.15, max_gap: 25 }
-  - id: oriented
-    type: line_filter
-    inputs: { lines: hough.lines }
-    params: { max_angle_deg: 10, min_length_frac: 0.1 }
-  - id: extended
-    type: line_extend
-    inputs: { lines: oriented.lines }
-    params: { merge_px: 4 }
-  - id: crossings
-    type: line_intersections
-    inputs: { lines: extended.lines }
-  - id: corners
-    type: screen_corners
-    inputs: { points: crossings.points, image: camera.image, edges: edges.edges }
-    params: { select: support, min_support: 0.7, max_lines: 100 }
-  - id: refined
-    type: harris_refine
-    inputs: { image: camera.image, quad: corners.quad }
-    params: { window_px: 4 }
+  - id: segments
+    type: line_segments
+    inputs: { image: grey.image }
+    params: { scale: 4 }
+  - id: screen
+    type: display_quad
+    inputs: { lines: segments.lines, image: grey.image }
   - id: log
     type: jsonl_writer
-    inputs: { in: refined.quad }
+    inputs: { in: screen.quad }
     params: { path: corners.jsonl }
   - id: overlay
     type: swipe_overlay
-    inputs: { image: camera.image, region: refined.quad }
+    inputs: { image: camera.image, region: screen.quad }
   - id: png
     type: image_writer
     inputs: { image: overlay.image }

@@ -1,0 +1,86 @@
+// The edges of a lit display, measured on grey-level profiles across a quadrilateral's sides:
+// where each side of the lit picture area lies (refine), and how convincingly a quadrilateral
+// is a display's picture area (verify). Used by display_quad; no node of its own.
+//
+// What a display's side looks like, from outside to inside: the background, the device's outline
+// (lid, frame), a thin dark bezel, then the picture. The picture may be dark too (dark wallpaper
+// or windows reaching the edge), so a side is judged sample by sample along its length:
+//   - lit: the picture just inside is brighter than the darkest point just outside (the bezel)
+//     by `step` grey levels, or
+//   - outline: the bezel is dark and the device's outline just beyond it is brighter than the
+//     bezel by `outline_factor` x `step`;
+// and, either way, the bezel is dark for this image: at most `dark_level` (the image's 5th
+// percentile plus `dark_frac` of the way to its median, plus 4). A textured region (a picture on
+// a second monitor, a wall) has random steps but rarely a dark bezel along a straight line.
+#pragma once
+
+#include <array>
+#include <opencv2/core.hpp>
+
+namespace hf::screen {
+
+using Quad = std::array<cv::Point2f, 4>;  // TL, TR, BR, BL (image y down: clockwise)
+
+struct DisplayEdgeParams {
+  double step = 6;            // grey levels of a lit or outline step
+  double outline_factor = 3;  // an outline step is this many `step`s
+  double dark_frac = 0.5;     // the bezel's darkness: fraction of the way from p5 to the median
+  double corner_frac = 0.35;  // refine: the part of each side next to a corner that gives its line
+  double search_in_frac = 0.06;  // refine: search this fraction of the other side inwards (chins)
+  double search_out_px = 5;      // refine: and this far outwards
+};
+
+// A refined quadrilateral: the corners and each side's bow (px towards the inside at the
+// side's middle; lens distortion bends a display's sides by a few pixels).
+struct RefinedQuad {
+  Quad corners{};
+  std::array<double, 4> bow{};
+};
+
+// How well a quadrilateral's sides look like a display's, each in [0, 1].
+struct QuadEvidence {
+  std::array<double, 4> side{};    // supported fraction along each side (TL-TR, TR-BR, BR-BL, BL-TL)
+  std::array<double, 4> corner{};  // weakest supported fraction of the 9 % of a side next to a corner
+  double interior_std = 0;         // grey-level spread of the picture area (a display shows something)
+  double weakest_side() const;
+  double weakest_corner() const;
+};
+
+class DisplayEdges {
+ public:
+  // `grey`: CV_8UC1, kept by reference for the object's lifetime.
+  DisplayEdges(const cv::Mat& grey, const DisplayEdgeParams& p);
+  // Moves each side of `q` onto the lit picture's edge: per corner, the profile across each of
+  // its two sides (median over the `corner_frac` of the side next to it) gives the darkest point
+  // (the bezel) and the first step of `step` inwards from it; the half-way crossing of that
+  // step, to a fraction of a pixel, is where the side lies there, and the corner is where the
+  // two local lines cross (lens distortion bends long sides, so each corner has its own lines).
+  // False when a step is missing at some corner or the lines do not cross. The middle third of
+  // each side, measured the same way, gives its bow (0 where it shows no step).
+  bool refine(const Quad& q, RefinedQuad& out) const;
+  // Support along each side follows its bow.
+  QuadEvidence evidence(const RefinedQuad& q) const;
+  // A cheap first look before refine: on every side, at least `min_fraction` of 10 positions
+  // show a dark point within 6 px of the side with a step of `step` inwards of it. Candidates
+  // whose sides are a few pixels off the picture's edge still pass; most wrong ones do not.
+  bool worth_refining(const Quad& q, double min_fraction) const;
+  double dark_level() const { return dark_level_; }
+
+ private:
+  double sample(double x, double y) const;
+  double sample_inside(double x, double y) const;  // 0 <= x < cols - 1, 0 <= y < rows - 1
+  // Fraction of n positions t in [t0, t1] along a->b whose profile supports a display side.
+  double support(cv::Point2d a, cv::Point2d b, double bow, double t0, double t1, int n) const;
+  // The lit edge's offset (px along the inward normal of a->b) across the part [t0, t1] of the
+  // side; false when there is no step.
+  bool edge_offset(cv::Point2d a, cv::Point2d b, double t0, double t1, double inward_px,
+                   double& offset) const;
+  const cv::Mat& grey_;
+  DisplayEdgeParams p_;
+  double dark_level_ = 0;
+};
+
+// Area of a quadrilateral (shoelace), px^2.
+double quad_area(const Quad& q);
+
+}  // namespace hf::screen

@@ -1,0 +1,333 @@
+#include "nodes/screen/display_quad.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <optional>
+
+#include "core/mat.hpp"
+#include "core/registry.hpp"
+#include "nodes/screen/display_edges.hpp"
+#include "nodes/screen/screen_types.hpp"
+
+namespace hf::nodes {
+
+NodeSpec DisplayQuad::spec() {
+  return SpecBuilder<DisplayQuad>("display_quad", "screen")
+      .summary(
+          "The lit display's corners from line segments: candidate quadrilaterals moved onto "
+          "the picture's edge and checked along every side and at every corner; none when "
+          "nothing convinces.")
+      .reference("002_... (ESP32 first-person system), Sec. II-C..E: the screen region")
+      .input<LineSegments>("lines", "segments of the frame (line_segments)")
+      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 frame the segments came from")
+      .optional_input<ScreenQuad>("prior", "last frame's quad (feedback @prev): tried first")
+      .output<ScreenQuad>("quad", "TL, TR, BR, BL of the lit area; empty = no screen")
+      .param(&Params::merge_px, "merge_px",
+             "segments this close (px) to one line and within 3 degrees of it are one line", 0.5,
+             100)
+      .param(&Params::max_tilt_deg, "max_tilt_deg",
+             "largest angle of a side from horizontal or vertical (degrees)", 1, 44)
+      .param(&Params::min_coverage, "min_coverage",
+             "smallest fraction of each candidate side covered by segments", 0, 1)
+      .param(&Params::min_width_frac, "min_width_frac",
+             "narrowest display, as a fraction of the frame width", 0, 1)
+      .param(&Params::min_aspect, "min_aspect", "smallest width/height of a display", 0.1, 10)
+      .param(&Params::max_aspect, "max_aspect", "largest width/height of a display", 0.1, 10)
+      .param(&Params::max_opposite_deg, "max_opposite_deg",
+             "largest angle between opposite sides (degrees): a display seen from the front "
+             "stays nearly a parallelogram",
+             0, 90)
+      .param(&Params::candidates, "candidates", "candidates checked per frame, largest first", 1,
+             10000)
+      .param(&Params::step, "step", "grey levels of an edge step (display_edges.hpp)", 1, 255)
+      .param(&Params::dark_frac, "dark_frac",
+             "a bezel is darker than this fraction of the way from the frame's 5th percentile "
+             "to its median",
+             0, 1)
+      .param(&Params::min_side_support, "min_side_support",
+             "smallest supported fraction along every side", 0, 1)
+      .param(&Params::min_corner_support, "min_corner_support",
+             "smallest supported fraction of both sides next to every corner", 0, 1)
+      .param(&Params::min_interior_std, "min_interior_std",
+             "smallest grey-level spread of the picture area", 0, 255)
+      .parallel()
+      .example(
+          "- id: screen\n  type: display_quad\n"
+          "  inputs: { lines: segments.lines, image: camera.frame, prior: screen.quad@prev }")
+      .build();
+}
+
+namespace {
+
+using screen::Quad;
+
+cv::Point2d unit(cv::Point2d v) {
+  const double n = std::hypot(v.x, v.y);
+  return n > 0 ? v / n : cv::Point2d(0, 0);
+}
+
+// A line through segments: a point, a unit direction, and the intervals (in t along the
+// direction) its segments cover, merged.
+struct Line {
+  cv::Point2d c, d;
+  std::vector<std::pair<double, double>> cover;
+  double covered = 0;
+
+  double t(cv::Point2d p) const { return (p - c).dot(d); }
+  double distance(cv::Point2d p) const {
+    const cv::Point2d r = p - c;
+    return std::abs(r.x * d.y - r.y * d.x);
+  }
+  double coverage(cv::Point2d a, cv::Point2d b) const {
+    double ta = t(a), tb = t(b);
+    if (ta > tb) std::swap(ta, tb);
+    double on = 0;
+    for (const auto& [t0, t1] : cover) on += std::max(0.0, std::min(t1, tb) - std::max(t0, ta));
+    return on / std::max(1e-9, tb - ta);
+  }
+};
+
+std::vector<Line> merge_lines(const std::vector<cv::Vec4f>& segs, double merge_px) {
+  std::vector<const cv::Vec4f*> order;
+  for (const auto& s : segs) order.push_back(&s);
+  auto len = [](const cv::Vec4f& s) { return std::hypot(s[2] - s[0], s[3] - s[1]); };
+  std::sort(order.begin(), order.end(),
+            [&](const cv::Vec4f* a, const cv::Vec4f* b) { return len(*a) > len(*b); });
+  const double cos_max = std::cos(3 * CV_PI / 180);
+  std::vector<Line> lines;
+  for (const cv::Vec4f* s : order) {
+    const cv::Point2d p((*s)[0], (*s)[1]), q((*s)[2], (*s)[3]);
+    const cv::Point2d d = unit(q - p);
+    if (d == cv::Point2d(0, 0)) continue;
+    Line* hit = nullptr;
+    for (Line& l : lines)
+      if (std::abs(d.dot(l.d)) >= cos_max && l.distance(p) <= merge_px &&
+          l.distance(q) <= merge_px) {
+        hit = &l;
+        break;
+      }
+    if (!hit) {
+      Line l;
+      l.c = (p + q) / 2;
+      // Horizontal-ish lines point right, vertical-ish ones down.
+      l.d = std::abs(d.x) >= std::abs(d.y) ? (d.x < 0 ? -d : d) : (d.y < 0 ? -d : d);
+      lines.push_back(l);
+      hit = &lines.back();
+    }
+    double t0 = hit->t(p), t1 = hit->t(q);
+    if (t0 > t1) std::swap(t0, t1);
+    hit->cover.emplace_back(t0, t1);
+  }
+  for (Line& l : lines) {
+    std::sort(l.cover.begin(), l.cover.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& iv : l.cover)
+      if (!merged.empty() && iv.first <= merged.back().second)
+        merged.back().second = std::max(merged.back().second, iv.second);
+      else
+        merged.push_back(iv);
+    l.cover = std::move(merged);
+    l.covered = 0;
+    for (const auto& [t0, t1] : l.cover) l.covered += t1 - t0;
+  }
+  return lines;
+}
+
+std::optional<cv::Point2d> cross(const Line& a, const Line& b) {
+  const double det = a.d.x * (-b.d.y) - a.d.y * (-b.d.x);
+  if (std::abs(det) < 1e-6) return std::nullopt;
+  const cv::Point2d r = b.c - a.c;
+  return a.c + ((r.x * (-b.d.y) - r.y * (-b.d.x)) / det) * a.d;
+}
+
+struct Candidate {
+  Quad q;
+  double rank = 0;  // area weighted by closeness to the frame's centre: which ones are judged
+  double area = 0;
+};
+
+double side_len(const Quad& q, int k) {
+  return cv::norm(q[static_cast<size_t>(k)] - q[static_cast<size_t>((k + 1) % 4)]);
+}
+
+// The angle between side k and its opposite side (k + 2), degrees: 0 for a rectangle seen
+// face-on; perspective makes it grow slowly with the viewing angle.
+double opposite_angle_deg(const Quad& q, int k) {
+  const cv::Point2d a = unit(cv::Point2d(q[(k + 1) % 4] - q[k]));
+  const cv::Point2d b = unit(cv::Point2d(q[(k + 2) % 4] - q[(k + 3) % 4]));  // same direction
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180 / CV_PI;
+}
+
+}  // namespace
+
+void DisplayQuad::process(ProcessContext& ctx) {
+  const auto& in = ctx.require<LineSegments>("lines");
+  const cv::Mat& img = require_mat(ctx, "image");
+  if (img.type() != CV_8UC3 && img.type() != CV_8UC1)
+    throw RuntimeError("input 'image': expected 8UC3 or 8UC1, got " + describe_mat(img));
+  if (p_.min_aspect > p_.max_aspect)
+    throw RuntimeError("min_aspect (" + std::to_string(p_.min_aspect) + ") above max_aspect (" +
+                       std::to_string(p_.max_aspect) + ")");
+  if (in.image_size.area() && in.image_size != img.size())
+    throw RuntimeError("input 'lines' are of a " + std::to_string(in.image_size.width) + "x" +
+                       std::to_string(in.image_size.height) + " image, 'image' is " +
+                       describe_mat(img));
+  cv::Mat grey;
+  if (img.type() == CV_8UC3)
+    cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = img;
+  screen::DisplayEdgeParams ep;
+  ep.step = p_.step;
+  ep.dark_frac = p_.dark_frac;
+  const screen::DisplayEdges edges(grey, ep);
+  const double W = img.cols, H = img.rows;
+
+  // A refined quadrilateral that passes every check, and how it ranks.
+  auto judge = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank) {
+    Quad& out = refined_quad.corners;
+    if (!edges.worth_refining(q, 0.3)) return false;
+    if (!edges.refine(q, refined_quad)) return false;
+    const double reach = 0.08 * cv::norm(q[2] - q[0]);
+    for (int k = 0; k < 4; ++k)
+      if (cv::norm(out[k] - q[k]) > reach || out[k].x < 0 || out[k].y < 0 || out[k].x > W - 1 ||
+          out[k].y > H - 1)
+        return false;
+    if (!plausible_quad(out, p_.min_width_frac * W / 4)) return false;
+    const double w = (side_len(out, 0) + side_len(out, 2)) / 2;
+    const double h = (side_len(out, 1) + side_len(out, 3)) / 2;
+    if (w < p_.min_width_frac * W || w / h < p_.min_aspect || w / h > p_.max_aspect)
+      return false;
+    if (opposite_angle_deg(out, 0) > p_.max_opposite_deg ||
+        opposite_angle_deg(out, 1) > p_.max_opposite_deg)
+      return false;
+    const screen::QuadEvidence e = edges.evidence(refined_quad);
+    if (e.weakest_side() < p_.min_side_support || e.weakest_corner() < p_.min_corner_support ||
+        e.interior_std < p_.min_interior_std)
+      return false;
+    rank = screen::quad_area(out) * e.weakest_side() * e.weakest_side();
+    return true;
+  };
+  auto emit = [&](const Quad& q, double score) {
+    ScreenQuad out;
+    out.corners = q;
+    out.image_size = img.size();
+    out.score = score;
+    ctx.emit("quad", std::move(out));
+  };
+
+  if (const auto* prior = ctx.get<ScreenQuad>("prior")) {
+    screen::RefinedQuad out;
+    double rank = 0;
+    if (judge(prior->corners, out, rank)) {
+      emit(out.corners, edges.evidence(out).weakest_side());
+      return;
+    }
+  }
+
+  const std::vector<Line> lines = merge_lines(in.lines, p_.merge_px);
+  const double cos_tilt = std::cos(p_.max_tilt_deg * CV_PI / 180);
+  std::vector<const Line*> hs, vs;
+  for (const Line& l : lines) {
+    if (std::abs(l.d.x) >= cos_tilt) hs.push_back(&l);
+    if (std::abs(l.d.y) >= cos_tilt) vs.push_back(&l);
+  }
+  // The most covered lines of each orientation, then ordered by position (top to bottom, left to
+  // right) so a pair (i < j) is (top, bottom) or (left, right).
+  constexpr size_t kLinesPerOrientation = 24;
+  auto keep = [&](std::vector<const Line*>& v, bool horizontal) {
+    std::sort(v.begin(), v.end(), [](const Line* a, const Line* b) { return a->covered > b->covered; });
+    if (v.size() > kLinesPerOrientation) v.resize(kLinesPerOrientation);
+    std::sort(v.begin(), v.end(), [&](const Line* a, const Line* b) {
+      return horizontal ? a->c.y < b->c.y : a->c.x < b->c.x;
+    });
+  };
+  keep(hs, true);
+  keep(vs, false);
+
+  // Every crossing of a near-horizontal with a near-vertical line, once, and whether it lies
+  // inside the frame.
+  const double margin = 4;
+  std::vector<cv::Point2f> at(hs.size() * vs.size());
+  std::vector<uint8_t> inside(at.size(), 0);
+  for (size_t i = 0; i < hs.size(); ++i)
+    for (size_t j = 0; j < vs.size(); ++j)
+      if (const auto p = cross(*hs[i], *vs[j])) {
+        at[i * vs.size() + j] = cv::Point2f(*p);
+        inside[i * vs.size() + j] =
+            p->x >= margin && p->y >= margin && p->x <= W - 1 - margin && p->y <= H - 1 - margin;
+      }
+  // Coverage between two crossings on a line from cumulative covered lengths: cum_h[h][v] is
+  // how much of horizontal line h its segments cover up to its crossing with vertical line v.
+  auto covered_to = [](const Line& l, double t) {
+    double on = 0;
+    for (const auto& [t0, t1] : l.cover) on += std::max(0.0, std::min(t1, t) - t0);
+    return on;
+  };
+  std::vector<double> th(at.size()), ch(at.size()), tv(at.size()), cv_(at.size());
+  for (size_t i = 0; i < hs.size(); ++i)
+    for (size_t j = 0; j < vs.size(); ++j) {
+      const size_t k = i * vs.size() + j;
+      if (!inside[k]) continue;
+      th[k] = hs[i]->t(at[k]), ch[k] = covered_to(*hs[i], th[k]);
+      tv[k] = vs[j]->t(at[k]), cv_[k] = covered_to(*vs[j], tv[k]);
+    }
+  auto coverage = [&](const std::vector<double>& t, const std::vector<double>& c, size_t k0,
+                      size_t k1) {
+    return std::abs(c[k1] - c[k0]) / std::max(1e-9, std::abs(t[k1] - t[k0]));
+  };
+  std::vector<Candidate> cands;
+  const cv::Point2d centre(W / 2, H / 2);
+  const double diag = std::hypot(W, H), min_w = p_.min_width_frac * W;
+  // Pairs of lines far enough apart to bound a display: left/right at least min_w apart, top/
+  // bottom at least min_w / max_aspect (at the frame's centre).
+  std::vector<std::pair<size_t, size_t>> rows, cols;
+  for (size_t a = 0; a < hs.size(); ++a)
+    for (size_t b = a + 1; b < hs.size(); ++b)
+      if (hs[b]->c.y - hs[a]->c.y >= 0.5 * min_w / p_.max_aspect) rows.emplace_back(a, b);
+  for (size_t c = 0; c < vs.size(); ++c)
+    for (size_t d = c + 1; d < vs.size(); ++d)
+      if (vs[d]->c.x - vs[c]->c.x >= 0.5 * min_w) cols.emplace_back(c, d);
+  const size_t nv = vs.size();
+  for (const auto& [a, b] : rows)
+    for (const auto& [c, d] : cols) {
+      const size_t ktl = a * nv + c, ktr = a * nv + d, kbr = b * nv + d, kbl = b * nv + c;
+      if (!inside[ktl] || !inside[ktr] || !inside[kbr] || !inside[kbl]) continue;
+      const cv::Point2f &tl = at[ktl], &tr = at[ktr], &br = at[kbr], &bl = at[kbl];
+      // Width and height along the axes: within max_tilt_deg of them, close enough to filter.
+      const double w = 0.5 * (tr.x - tl.x + br.x - bl.x), h = 0.5 * (bl.y - tl.y + br.y - tr.y);
+      if (w < min_w || h <= 0 || w < p_.min_aspect * h || w > p_.max_aspect * h) continue;
+      if (coverage(th, ch, ktl, ktr) < p_.min_coverage ||
+          coverage(th, ch, kbl, kbr) < p_.min_coverage ||
+          coverage(tv, cv_, ktl, kbl) < p_.min_coverage ||
+          coverage(tv, cv_, ktr, kbr) < p_.min_coverage)
+        continue;
+      const Quad q{tl, tr, br, bl};
+      if (!plausible_quad(q, 8)) continue;
+      const cv::Point2d mid =
+          (cv::Point2d(tl) + cv::Point2d(tr) + cv::Point2d(br) + cv::Point2d(bl)) / 4;
+      const double area = screen::quad_area(q);
+      cands.push_back({q, area * (1 - cv::norm(mid - centre) / diag), area});
+    }
+  const size_t n = std::min(cands.size(), static_cast<size_t>(p_.candidates));
+  std::partial_sort(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(n), cands.end(),
+                    [](const Candidate& a, const Candidate& b) { return a.rank > b.rank; });
+  // Judged largest first; a refined side moves at most 8 % of the diagonal, so a candidate
+  // whose area grown by that cannot beat the best so far is not judged.
+  std::sort(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(n),
+            [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
+  std::optional<screen::RefinedQuad> best;
+  double best_rank = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (cands[i].area * 1.35 <= best_rank) break;
+    screen::RefinedQuad out;
+    double rank = 0;
+    if (judge(cands[i].q, out, rank) && rank > best_rank) best = out, best_rank = rank;
+  }
+  if (best) emit(best->corners, edges.evidence(*best).weakest_side());
+}
+
+HF_REGISTER_NODE(DisplayQuad)
+
+}  // namespace hf::nodes
