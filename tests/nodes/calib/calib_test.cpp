@@ -81,6 +81,28 @@ TEST(CalibrateStereo, OpenCvSamplesAllPairsFoundAndRmsBelowHalfPixel) {
   EXPECT_NEAR(static_cast<double>(f["rms"]), r.rms, 1e-9);
   EXPECT_EQ(static_cast<int>(f["per_pair"].size()), listed);
   EXPECT_FALSE(fs::exists(out / "calib.yml.tmp"));
+  // What each camera's views leave uncertain: 1-sigma [fx, fy, cx, cy] and one sigma per
+  // distortion coefficient, each pair's tilt in both cameras, the warnings (a list).
+  for (const char* cam : {"1", "2"}) {
+    std::vector<double> k_std, d_std;
+    cv::Mat D;
+    f[std::string("M") + cam + "_std"] >> k_std;
+    f[std::string("D") + cam + "_std"] >> d_std;
+    f[std::string("D") + cam] >> D;
+    ASSERT_EQ(k_std.size(), 4u) << cam;
+    EXPECT_EQ(d_std.size(), D.total()) << cam;
+    for (double s : k_std) EXPECT_GT(s, 0) << cam;
+  }
+  EXPECT_EQ(r.left.camera_matrix_std.size(), 4u);
+  EXPECT_EQ(r.right.camera_matrix_std.size(), 4u);
+  for (const auto& e : f["per_pair"]) {
+    const double t = e["tilt_deg"], tr = e["tilt_right_deg"];
+    EXPECT_GE(t, 0);
+    EXPECT_LT(t, 90);
+    EXPECT_NEAR(t, tr, 15);  // the two cameras look the same way
+  }
+  EXPECT_TRUE(f["warnings"].isSeq());
+  EXPECT_EQ(f["warnings"].size(), r.warnings.size());
   // OpenCV's sample board: the baseline is a few squares; rectified rows agree (P2 is a shift).
   const double tx = rig.P2.at<double>(0, 3) / rig.P2.at<double>(0, 0);
   EXPECT_LT(tx, 0);

@@ -122,6 +122,15 @@ TEST(CalibrateMono, RealEsp32ViewsUseAtLeast45WithRmsAtMost03) {
   EXPECT_LE(res.rms, 0.3);
   EXPECT_EQ(res.used + static_cast<int>(res.rejected.size()), views);
   EXPECT_TRUE(std::filesystem::exists(calib.out_dir() / "mono.yml"));
+  // These views are nearly fronto-parallel (0.2-1.4 degrees), so they do not determine the focal
+  // length: the node says so, with a sigma above 2% of fx. OpenCV 4.6's own sigma (its
+  // pseudo-inverse drops the undetermined direction) claims a tenth of a pixel.
+  const auto& cam = res.left;
+  EXPECT_GT(cam.camera_matrix_std[0], 0.02 * cam.camera_matrix(0, 0));
+  EXPECT_LT(cam.opencv_camera_matrix_std[0], 1.0);
+  ASSERT_EQ(res.warnings.size(), 2u) << ::testing::PrintToString(res.warnings);
+  EXPECT_EQ(res.warnings[0].rfind("focal length poorly constrained: fx = ", 0), 0u);
+  EXPECT_EQ(res.warnings[1].rfind("all views nearly fronto-parallel", 0), 0u);
 }
 
 }  // namespace
