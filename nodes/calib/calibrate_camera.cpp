@@ -80,11 +80,15 @@ std::vector<double> intrinsics_std(const std::vector<std::vector<cv::Point3f>>& 
     jj(cv::Rect(0, n_in, n_in, 6)).copyTo(jtj(cv::Rect(0, e0, n_in, 6)));
     jj(cv::Rect(n_in, n_in, 6, 6)).copyTo(jtj(cv::Rect(e0, e0, 6, 6)));
   }
+  std::vector<double> out(n_in, std::numeric_limits<double>::infinity());
   cv::Mat scale(n, 1, CV_64F);
-  for (int i = 0; i < n; ++i) scale.at<double>(i) = 1 / std::sqrt(jtj.at<double>(i, i));
+  for (int i = 0; i < n; ++i) {
+    const double d = jtj.at<double>(i, i);
+    if (!(d > 0)) return out;  // a parameter the reprojection does not depend on at all
+    scale.at<double>(i) = 1 / std::sqrt(d);
+  }
   const cv::Mat scaled = jtj.mul(scale * scale.t());
   cv::Mat inv;
-  std::vector<double> out(n_in, std::numeric_limits<double>::infinity());
   if (coords <= n || cv::invert(scaled, inv, cv::DECOMP_CHOLESKY) == 0) return out;
   const double sigma2 = sse / (coords - n);
   for (int i = 0; i < n_in; ++i)
