@@ -35,6 +35,8 @@ void to_json(nlohmann::json& j, const GroundTruth& g) {
     }
     j["screen_corners"] = s;
     j["bezel_corners"] = b;
+    j["screen_visible"] = g.screen_visible;
+    j["display"] = g.display;
     j["gesture"] = g.gesture;
     j["gesture_index"] = g.gesture_index;
   }
@@ -84,6 +86,9 @@ void from_json(const nlohmann::json& j, GroundTruth& g) {
       g.screen_corners[i] = get2(j.at("screen_corners").at(i));
       g.bezel_corners[i] = get2(j.at("bezel_corners").at(i));
     }
+    // Datasets rendered before display styles had only a lit laptop.
+    g.screen_visible = j.value("screen_visible", true);
+    g.display = j.value("display", std::string("laptop"));
     g.gesture = j.value("gesture", std::string("none"));
     g.gesture_index = j.value("gesture_index", -1);
   }

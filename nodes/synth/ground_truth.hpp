@@ -50,9 +50,13 @@ struct GroundTruth {
   int hand_pixels = 0;  // pixels of the hand (with forearm) in the (left) image
   bool stereo = false;
   bool egocentric = false;
-  // Egocentric: the corners of the bright display area and of the bezel's outer edge, in the order
-  // top-left, top-right, bottom-right, bottom-left, and the gesture being performed.
+  // Egocentric: the corners of the primary display's lit area and of its bezel's outer edge, in
+  // the order top-left, top-right, bottom-right, bottom-left, and the gesture being performed.
+  // `screen_visible` false: no lit display in view (display style none); the corners are then
+  // those of the switched-off or closed laptop's display area (or where it would be).
   std::array<cv::Point2d, 4> screen_corners, bezel_corners;
+  bool screen_visible = true;
+  std::string display = "laptop";  // the display style: laptop, monitor, tv, none
   std::string gesture = "none";
   int gesture_index = -1;
 };

@@ -1,11 +1,13 @@
 #include "nodes/synth/render_dataset.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "nodes/synth/desk_world.hpp"
 #include "nodes/synth/sensors.hpp"
 
 namespace hf::synth {
@@ -14,7 +16,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: handflow render-dataset SENSOR SEQUENCE DIR [--frames N] [--seed S] [--repeat R] "
-    "[--clutter C]\n  SENSOR: rgbd | stereo | egocentric\n";
+    "[--clutter C] [--display D]\n  SENSOR: rgbd | stereo | egocentric\n  D (egocentric only): "
+    "laptop | monitor | tv | random | none\n";
 
 std::string frame_name(int64_t n) {
   char buf[32];
@@ -41,6 +44,7 @@ int render_dataset(const std::vector<std::string>& args) {
   int64_t frames = 0, seed = 1;
   int repeat = 1;
   double clutter = 0.5;
+  std::string display = "laptop";
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a.rfind("--", 0) != 0) {
@@ -61,6 +65,8 @@ int render_dataset(const std::vector<std::string>& args) {
         repeat = std::stoi(v);
       else if (a == "--clutter")
         clutter = std::stod(v);
+      else if (a == "--display")
+        display = v;
       else {
         std::cerr << "render-dataset: unknown option '" << a << "'\n" << kUsage;
         return 2;
@@ -70,7 +76,9 @@ int render_dataset(const std::vector<std::string>& args) {
       return 2;
     }
   }
-  if (pos.size() != 3 || frames < 0 || repeat < 1 || clutter < 0 || clutter > 1) {
+  const auto& styles = display_styles();
+  if (pos.size() != 3 || frames < 0 || repeat < 1 || clutter < 0 || clutter > 1 ||
+      std::find(styles.begin(), styles.end(), display) == styles.end()) {
     std::cerr << kUsage;
     return 2;
   }
@@ -114,7 +122,7 @@ int render_dataset(const std::vector<std::string>& args) {
     } else {
       EgocentricConfig c;
       c.sequence = sequence, c.seed = seed, c.repeat = repeat, c.frames = frames,
-      c.clutter = clutter;
+      c.clutter = clutter, c.display = display;
       ego = std::make_unique<EgocentricSensor>(c);
       folders = {"frame", "mask"};
       fps = c.fps;

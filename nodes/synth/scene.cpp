@@ -6,11 +6,15 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "nodes/synth/scene_parts.hpp"
+
 namespace hf::synth {
 
 namespace {
-
 constexpr float kInf = std::numeric_limits<float>::infinity();
+}  // namespace
+
+namespace parts {
 
 // BGR colours inside the skin rule (wood, beige, cardboard, warm white, tan, peach, brown) and
 // outside it (greys, blues, greens, white, black, saturated colours).
@@ -120,39 +124,6 @@ cv::Mat wood_texture(cv::Size size, double clutter, Random& rng) {
   return tex;
 }
 
-cv::Mat floor_texture(cv::Size size, Random& rng) {
-  cv::Mat tex(size, CV_8UC3, cv::Scalar(90, 95, 100));
-  for (int r = 0; r < size.height; r += 40)
-    for (int c = (r / 40) % 2 * 40; c < size.width; c += 80)
-      fill(tex, cv::Rect(c, r, 40, 40), cv::Vec3f(75, 80, 86));
-  add_texture_noise(tex, rng, 0.1, 0.06);
-  return tex;
-}
-
-// A desktop: wallpaper, windows with text lines, a taskbar; bright, as a lit display is.
-cv::Mat screen_texture(cv::Size size, Random& rng) {
-  const cv::Vec3f wall =
-      pick(rng, {cv::Vec3f(230, 190, 150), cv::Vec3f(215, 225, 235), cv::Vec3f(200, 215, 180)});
-  cv::Mat tex(size, CV_8UC3);
-  for (int r = 0; r < size.height; ++r) {
-    const cv::Vec3f c = wall * static_cast<float>(1.05 - 0.12 * r / size.height);
-    tex.row(r).setTo(cv::Scalar(c[0], c[1], c[2]));
-  }
-  for (int w = 0; w < 3; ++w) {
-    const int ww = rng.integer(size.width / 4, size.width / 2);
-    const int wh = rng.integer(size.height / 4, size.height / 2);
-    const cv::Rect r(rng.integer(size.width / 20, size.width - ww - size.width / 20),
-                     rng.integer(size.height / 20, size.height - wh - size.height / 8), ww, wh);
-    fill(tex, r, {248, 248, 248});
-    fill(tex, cv::Rect(r.x, r.y, r.width, size.height / 30), {225, 215, 205});
-    for (int y = r.y + size.height / 18; y < r.y + r.height - 10; y += size.height / 40)
-      fill(tex, cv::Rect(r.x + 12, y, rng.integer(ww / 3, ww - 24), 3), {120, 120, 120});
-  }
-  fill(tex, cv::Rect(0, size.height - size.height / 22, size.width, size.height / 22),
-       {205, 198, 192});
-  return tex;
-}
-
 TexturedPlane plane(const cv::Vec3d& origin, const cv::Vec3d& e1, const cv::Vec3d& e2, double mm,
                     cv::Mat tex) {
   TexturedPlane p;
@@ -186,6 +157,21 @@ void add_static_distractors(World& w, Random& rng, int count, cv::Vec3d lo, cv::
     else
       w.objects.push_back(Primitive::box(c, axes, {s, s * 0.8, s * 0.6}, kLabelDistractor, mat));
   }
+}
+
+}  // namespace parts
+
+using namespace parts;
+
+namespace {
+
+cv::Mat floor_texture(cv::Size size, Random& rng) {
+  cv::Mat tex(size, CV_8UC3, cv::Scalar(90, 95, 100));
+  for (int r = 0; r < size.height; r += 40)
+    for (int c = (r / 40) % 2 * 40; c < size.width; c += 80)
+      fill(tex, cv::Rect(c, r, 40, 40), cv::Vec3f(75, 80, 86));
+  add_texture_noise(tex, rng, 0.1, 0.06);
+  return tex;
 }
 
 cv::Vec3f shade(const cv::Vec3f& albedo, const cv::Vec3d& n, const cv::Vec3d& to_eye,
@@ -282,66 +268,6 @@ World room_world(uint64_t seed, double clutter, bool with_user) {
   return w;
 }
 
-World desk_world(uint64_t seed, double clutter, ScreenGeometry* screen) {
-  Random rng(hash_combine(seed, 0xDE5Cull));
-  World w;
-  w.materials.push_back({});
-  w.planes.push_back(plane({-2000, -1500, 1400}, {1, 0, 0}, {0, 1, 0}, 4,
-                           wall_texture({1000, 550}, clutter, rng)));
-  w.planes.push_back(
-      plane({-1500, 330, 100}, {1, 0, 0}, {0, 0, 1}, 2, wood_texture({1500, 650}, clutter, rng)));
-  Material dark;
-  dark.bgr = {38, 36, 35};
-  dark.specular = 0.15f;
-  const uint8_t m_dark = add_material(w, dark);
-  Material base = dark;
-  base.bgr = {70, 68, 66};
-  const uint8_t m_base = add_material(w, base);
-  const double yaw = rng.uniform(-6, 6), tilt = rng.uniform(10, 20);
-  const cv::Vec3d hinge(rng.uniform(-30, 30), 321, 400);
-  const cv::Matx33d yaw_m = rotate_camera_axes(cv::Matx33d::eye(), 0, yaw, 0);
-  const double ct = std::cos(tilt * CV_PI / 180), st = std::sin(tilt * CV_PI / 180);
-  const cv::Vec3d ex = yaw_m * cv::Vec3d(1, 0, 0), ey = yaw_m * cv::Vec3d(0, ct, -st),
-                  ez = ex.cross(ey);  // into the panel
-  const cv::Matx33d axes(ex[0], ey[0], ez[0], ex[1], ey[1], ez[1], ex[2], ey[2], ez[2]);
-  w.objects.push_back(Primitive::box(hinge + yaw_m * cv::Vec3d(0, 9, -110), yaw_m, {165, 9, 110},
-                                     kLabelScene, m_base));
-  const cv::Vec3d front = hinge - ey * 107.5;  // centre of the panel's front face
-  w.objects.push_back(Primitive::box(front + ez * 3.0, axes, {165, 107.5, 3}, kLabelScene, m_dark));
-  TexturedPlane disp = plane(front - ez * 0.5 + ex * -150.0 + ey * -95.5, ex, ey, 0.25,
-                             screen_texture({1200, 752}, rng));
-  disp.emissive = true;
-  w.planes.push_back(disp);
-  if (screen) {
-    const cv::Vec3d o = disp.origin;
-    screen->display = {o, o + ex * 300.0, o + ex * 300.0 + ey * 188.0, o + ey * 188.0};
-    screen->bezel = {front - ex * 165.0 - ey * 107.5, front + ex * 165.0 - ey * 107.5,
-                     front + ex * 165.0 + ey * 107.5, front - ex * 165.0 + ey * 107.5};
-    screen->normal = -ez;
-  }
-  // Things on the desk: a mug, a book, a phone.
-  Material mug;
-  mug.bgr = pick_mixed(rng, 0.3 + 0.5 * clutter);
-  const uint8_t m_mug = add_material(w, mug);
-  const double mx = rng.uniform() < 0.5 ? rng.uniform(-420, -250) : rng.uniform(250, 420);
-  w.objects.push_back(Primitive::capsule({mx, 270, 380}, {mx, 320, 380}, 40, kLabelScene, m_mug));
-  Material book;
-  book.bgr = pick_mixed(rng, 0.3 + 0.5 * clutter);
-  const uint8_t m_book = add_material(w, book);
-  w.objects.push_back(Primitive::box(
-      {-mx * 1.1, 318, 300}, rotate_camera_axes(cv::Matx33d::eye(), 0, rng.uniform(-30, 30), 0),
-      {80, 12, 110}, kLabelScene, m_book));
-  add_static_distractors(w, rng, static_cast<int>(std::lround(4 * clutter)), {-600, 150, 450},
-                         {600, 300, 900});
-  w.light.to_light = cv::normalize(cv::Vec3d(rng.uniform(-0.4, 0.4), -0.9, -0.35));
-  w.light.tint = {static_cast<float>(rng.uniform(0.88, 1.0)), 1.0f,
-                  static_cast<float>(rng.uniform(1.0, 1.1))};
-  w.light.grad_x = rng.uniform(-0.25, 0.25);
-  w.light.grad_y = rng.uniform(-0.15, 0.25);
-  w.light.vignette = 0.35;
-  return w;
-}
-
 std::vector<Primitive> moving_distractors(uint64_t seed, int count, double t, uint8_t material,
                                           bool egocentric) {
   std::vector<Primitive> out;
@@ -386,8 +312,23 @@ Background bake_background(const World& world, const View& view, const cv::Mat& 
   for (const TexturedPlane& p : world.planes) {
     const cv::Vec3d o = view.R * p.origin + view.t, e1 = view.R * p.e1, e2 = view.R * p.e2;
     cv::Vec3d n = e1.cross(e2);
-    for (int v = 0; v < cam.height; ++v) {
-      for (int u = 0; u < cam.width; ++u) {
+    // Only the plane's projected rectangle when it lies wholly in front of the camera.
+    cv::Rect area(0, 0, cam.width, cam.height);
+    const double ext[2] = {p.texture.cols * p.mm_per_texel, p.texture.rows * p.mm_per_texel};
+    bool in_front = true;
+    double u0 = 1e18, v0 = 1e18, u1 = -1e18, v1 = -1e18;
+    for (int k = 0; k < 4 && in_front; ++k) {
+      const cv::Vec3d c = o + e1 * (k % 2 ? ext[0] : 0.0) + e2 * (k / 2 ? ext[1] : 0.0);
+      in_front = c[2] > 1;
+      const cv::Point2d q = cam.project({c[0], c[1], c[2]});
+      u0 = std::min(u0, q.x), v0 = std::min(v0, q.y), u1 = std::max(u1, q.x),
+      v1 = std::max(v1, q.y);
+    }
+    if (in_front)
+      area &= cv::Rect(cv::Point(cvFloor(u0) - 2, cvFloor(v0) - 2),
+                       cv::Point(cvCeil(u1) + 3, cvCeil(v1) + 3));
+    for (int v = area.y; v < area.y + area.height; ++v) {
+      for (int u = area.x; u < area.x + area.width; ++u) {
         const cv::Vec3d d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1);
         const double nd = n.dot(d);
         if (std::abs(nd) < 1e-9) continue;
@@ -396,11 +337,15 @@ Background bake_background(const World& world, const View& view, const cv::Mat& 
         const cv::Vec3d q = s * d - o;
         const double a = q.dot(e1) / p.mm_per_texel, b = q.dot(e2) / p.mm_per_texel;
         if (a < 0 || b < 0 || a > p.texture.cols - 1 || b > p.texture.rows - 1) continue;
-        const cv::Vec3b t = p.texture.at<cv::Vec3b>(static_cast<int>(b), static_cast<int>(a));
+        const int ta = static_cast<int>(a), tb = static_cast<int>(b);
+        if (!p.alpha.empty() && p.alpha.at<uint8_t>(tb, ta) == 0) continue;
+        const cv::Vec3b t = p.texture.at<cv::Vec3b>(tb, ta);
         cv::Vec3f c(t[0], t[1], t[2]);
         const cv::Vec3d facing = nd > 0 ? -n : n;
         if (!p.emissive)
           c = shade(c, facing, -d * (1.0 / cv::norm(d)), to_light, world.light, 0.02);
+        else  // the camera's white balance applies to what a screen emits as well
+          c = c.mul(world.light.tint);
         bg.buf.depth.at<float>(v, u) = static_cast<float>(s);
         bg.buf.label.at<uint8_t>(v, u) = p.label;
         bg.buf.normal.at<cv::Vec3f>(v, u) = cv::Vec3f(facing[0], facing[1], facing[2]);

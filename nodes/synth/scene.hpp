@@ -1,7 +1,7 @@
 // The synthetic world around the hand: textured planes and objects (a room seen by a Kinect or a
-// stereo rig, a desk with a laptop seen from the head), lighting with an illumination gradient,
-// skin and material shading, and the sensor effects applied to every frame (colour noise, motion
-// blur, the Kinect-like depth model, lens distortion).
+// stereo rig; the desk seen from the head is in desk_world.hpp), lighting with an illumination
+// gradient, skin and material shading, and the sensor effects applied to every frame (colour noise,
+// motion blur, the Kinect-like depth model, lens distortion).
 //
 // Colour realism targets the documented skin rule (77 <= Cb <= 127, 133 <= Cr <= 173): skin falls
 // mostly inside it but shading, highlights and redness push some pixels out; the background mixes
@@ -11,6 +11,7 @@
 
 #include <array>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "nodes/synth/raster.hpp"
@@ -32,6 +33,7 @@ struct TexturedPlane {
   cv::Mat texture;  // 8UC3
   uint8_t label = kLabelScene;
   bool emissive = false;  // a screen: not lit, only seen
+  cv::Mat alpha;  // 8UC1 of the texture's size, 0 = transparent (rounded corners); empty = opaque
 };
 
 struct Lighting {
@@ -40,6 +42,9 @@ struct Lighting {
   cv::Vec3f tint{1, 1, 1};  // white-balance error, BGR
   double level = 1.0;       // exposure
   double grad_x = 0, grad_y = 0, vignette = 0.25;
+  // Slow exposure drift of an auto-exposure camera: gain 1 + drift_amp * sin(2 pi t / period +
+  // phase) per frame (0 = none; the egocentric sensor applies it).
+  double drift_amp = 0, drift_period_s = 8, drift_phase = 0;
 };
 
 struct World {
@@ -49,11 +54,17 @@ struct World {
   Lighting light;
 };
 
-// The display and bezel of the egocentric laptop (world frame), in the order top-left, top-right,
-// bottom-right, bottom-left, and the gesture plane over the display.
+// The primary display of the egocentric world (world frame): its lit area and the bezel's outer
+// edge, in the order top-left, top-right, bottom-right, bottom-left.
 struct ScreenGeometry {
   std::array<cv::Vec3d, 4> display, bezel;
-  cv::Vec3d normal;  // towards the viewer
+  cv::Vec3d normal;              // towards the viewer
+  bool visible = true;           // false: no lit display (display: none); `display` is then unlit
+  std::string style = "laptop";  // laptop, monitor, tv, none
+  // Where the hand points: `display` itself within arm's reach, else the display scaled about the
+  // camera to arm's length (monitor, tv), or the empty place of the laptop (none).
+  std::array<cv::Vec3d, 4> pointing;
+  double pitch_deg = 28;  // the head's downward pitch that centres the display
 };
 
 // A camera placed in the world: X_view = R * X_world + t.
@@ -64,7 +75,6 @@ struct View {
 };
 
 World room_world(uint64_t seed, double clutter, bool with_user);
-World desk_world(uint64_t seed, double clutter, ScreenGeometry* screen);
 
 // Skin-coloured objects smaller than the hand moving through the room, at time `t_s`.
 std::vector<Primitive> moving_distractors(uint64_t seed, int count, double t_s, uint8_t material,

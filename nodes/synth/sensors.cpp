@@ -7,6 +7,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "nodes/synth/desk_world.hpp"
+
 namespace hf::synth {
 
 namespace {
@@ -423,7 +425,7 @@ struct EgocentricSensor::Impl {
   cv::Mat D;
   cv::Size size{800, 600};
   Camera canvas, bake;
-  cv::Matx33d R0;
+  cv::Matx33d R0, hand_base;
   std::unique_ptr<ViewRenderer> view;         // bakes the background on the larger canvas
   std::unique_ptr<ViewRenderer> canvas_view;  // draws the hand over the warped background
   cv::Mat map_x, map_y;
@@ -438,7 +440,7 @@ struct EgocentricSensor::Impl {
         seq(sequence_options(c.sequence, c.seed, c.repeat, c.frames, c.fps, c.hand_scale,
                              c.skin_tone)) {
     D = (cv::Mat_<double>(1, 5) << -0.08, 0.012, 0, 0, 0) * c.distortion;
-    world = desk_world(static_cast<uint64_t>(c.seed), c.clutter, &screen);
+    world = desk_world({static_cast<uint64_t>(c.seed), c.clutter, c.display, c.wallpaper}, &screen);
     Material m;
     m.bgr = skin_albedo(0.35);
     m.skin = true;
@@ -447,7 +449,10 @@ struct EgocentricSensor::Impl {
     canvas = Camera{K(0, 0), K(1, 1), K(0, 2), K(1, 2), size.width, size.height}.with_margin(
         distortion_margin(K, D, size));
     bake = canvas.with_margin(kHeadMargin);
-    R0 = rotate_camera_axes(cv::Matx33d::eye(), 28, 0, 0);
+    R0 = rotate_camera_axes(cv::Matx33d::eye(), screen.pitch_deg, 0, 0);
+    // The hand keeps the orientation it has to the camera at the laptop's 28 degree pitch.
+    hand_base = R0.t() * rotate_camera_axes(cv::Matx33d::eye(), 28, 0, 0) *
+                rotate_camera_axes(back_facing_camera(), -40, -12, -10);
     View v;
     v.cam = bake;
     v.R = R0;
@@ -472,8 +477,7 @@ struct EgocentricSensor::Impl {
 
   HandPose pose_of(const HandFrame& f) const {
     if (!f.use_pointer) return f.pose;
-    return pointer_pose(model, f, screen.display, screen.normal,
-                        rotate_camera_axes(back_facing_camera(), -40, -12, -10));
+    return pointer_pose(model, f, screen.pointing, screen.normal, hand_base);
   }
 };
 
@@ -530,6 +534,11 @@ SensorFrame EgocentricSensor::render(int64_t n) const {
   cv::Mat label;
   cv::remap(img, out.color, s.map_x, s.map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   cv::remap(buf.label, label, s.map_x, s.map_y, cv::INTER_NEAREST, cv::BORDER_CONSTANT);
+  const Lighting& L = s.world.light;
+  if (L.drift_amp > 0)
+    out.color.convertTo(
+        out.color, -1,
+        1 + L.drift_amp * std::sin(2 * CV_PI * t / L.drift_period_s + L.drift_phase));
   s.view->finish(out.color, frame_key(s.cfg.seed, n, 20));
   out.mask = hand_mask(label);
   std::array<int, kFingers> pixels;
@@ -542,6 +551,8 @@ SensorFrame EgocentricSensor::render(int64_t n) const {
   g.sensor = "egocentric";
   g.sequence = s.cfg.sequence;
   g.egocentric = true;
+  g.screen_visible = s.screen.visible;
+  g.display = s.screen.style;
   auto proj = [&](const cv::Vec3d& w) {
     const cv::Vec3d q = v.R * w;
     return project_distorted(s.K, s.D, {q[0], q[1], q[2]});

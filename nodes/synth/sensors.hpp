@@ -64,6 +64,8 @@ struct EgocentricConfig {
   double motion_blur = 0.5;
   double distortion = 1.0;
   double head_motion = 1.0;
+  std::string display = "laptop";  // laptop, monitor, tv, random, none (desk_world.hpp)
+  std::string wallpaper = "random";
 };
 
 struct SensorFrame {

@@ -10,7 +10,8 @@ namespace {
 
 HF_REGISTER_COMMAND(
     "render-dataset",
-    "render-dataset SENSOR SEQUENCE DIR [--frames N] [--seed S] [--repeat R] [--clutter C]",
+    "render-dataset SENSOR SEQUENCE DIR [--frames N] [--seed S] [--repeat R] [--clutter C] "
+    "[--display D]",
     "write a synthetic sequence as PNG frames (16-bit depth) plus one ground-truth JSON line per "
     "frame",
     render_dataset)
