@@ -10,6 +10,7 @@
 
 #include "core/data.hpp"
 #include "core/error.hpp"
+#include "core/graph_config.hpp"
 #include "core/mat.hpp"
 #include "nodes/eval/evaluator.hpp"
 #include "nodes/gesture/gesture_types.hpp"
@@ -96,7 +97,7 @@ void add_errors(const Collected& c, std::vector<double>& corner_err, std::vector
     const auto* t = get<synth::GroundTruth>(f, "camera.truth");
     if (!t) continue;
     const auto* r = get<ScreenQuad>(f, "roi.region");
-    if (r) {
+    if (r && t->screen_visible) {
       ++region_frames;
       for (int i = 0; i < 4; ++i)
         corner_err.push_back(cv::norm(cv::Point2d(r->corners[i]) - t->screen_corners[i]));
@@ -104,14 +105,78 @@ void add_errors(const Collected& c, std::vector<double>& corner_err, std::vector
     const cv::Point2d truth_tip = t->fingers[1].joints2d[3];
     ScreenQuad truth_quad;
     for (int i = 0; i < 4; ++i) truth_quad.corners[i] = cv::Point2f(t->screen_corners[i]);
-    const bool tip_expected =
-        t->hand_present && t->fingers[1].visible && truth_quad.contains(cv::Point2f(truth_tip));
+    const bool tip_expected = t->screen_visible && t->hand_present && t->fingers[1].visible &&
+                              truth_quad.contains(cv::Point2f(truth_tip));
     tip_truth_frames += tip_expected;
     const auto* tip = get<Fingertip>(f, "tip.tip");
     if (tip && tip_expected) {
       ++tip_frames;
       tip_err.push_back(cv::norm(cv::Point2d(tip->point) - truth_tip));
     }
+  }
+}
+
+// The screen chain per display style of the synthetic world (synthetic_egocentric's `display`):
+// short hover runs over a few seeds each. A region is wrong when a corner lies more than
+// kWrongQuadPx from the truth (corners matched TL, TR, BR, BL); with `none` every frame with a
+// region or a refined quad is a false one.
+void evaluate_display_styles(const EvalOptions& opts, Metrics& m, std::ostream* log) {
+  constexpr double kWrongQuadPx = 15;
+  const int seeds = opts.quick ? 2 : 4;
+  const std::string frames = std::string("camera.frames=") + (opts.quick ? "40" : "90");
+  std::vector<std::string> ports = {"camera.truth", "roi.region"};
+  bool has_refined = false;
+  for (const auto& n : load_graph_file(opts.graph.graph).nodes) has_refined |= n.id == "refined";
+  if (has_refined) ports.push_back("refined.quad");
+  for (const std::string style : {"laptop", "monitor", "tv", "none"}) {
+    std::vector<double> err;
+    int frames_total = 0, visible = 0, regions = 0, wrong = 0, any_quad = 0;
+    for (int k = 0; k < seeds; ++k) {
+      const Collected c =
+          run_collect(opts,
+                      {"camera.sequence=hover", "camera.display=" + style,
+                       "camera.seed=" + std::to_string(101 + k), "camera.repeat=1", frames},
+                      ports);
+      for (const auto& f : c) {
+        const auto* t = get<synth::GroundTruth>(f, "camera.truth");
+        if (!t) continue;
+        ++frames_total;
+        const auto* r = get<ScreenQuad>(f, "roi.region");
+        any_quad += r || get<ScreenQuad>(f, "refined.quad");
+        if (!t->screen_visible) continue;
+        ++visible;
+        if (!r) continue;
+        ++regions;
+        double worst = 0;
+        for (int i = 0; i < 4; ++i) {
+          err.push_back(cv::norm(cv::Point2d(r->corners[i]) - t->screen_corners[i]));
+          worst = std::max(worst, err.back());
+        }
+        wrong += worst > kWrongQuadPx;
+      }
+    }
+    const std::string runs = std::to_string(seeds) + " hover runs";
+    if (log)
+      *log << "egocentric: display " << style << ": " << frames_total << " frames, " << regions
+           << " with a region, " << wrong << " wrong, " << any_quad << " with any quad\n";
+    if (style == "none") {
+      m["screen_false_quad_rate.no_screen"] = {
+          frames_total ? static_cast<double>(any_quad) / frames_total : std::nan(""), "== 0",
+          std::to_string(any_quad) + " of " + std::to_string(frames_total) +
+              " frames without a lit display with a region or quad (" + runs + ")"};
+      continue;
+    }
+    m["screen_corner_error_px." + style] = {median(err), "<= 3",
+                                            std::to_string(regions) + " of " +
+                                                std::to_string(visible) +
+                                                " frames with a region (" + runs + ")"};
+    m["screen_detection_rate." + style] = {
+        visible ? static_cast<double>(regions) / visible : std::nan(""), "",
+        "frames with a region / frames with the screen in view"};
+    m["screen_wrong_quad_rate." + style] = {
+        visible ? static_cast<double>(wrong) / visible : std::nan(""), "",
+        std::to_string(wrong) + " of " + std::to_string(visible) +
+            " frames with a corner more than 15 px from the truth"};
   }
 }
 
@@ -303,6 +368,7 @@ Metrics egocentric_evaluate(const EvalOptions& opts) {
          << " only; the real-data graphs (" << real << ", " << video_graph_path(real)
          << ") run as written: edit those files to change them\n";
   }
+  evaluate_display_styles(opts, m, log);
   evaluate_ti1k(opts, m, log);
   if (!opts.quick) evaluate_egogestar(opts, m, log);
   return m;
@@ -312,7 +378,8 @@ Metrics egocentric_evaluate(const EvalOptions& opts) {
 
 HF_REGISTER_EVALUATOR("egocentric_swipe",
                       "ESP32 first-person system: swipe accuracy and false alarms, screen corner "
-                      "and fingertip error (synthetic); TI1K fingertips, EgoGestAR swipes (real)",
+                      "and fingertip error, screens per display style and false screens "
+                      "(synthetic); TI1K fingertips, EgoGestAR swipes (real)",
                       egocentric_evaluate)
 
 }  // namespace hf::eval
