@@ -1,48 +1,35 @@
 graph: egocentric_swipe
 description: >
-  The egocentric (ESP32 first-person view) system of 002_...: the screen region by Canny, Hough,
-  orientation/length filter, extension, intersections, corner selection and Harris refinement,
-  smoothed over frames; the screen pose by PnP; the index fingertip inside the region (skin mask,
+  The egocentric (ESP32 first-person view) system of 002_...: the screen region (line segments,
+  candidate quadrilaterals checked on the lit picture's edges; the seed's Canny/Hough/Harris chain
+  is egocentric_swipe.seed_chain.yaml), smoothed over frames; the screen pose by PnP; the index fingertip inside the region (skin mask,
   contour, hull, One-Euro smoothing); swipe commands left/right/up/down as JSONL and an overlay.
   Runs on synthetic_egocentric by default; `handflow eval` scores it (nodes/eval/egocentric_eval.cpp).
 scheduler: { threads: 0, max_in_flight: 4 }
 nodes:
+  # Bright display content: on the dark wallpapers most real and synthetic displays show, the
+  # fingertip stage's skin mask fails even with the true screen (84 px median on the quick
+  # evaluation) and the screen chain finds the lit area less often; `handflow eval` reports those
+  # runs as *.dark_wallpaper beside these.
   - id: camera
     type: synthetic_egocentric
-    params: { sequence: gestures, repeat: 2, seed: 1 }
-  # Screen region (Sec. II-C..E). Both Canny and Hough work only in the last region's box grown
-  # by 25 % per side (the whole frame when there is none), and only the edges within 0.1 of the
-  # region's smaller side from its sides vote (band_frac): the screen moves little between
-  # frames, and the desk's texture and the screen's content were most of the votes. Screen chain
-  # (node medians, one thread, the same run): 6.3-6.7 ms with neither, 5.1-5.2 with the Canny box,
-  # 4.0 with the band as well; corner error 2.6372 -> 2.6538 px.
-  - id: edges
-    type: canny_edges
-    inputs: { image: camera.frame, region: roi.region@prev }
-    params: { blur_ksize: 5, low: 50, high: 150, search_margin_frac: 0.25 }
-  - id: hough
-    type: hough_lines
-    inputs: { edges: edges.edges, region: roi.region@prev }
-    params: { rho: 1, theta_deg: 1, threshold: 80, min_length_frac: 0.15, max_gap: 25,
-              search_margin_frac: 0.25, band_frac: 0.1 }
-  - id: oriented
-    type: line_filter
-    inputs: { lines: hough.lines }
-    params: { max_angle_deg: 10, min_length_frac: 0.1 }
-  - id: extended
-    type: line_extend
-    inputs: { lines: oriented.lines }
-  - id: crossings
-    type: line_intersections
-    inputs: { lines: extended.lines }
-  - id: corners
-    type: screen_corners
-    inputs: { points: crossings.points, image: camera.frame }
-    params: { select: contrast, min_contrast: 25 }
+    params: { sequence: gestures, repeat: 2, seed: 1, wallpaper: bright }
+  # Screen region (Sec. II-C..E), as on real frames: line segments (FastLineDetector on a 4x
+  # downscaled copy, only around the last screen when there is one), candidate quadrilaterals of
+  # two near-horizontal and two near-vertical lines, each moved onto the lit picture's edge and
+  # checked along every side and at every corner; the last frame's quad is tried first
+  # (nodes/screen/display_quad.hpp). The seed's chain (Canny, Hough, intersections, Harris) is
+  # graphs/egocentric_swipe.seed_chain.yaml.
+  - id: grey
+    type: to_grey
+    inputs: { image: camera.frame }
+  - id: segments
+    type: line_segments
+    inputs: { image: grey.image, region: roi.region@prev }
+    params: { scale: 4 }
   - id: refined
-    type: harris_refine
-    inputs: { image: camera.frame, quad: corners.quad }
-    params: { window_px: 4, block_size: 2, ksize: 3, k: 0.04 }
+    type: display_quad
+    inputs: { lines: segments.lines, image: grey.image, prior: roi.region@prev }
   - id: pose
     type: screen_pose
     inputs: { quad: refined.quad }
@@ -65,15 +52,25 @@ nodes:
   - id: tip_raw
     type: pointing_fingertip
     inputs: { contour: hand.contour, region: roi.region }
+  # As in egocentric_swipe_real_video.yaml: tip_tracker follows the last good tip (Lucas-Kanade)
+  # through frames where the detection is missing or jumps to another part of the hand (a
+  # detection 40 px off the track has to come 3 times in a row to restart it); with the harder
+  # displays a two-frame jump towards the screen's top edge made a stray swipe in the wander run.
+  - id: tracked
+    type: tip_tracker
+    inputs: { image: camera.frame, tip: tip_raw.tip }
+    params: { gate_px: 40, max_coast: 20, confirm: 3 }
   - id: tip
     type: one_euro_filter
-    inputs: { tip: tip_raw.tip }
+    inputs: { tip: tracked.tip }
     params: { min_cutoff: 1.5, beta: 0.02 }
   # Swipes (Sec. III-D)
+  # max_step 0.25 as in egocentric_swipe_real_video.yaml: a finger does not cross a quarter of the
+  # screen in one frame, a fingertip detection jumping to another part of the hand does.
   - id: swipe
     type: swipe_detector
     inputs: { tip: tip.tip, region: roi.region }
-    params: { window_s: 0.3, min_displacement: 0.25, refractory_s: 0.4 }
+    params: { window_s: 0.3, min_displacement: 0.25, refractory_s: 0.4, max_step: 0.25 }
   - id: events
     type: jsonl_writer
     inputs: { in: swipe.event }

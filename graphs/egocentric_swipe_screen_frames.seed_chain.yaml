@@ -1,6 +1,8 @@
 graph: egocentric_swipe_screen_frames_seed_chain
 description: >
-  The screen-corner chain of graphs/egocentric_swipe.yaml on the 8 real ESP32 frames of a laptop
+  The seed's screen-corner chain (002_..., Sec. II-C..E: Canny, Hough, orientation and length
+  filter, extension, intersections, corner selection, Harris), as graphs/egocentric_swipe.yaml had
+  it before display_quad, on the 8 real ESP32 frames of a laptop
   screen (../shared/data/esp32-cam/screen-frames/): writes the detected corners (corners.jsonl,
   one line per frame in file-name order; value null = no plausible screen) and an overlay PNG per
   frame. Still images: the per-frame refined corners, no smoothing over frames.
@@ -32,17 +34,17 @@ nodes:
     type: screen_corners
     inputs: { points: crossings.points, image: camera.image, edges: edges.edges }
     params: { select: support, min_support: 0.7, max_lines: 100 }
-  - id: refined
+  - id: screen
     type: harris_refine
     inputs: { image: camera.image, quad: corners.quad }
     params: { window_px: 4 }
   - id: log
     type: jsonl_writer
-    inputs: { in: refined.quad }
+    inputs: { in: screen.quad }
     params: { path: corners.jsonl }
   - id: overlay
     type: swipe_overlay
-    inputs: { image: camera.image, region: refined.quad }
+    inputs: { image: camera.image, region: screen.quad }
   - id: png
     type: image_writer
     inputs: { image: overlay.image }

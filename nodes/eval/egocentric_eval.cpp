@@ -132,11 +132,11 @@ void evaluate_display_styles(const EvalOptions& opts, Metrics& m, std::ostream* 
     std::vector<double> err;
     int frames_total = 0, visible = 0, regions = 0, wrong = 0, any_quad = 0;
     for (int k = 0; k < seeds; ++k) {
-      const Collected c =
-          run_collect(opts,
-                      {"camera.sequence=hover", "camera.display=" + style,
-                       "camera.seed=" + std::to_string(101 + k), "camera.repeat=1", frames},
-                      ports);
+      const Collected c = run_collect(
+          opts,
+          {"camera.sequence=hover", "camera.display=" + style, "camera.wallpaper=random",
+           "camera.seed=" + std::to_string(101 + k), "camera.repeat=1", frames},
+          ports);
       for (const auto& f : c) {
         const auto* t = get<synth::GroundTruth>(f, "camera.truth");
         if (!t) continue;
@@ -315,7 +315,12 @@ void evaluate_egogestar(const EvalOptions& opts, Metrics& m, std::ostream* log) 
   }
 }
 
-Metrics egocentric_evaluate(const EvalOptions& opts) {
+// What a variant of the graph is evaluated on: everything (the documented graph), the synthetic
+// world only (a variant without real-data graphs of its own, e.g. the seed's screen chain), or
+// the fingertip and swipe metrics only (the screen region taken from the synthetic truth).
+enum class Scope { all, synthetic, true_screen };
+
+Metrics evaluate_egocentric(const EvalOptions& opts, Scope scope) {
   Metrics m;
   std::ostream* log = opts.log;
   const std::string reps = "camera.repeat=" + std::string(opts.quick ? "2" : "6");
@@ -362,16 +367,58 @@ Metrics egocentric_evaluate(const EvalOptions& opts) {
                                         " frames with the true tip inside the screen"};
   m["fingertip_detection_rate"] = {tip_truth ? static_cast<double>(tip_frames) / tip_truth : 0.0,
                                    "", "frames with the true tip inside the screen"};
-  if (log && (!opts.graph.sets.empty() || !opts.graph.swaps.empty())) {
+  {
+    // The same swipes on dark display content (the graph's camera may show bright content).
+    SwipeScore dark;
+    std::vector<double> dark_corner, dark_tip;
+    int dark_regions = 0, dark_tips = 0, dark_truth = 0;
+    for (const char* seq : {"swipe_left", "swipe_up"}) {
+      if (log) *log << "egocentric: " << seq << " on a dark wallpaper\n";
+      const Collected c = run_collect(
+          opts, {std::string("camera.sequence=") + seq, reps, "camera.wallpaper=dark"}, ports);
+      score_swipes(c, dark, log);
+      add_errors(c, dark_corner, dark_tip, dark_regions, dark_tips, dark_truth);
+    }
+    m["swipe_accuracy.dark_wallpaper"] = {
+        dark.swipes ? static_cast<double>(dark.correct) / dark.swipes : 0.0, ">= 0.97",
+        std::to_string(dark.correct) + " of " + std::to_string(dark.swipes) +
+            " swipes (swipe_left, swipe_up) on dark display content"};
+    m["screen_corner_error_px.dark_wallpaper"] = {
+        median(dark_corner), "<= 3", std::to_string(dark_regions) + " frames with a region"};
+    m["fingertip_error_px.dark_wallpaper"] = {median(dark_tip), "<= 4",
+                                              std::to_string(dark_tips) + " of " +
+                                                  std::to_string(dark_truth) +
+                                                  " frames with the true tip inside the screen"};
+  }
+  if (log && scope == Scope::all && (!opts.graph.sets.empty() || !opts.graph.swaps.empty())) {
     const std::string real = real_graph_path(opts.graph.graph);
     *log << "egocentric: --set/--swap apply to " << opts.graph.graph
          << " only; the real-data graphs (" << real << ", " << video_graph_path(real)
          << ") run as written: edit those files to change them\n";
   }
-  evaluate_display_styles(opts, m, log);
-  evaluate_ti1k(opts, m, log);
-  if (!opts.quick) evaluate_egogestar(opts, m, log);
+  if (scope != Scope::true_screen) evaluate_display_styles(opts, m, log);
+  if (scope == Scope::all) {
+    evaluate_ti1k(opts, m, log);
+    if (!opts.quick) evaluate_egogestar(opts, m, log);
+  } else if (log) {
+    *log << "egocentric: " << opts.graph.graph
+         << (scope == Scope::true_screen
+                 ? " takes the screen from the synthetic truth: no screen or real-data metrics\n"
+                 : " is a variant without real-data graphs: synthetic metrics only\n");
+  }
   return m;
+}
+
+Metrics egocentric_evaluate(const EvalOptions& opts) {
+  return evaluate_egocentric(opts, Scope::all);
+}
+
+Metrics egocentric_synthetic_evaluate(const EvalOptions& opts) {
+  return evaluate_egocentric(opts, Scope::synthetic);
+}
+
+Metrics egocentric_true_screen_evaluate(const EvalOptions& opts) {
+  return evaluate_egocentric(opts, Scope::true_screen);
 }
 
 }  // namespace
@@ -381,5 +428,12 @@ HF_REGISTER_EVALUATOR("egocentric_swipe",
                       "and fingertip error, screens per display style and false screens "
                       "(synthetic); TI1K fingertips, EgoGestAR swipes (real)",
                       egocentric_evaluate)
+HF_REGISTER_EVALUATOR("egocentric_swipe_seed_chain",
+                      "the egocentric swipe chain with the seed's screen chain (synthetic metrics)",
+                      egocentric_synthetic_evaluate)
+HF_REGISTER_EVALUATOR("egocentric_swipe_true_screen",
+                      "the egocentric swipe chain with the true screen region (synthetic): "
+                      "fingertip and swipe metrics apart from the screen chain",
+                      egocentric_true_screen_evaluate)
 
 }  // namespace hf::eval

@@ -31,8 +31,7 @@ cv::Point2d inward(cv::Point2d d) {
   return {-d.y, d.x};
 }
 
-bool cross_lines(cv::Point2d p1, cv::Point2d d1, cv::Point2d p2, cv::Point2d d2,
-                 cv::Point2d& out) {
+bool cross_lines(cv::Point2d p1, cv::Point2d d1, cv::Point2d p2, cv::Point2d d2, cv::Point2d& out) {
   const double det = d1.x * (-d2.y) - d1.y * (-d2.x);
   if (std::abs(det) < 1e-6) return false;
   const cv::Point2d r = p2 - p1;
@@ -62,8 +61,7 @@ bool lit_edge(const double* p, int n, double o0, double h, double step, double& 
 
 }  // namespace
 
-DisplayEdges::DisplayEdges(const cv::Mat& grey, const DisplayEdgeParams& p)
-    : grey_(grey), p_(p) {
+DisplayEdges::DisplayEdges(const cv::Mat& grey, const DisplayEdgeParams& p) : grey_(grey), p_(p) {
   CV_Assert(grey.type() == CV_8UC1 && !grey.empty());
   int hist[256] = {};
   for (int r = 0; r < grey.rows; r += 2) {
@@ -84,7 +82,8 @@ DisplayEdges::DisplayEdges(const cv::Mat& grey, const DisplayEdgeParams& p)
 
 double DisplayEdges::sample(double x, double y) const {
   if (x >= 0 && y >= 0 && x < grey_.cols - 1 && y < grey_.rows - 1) return sample_inside(x, y);
-  return sample_inside(std::clamp(x, 0.0, grey_.cols - 1.001), std::clamp(y, 0.0, grey_.rows - 1.001));
+  return sample_inside(std::clamp(x, 0.0, grey_.cols - 1.001),
+                       std::clamp(y, 0.0, grey_.rows - 1.001));
 }
 
 double DisplayEdges::sample_inside(double x, double y) const {
@@ -122,8 +121,8 @@ double DisplayEdges::support(cv::Point2d a, cv::Point2d b, double bow, double t0
   return static_cast<double>(ok) / n;
 }
 
-bool DisplayEdges::edge_offset(cv::Point2d a, cv::Point2d b, double t0, double t1,
-                               double inward_px, double& offset) const {
+bool DisplayEdges::edge_offset(cv::Point2d a, cv::Point2d b, double t0, double t1, double inward_px,
+                               double& offset) const {
   constexpr int kSamples = 16;
   constexpr double kStep = 1.0;
   const cv::Point2d nn = inward(unit(b - a));
@@ -152,7 +151,7 @@ bool DisplayEdges::edge_offset(cv::Point2d a, cv::Point2d b, double t0, double t
   return lit_edge(prof, n_off, o0, kStep, p_.step, offset);
 }
 
-bool DisplayEdges::refine(const Quad& q, RefinedQuad& out) const {
+bool DisplayEdges::refine(const Quad& q, RefinedQuad& out, int may_miss) const {
   // For side k (q[k] -> q[k+1]): a point on the lit edge near its start (end 0) and near its
   // end (end 1), and the side's direction.
   cv::Point2d pt[4][2], dir[4];
@@ -165,7 +164,10 @@ bool DisplayEdges::refine(const Quad& q, RefinedQuad& out) const {
     for (int end = 0; end < 2; ++end) {
       const double t0 = end == 0 ? 0.06 : 1 - p_.corner_frac;
       const double t1 = end == 0 ? p_.corner_frac : 0.94;
-      if (!edge_offset(a, b, t0, t1, reach, off[k][end])) return false;
+      if (!edge_offset(a, b, t0, t1, reach, off[k][end])) {
+        if (may_miss-- <= 0) return false;
+        off[k][end] = 0;  // keep q's own line there (something in front of the edge)
+      }
       pt[k][end] = a + 0.5 * (t0 + t1) * (b - a) + off[k][end] * inward(dir[k]);
     }
   }
@@ -183,6 +185,15 @@ bool DisplayEdges::refine(const Quad& q, RefinedQuad& out) const {
     out.bow[k] = edge_offset(a, b, 0.4, 0.6, limit + 3, mid) && std::abs(mid) <= limit ? mid : 0;
   }
   return true;
+}
+
+bool DisplayEdges::dark_beside(cv::Point2d p, cv::Point2d d) const {
+  const cv::Point2d nn = inward(unit(d));
+  for (int o = 1; o <= 5; ++o)
+    if (sample(p.x + o * nn.x, p.y + o * nn.y) <= dark_level_ ||
+        sample(p.x - o * nn.x, p.y - o * nn.y) <= dark_level_)
+      return true;
+  return false;
 }
 
 bool DisplayEdges::worth_refining(const Quad& q, double min_fraction) const {

@@ -39,9 +39,10 @@ struct RefinedQuad {
 
 // How well a quadrilateral's sides look like a display's, each in [0, 1].
 struct QuadEvidence {
-  std::array<double, 4> side{};    // supported fraction along each side (TL-TR, TR-BR, BR-BL, BL-TL)
-  std::array<double, 4> corner{};  // weakest supported fraction of the 9 % of a side next to a corner
-  double interior_std = 0;         // grey-level spread of the picture area (a display shows something)
+  std::array<double, 4> side{};  // supported fraction along each side (TL-TR, TR-BR, BR-BL, BL-TL)
+  std::array<double, 4>
+      corner{};             // weakest supported fraction of the 9 % of a side next to a corner
+  double interior_std = 0;  // grey-level spread of the picture area (a display shows something)
   double weakest_side() const;
   double weakest_corner() const;
 };
@@ -55,9 +56,10 @@ class DisplayEdges {
   // (the bezel) and the first step of `step` inwards from it; the half-way crossing of that
   // step, to a fraction of a pixel, is where the side lies there, and the corner is where the
   // two local lines cross (lens distortion bends long sides, so each corner has its own lines).
-  // False when a step is missing at some corner or the lines do not cross. The middle third of
-  // each side, measured the same way, gives its bow (0 where it shows no step).
-  bool refine(const Quad& q, RefinedQuad& out) const;
+  // False when a step is missing at more than `may_miss` of the 8 places (where one is missing
+  // q's own line stays) or the lines do not cross. The middle fifth of each side, measured the
+  // same way, gives its bow (0 where it shows no step).
+  bool refine(const Quad& q, RefinedQuad& out, int may_miss = 0) const;
   // Support along each side follows its bow.
   QuadEvidence evidence(const RefinedQuad& q) const;
   // A cheap first look before refine: on every side, at least `min_fraction` of 10 positions
@@ -65,6 +67,9 @@ class DisplayEdges {
   // whose sides are a few pixels off the picture's edge still pass; most wrong ones do not.
   bool worth_refining(const Quad& q, double min_fraction) const;
   double dark_level() const { return dark_level_; }
+  // True when the image is at most dark_level() within 5 px of point p on either side of a
+  // line of direction d (a display's side always has its bezel next to it).
+  bool dark_beside(cv::Point2d p, cv::Point2d d) const;
 
  private:
   double sample(double x, double y) const;

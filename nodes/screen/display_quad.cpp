@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
@@ -47,10 +48,19 @@ NodeSpec DisplayQuad::spec() {
              0, 1)
       .param(&Params::min_side_support, "min_side_support",
              "smallest supported fraction along every side", 0, 1)
+      .param(&Params::min_mean_support, "min_mean_support",
+             "smallest supported fraction along the four sides on average", 0, 1)
       .param(&Params::min_corner_support, "min_corner_support",
-             "smallest supported fraction of both sides next to every corner", 0, 1)
+             "smallest supported fraction of both sides next to every corner (tracking: two "
+             "corners)",
+             0, 1)
+      .param(&Params::track_side_support, "track_side_support",
+             "min_side_support for the last frame's screen", 0, 1)
+      .param(&Params::track_mean_support, "track_mean_support",
+             "min_mean_support for the last frame's screen (then two corners suffice)", 0, 1)
       .param(&Params::min_interior_std, "min_interior_std",
              "smallest grey-level spread of the picture area", 0, 255)
+      .param(&Params::debug, "debug", "print every judged candidate and why it failed (stderr)")
       .parallel()
       .example(
           "- id: screen\n  type: display_quad\n"
@@ -185,28 +195,57 @@ void DisplayQuad::process(ProcessContext& ctx) {
   const double W = img.cols, H = img.rows;
 
   // A refined quadrilateral that passes every check, and how it ranks.
-  auto judge = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank) {
+  // Why a candidate failed, on stderr with `debug` (what a user tuning a scene needs to see).
+  auto rejected = [&](const Quad& q, const char* why, double a = 0, double b = 0) {
+    if (p_.debug)
+      std::fprintf(stderr,
+                   "display_quad: frame %lld: (%.0f,%.0f) (%.0f,%.0f) (%.0f,%.0f) (%.0f,%.0f): %s "
+                   "%.2f %.2f\n",
+                   static_cast<long long>(ctx.frame()), q[0].x, q[0].y, q[1].x, q[1].y, q[2].x,
+                   q[2].y, q[3].x, q[3].y, why, a, b);
+    return false;
+  };
+  // tracking: q is the last frame's screen; that it was there is evidence too, so a hand over
+  // part of the display costs less support (track_mean_support, two corners).
+  auto judge = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank, bool tracking) {
     Quad& out = refined_quad.corners;
-    if (!edges.worth_refining(q, 0.3)) return false;
-    if (!edges.refine(q, refined_quad)) return false;
+    if (!tracking && !edges.worth_refining(q, 0.3))
+      return rejected(q, "no dark-bezel steps along a side");
+    // Tracking, a hand over one corner may hide both of its sides there.
+    if (!edges.refine(q, refined_quad, tracking ? 2 : 0))
+      return rejected(q, "no lit edge near a corner");
     const double reach = 0.08 * cv::norm(q[2] - q[0]);
     for (int k = 0; k < 4; ++k)
       if (cv::norm(out[k] - q[k]) > reach || out[k].x < 0 || out[k].y < 0 || out[k].x > W - 1 ||
           out[k].y > H - 1)
-        return false;
-    if (!plausible_quad(out, p_.min_width_frac * W / 4)) return false;
+        return rejected(q, "refined corner moved too far or left the frame");
+    if (!plausible_quad(out, p_.min_width_frac * W / 4))
+      return rejected(out, "refined quad not convex or too small");
     const double w = (side_len(out, 0) + side_len(out, 2)) / 2;
     const double h = (side_len(out, 1) + side_len(out, 3)) / 2;
     if (w < p_.min_width_frac * W || w / h < p_.min_aspect || w / h > p_.max_aspect)
-      return false;
+      return rejected(out, "width or aspect (w, w/h)", w, w / h);
     if (opposite_angle_deg(out, 0) > p_.max_opposite_deg ||
         opposite_angle_deg(out, 1) > p_.max_opposite_deg)
-      return false;
+      return rejected(out, "opposite sides not parallel (deg)", opposite_angle_deg(out, 0),
+                      opposite_angle_deg(out, 1));
     const screen::QuadEvidence e = edges.evidence(refined_quad);
-    if (e.weakest_side() < p_.min_side_support || e.weakest_corner() < p_.min_corner_support ||
-        e.interior_std < p_.min_interior_std)
-      return false;
+    // Found anew, every side and every corner must show the display's edge; tracked, a hand in
+    // front of the display may hide parts of the sides and two corners.
+    const double mean_side = (e.side[0] + e.side[1] + e.side[2] + e.side[3]) / 4;
+    std::array<double, 4> corners = e.corner;
+    std::sort(corners.begin(), corners.end());
+    const double min_side = tracking ? p_.track_side_support : p_.min_side_support;
+    const double min_mean = tracking ? p_.track_mean_support : p_.min_mean_support;
+    if (e.weakest_side() < min_side || mean_side < min_mean)
+      return rejected(out, "side support (weakest, mean)", e.weakest_side(), mean_side);
+    if (corners[tracking ? 2 : 0] < p_.min_corner_support)
+      return rejected(out, "corner support (weakest, its limit)", corners[0],
+                      p_.min_corner_support);
+    if (e.interior_std < p_.min_interior_std)
+      return rejected(out, "uniform interior (std)", e.interior_std);
     rank = screen::quad_area(out) * e.weakest_side() * e.weakest_side();
+    if (p_.debug) rejected(out, "passes (side, corner)", e.weakest_side(), e.weakest_corner());
     return true;
   };
   auto emit = [&](const Quad& q, double score) {
@@ -220,7 +259,7 @@ void DisplayQuad::process(ProcessContext& ctx) {
   if (const auto* prior = ctx.get<ScreenQuad>("prior")) {
     screen::RefinedQuad out;
     double rank = 0;
-    if (judge(prior->corners, out, rank)) {
+    if (judge(prior->corners, out, rank, true)) {
       emit(out.corners, edges.evidence(out).weakest_side());
       return;
     }
@@ -228,8 +267,26 @@ void DisplayQuad::process(ProcessContext& ctx) {
 
   const std::vector<Line> lines = merge_lines(in.lines, p_.merge_px);
   const double cos_tilt = std::cos(p_.max_tilt_deg * CV_PI / 180);
+  // A line that could be a display's side has the dark bezel beside most of what its segments
+  // cover; the lines of textured walls, wood and pictures mostly do not.
+  auto dark_along = [&](const Line& l) {
+    constexpr int kProbes = 12;
+    int dark = 0;
+    for (int i = 0; i < kProbes; ++i) {
+      double t = (i + 0.5) / kProbes * l.covered;  // a position within the covered parts
+      for (const auto& [t0, t1] : l.cover) {
+        if (t <= t1 - t0) {
+          dark += edges.dark_beside(l.c + (t0 + t) * l.d, l.d);
+          break;
+        }
+        t -= t1 - t0;
+      }
+    }
+    return dark >= kProbes / 2;
+  };
   std::vector<const Line*> hs, vs;
   for (const Line& l : lines) {
+    if (!dark_along(l)) continue;
     if (std::abs(l.d.x) >= cos_tilt) hs.push_back(&l);
     if (std::abs(l.d.y) >= cos_tilt) vs.push_back(&l);
   }
@@ -237,7 +294,8 @@ void DisplayQuad::process(ProcessContext& ctx) {
   // right) so a pair (i < j) is (top, bottom) or (left, right).
   constexpr size_t kLinesPerOrientation = 24;
   auto keep = [&](std::vector<const Line*>& v, bool horizontal) {
-    std::sort(v.begin(), v.end(), [](const Line* a, const Line* b) { return a->covered > b->covered; });
+    std::sort(v.begin(), v.end(),
+              [](const Line* a, const Line* b) { return a->covered > b->covered; });
     if (v.size() > kLinesPerOrientation) v.resize(kLinesPerOrientation);
     std::sort(v.begin(), v.end(), [&](const Line* a, const Line* b) {
       return horizontal ? a->c.y < b->c.y : a->c.x < b->c.x;
@@ -323,7 +381,7 @@ void DisplayQuad::process(ProcessContext& ctx) {
     if (cands[i].area * 1.35 <= best_rank) break;
     screen::RefinedQuad out;
     double rank = 0;
-    if (judge(cands[i].q, out, rank) && rank > best_rank) best = out, best_rank = rank;
+    if (judge(cands[i].q, out, rank, false) && rank > best_rank) best = out, best_rank = rank;
   }
   if (best) emit(best->corners, edges.evidence(*best).weakest_side());
 }

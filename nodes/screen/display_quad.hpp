@@ -14,14 +14,16 @@
 //      sides at every corner near the corner (`min_corner_support`: a display's sides meet at
 //      its corners, where a wrong quadrilateral's cross), the picture not uniform.
 //   4. Of those that pass, the largest weighted by its weakest side's support squared.
-// With a prior (the last frame's quad, feedback @prev) the prior is refined and checked first and
-// the candidates are searched only when it fails.
+// With a prior (the last frame's quad, feedback @prev) the prior is refined and checked first,
+// with less support asked of it (a hand over the display hides parts of it), and the candidates
+// are searched only when it fails.
 //
 // Inputs: lines (LineSegments), image (Mat 8UC3 BGR or 8UC1, the frame the lines came from),
 //   prior (optional ScreenQuad)
 // Outputs: quad (ScreenQuad; empty = no screen; score = weakest side's support)
 // Parameters: merge_px, max_tilt_deg, min_coverage, min_width_frac, min_aspect, max_aspect,
-//   candidates, step, dark_frac, min_side_support, min_corner_support, min_interior_std
+//   candidates, step, dark_frac, min_side_support, min_mean_support, min_corner_support,
+//   track_side_support, track_mean_support, min_interior_std, debug
 //
 //   - id: screen
 //     type: display_quad
@@ -43,8 +45,12 @@ struct DisplayQuadParams {
   double step = 6;
   double dark_frac = 0.5;
   double min_side_support = 0.5;
+  double min_mean_support = 0.6;
+  double track_side_support = 0.3;
   double min_corner_support = 0.5;
+  double track_mean_support = 0.4;
   double min_interior_std = 8;
+  bool debug = false;
 };
 
 class DisplayQuad final : public Node {

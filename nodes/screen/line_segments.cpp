@@ -14,14 +14,15 @@ NodeSpec LineSegmentsNode::spec() {
       .summary(
           "Straight line segments (FastLineDetector on a downscaled copy), in the input's pixel "
           "coordinates; with a region, only near it.")
-      .reference("replaces 002_... Sec. II-C (Canny + probabilistic Hough) for speed on real frames")
+      .reference(
+          "replaces 002_... Sec. II-C (Canny + probabilistic Hough) for speed on real frames")
       .input<cv::Mat>("image", "8UC3 BGR or 8UC1 frame")
       .optional_input<ScreenQuad>("region",
                                   "last frame's screen (feedback @prev): search only near it")
       .output<LineSegments>("lines", "the segments found")
       .param(&Params::scale, "scale", "downscale factor before detection", 1, 16)
-      .param(&Params::min_length_px, "min_length_px",
-             "shortest segment kept, in input pixels", 1, 10000)
+      .param(&Params::min_length_px, "min_length_px", "shortest segment kept, in input pixels", 1,
+             10000)
       .param(&Params::canny_low, "canny_low", "the detector's Canny low threshold", 0, 1000)
       .param(&Params::canny_high, "canny_high", "the detector's Canny high threshold", 0, 1000)
       .param(&Params::search_margin_frac, "search_margin_frac",
@@ -60,8 +61,8 @@ void LineSegmentsNode::process(ProcessContext& ctx) {
   const int min_len = std::max(2, cvRound(p_.min_length_px / p_.scale));
   // The detector is cheap to make and keeps no state between calls; one per call keeps the
   // node safe to run on several frames at once.
-  auto fld = cv::ximgproc::createFastLineDetector(min_len, 1.414f, p_.canny_low, p_.canny_high,
-                                                  3, false);
+  auto fld =
+      cv::ximgproc::createFastLineDetector(min_len, 1.414f, p_.canny_low, p_.canny_high, 3, false);
   std::vector<cv::Vec4f> found;
   fld->detect(small, found);
   // Pixel centres: small pixel i covers input pixels [i*s, (i+1)*s), centred at i*s + (s-1)/2.
