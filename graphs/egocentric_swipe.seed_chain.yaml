@@ -1,15 +1,15 @@
 graph: egocentric_swipe_seed_chain
 description: >
-  The egocentric (ESP32 first-person view) system of 002_...: the screen region by Canny, Hough,
-  orientation/length filter, extension, intersections, corner selection and Harris refinement,
-  smoothed over frames; the screen pose by PnP; the index fingertip inside the region (skin mask,
-  contour, hull, One-Euro smoothing); swipe commands left/right/up/down as JSONL and an overlay.
-  Runs on synthetic_egocentric by default; `handflow eval` scores it (nodes/eval/egocentric_eval.cpp).
+  graphs/egocentric_swipe.yaml as it was before display_quad: the seed's screen chain (002_...,
+  Sec. II-C..E: Canny, Hough, orientation/length filter, extension, intersections, corner
+  selection by contrast, Harris refinement) and the fingertip smoothed by One-Euro alone. A
+  variant kept for comparison (`handflow eval` gives its synthetic metrics); a test keeps every
+  other node the same as in the base graph.
 scheduler: { threads: 0, max_in_flight: 4 }
 nodes:
   - id: camera
     type: synthetic_egocentric
-    params: { sequence: gestures, repeat: 2, seed: 1 }
+    params: { sequence: gestures, repeat: 2, seed: 1, wallpaper: bright }
   # Screen region (Sec. II-C..E). Both Canny and Hough work only in the last region's box grown
   # by 25 % per side (the whole frame when there is none), and only the edges within 0.1 of the
   # region's smaller side from its sides vote (band_frac): the screen moves little between

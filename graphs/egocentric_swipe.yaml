@@ -8,7 +8,7 @@ description: >
 scheduler: { threads: 0, max_in_flight: 4 }
 nodes:
   # Bright display content: on the dark wallpapers most real and synthetic displays show, the
-  # fingertip stage's skin mask fails even with the true screen (84 px median on the quick
+  # fingertip stage fails even with the true screen (111 px median on the quick
   # evaluation) and the screen chain finds the lit area less often; `handflow eval` reports those
   # runs as *.dark_wallpaper beside these.
   - id: camera

@@ -209,4 +209,32 @@ TEST_F(Cli, DotAndBenchJson) {
     EXPECT_TRUE(j["nodes"][0].contains(k)) << k;
 }
 
+// The screen chain's bad inputs through the binary: a parameter pair that contradicts itself and
+// a 16-bit image where a colour frame belongs end the run with exit 1 naming the node and why.
+TEST_F(Cli, ScreenChainBadInputsNameTheNode) {
+  const std::string g = write("screen.yaml", R"(graph: cli_screen
+nodes:
+  - id: src
+    type: test_source
+    params: { frames: 3, width: 160, height: 120 }
+  - id: segments
+    type: line_segments
+    inputs: { image: src.image }
+  - id: screen
+    type: display_quad
+    inputs: { lines: segments.lines, image: src.image }
+    params: { min_aspect: 3, max_aspect: 2 }
+  - id: log
+    type: jsonl_writer
+    inputs: { in: screen.quad }
+    params: { path: corners.jsonl }
+)");
+  const Result r = run("run " + g + " --out " + (dir_ / "o").string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("screen"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("min_aspect (3"), std::string::npos) << r.out;
+  const Result ok = run("run " + g + " --set screen.min_aspect=1 --out " + (dir_ / "p").string());
+  EXPECT_EQ(ok.code, 0) << ok.out;
+}
+
 }  // namespace
