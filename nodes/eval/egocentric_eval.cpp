@@ -37,7 +37,8 @@ bool egogestar_tuning(bool is_swipe, const std::string& number, int other_index)
 
 namespace {
 
-double median(std::vector<double> v) {
+// The upper median (the element at n/2), as this evaluation has always reported.
+double upper_median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
@@ -166,7 +167,7 @@ void evaluate_display_styles(const EvalOptions& opts, Metrics& m, std::ostream* 
               " frames without a lit display with a region or quad (" + runs + ")"};
       continue;
     }
-    m["screen_corner_error_px." + style] = {median(err), "<= 3",
+    m["screen_corner_error_px." + style] = {upper_median(err), "<= 3",
                                             std::to_string(regions) + " of " +
                                                 std::to_string(visible) +
                                                 " frames with a region (" + runs + ")"};
@@ -239,15 +240,15 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
                                   err.size();
   const std::string note = std::to_string(judged) + " of " + std::to_string(labels.size()) +
                            " labelled images, " + std::to_string(found) + " with a tip";
-  m["fingertip_error_px.ti1k_median"] = {median(err), "<= 12", note + "; misses = diagonal"};
+  m["fingertip_error_px.ti1k_median"] = {upper_median(err), "<= 12", note + "; misses = diagonal"};
   m["fingertip_error_px.ti1k_within_20px"] = {within, "", "fraction of the images"};
   // Parameters of graphs/egocentric_swipe_real.yaml were chosen on the even-numbered images; the
   // odd-numbered ones are the held-out check.
   m["fingertip_error_px.ti1k_median_even"] = {
-      median(err_split[0]), "",
+      upper_median(err_split[0]), "",
       std::to_string(err_split[0].size()) + " even-numbered images (tuning set)"};
   m["fingertip_error_px.ti1k_median_odd"] = {
-      median(err_split[1]), "",
+      upper_median(err_split[1]), "",
       std::to_string(err_split[1].size()) + " odd-numbered images (held out)"};
 }
 
@@ -359,9 +360,9 @@ Metrics evaluate_egocentric(const EvalOptions& opts, Scope scope) {
         std::to_string(s.stray_events) + " events in " + std::to_string(s.minutes * 60) + " s"};
   }
   m["screen_corner_error_px.median"] = {
-      median(corner_err), "<= 3",
+      upper_median(corner_err), "<= 3",
       std::to_string(region_frames) + " of " + std::to_string(frames) + " frames with a region"};
-  m["fingertip_error_px.median"] = {median(tip_err), "<= 4",
+  m["fingertip_error_px.median"] = {upper_median(tip_err), "<= 4",
                                     std::to_string(tip_frames) + " of " +
                                         std::to_string(tip_truth) +
                                         " frames with the true tip inside the screen"};
@@ -384,8 +385,8 @@ Metrics evaluate_egocentric(const EvalOptions& opts, Scope scope) {
         std::to_string(dark.correct) + " of " + std::to_string(dark.swipes) +
             " swipes (swipe_left, swipe_up) on dark display content"};
     m["screen_corner_error_px.dark_wallpaper"] = {
-        median(dark_corner), "<= 3", std::to_string(dark_regions) + " frames with a region"};
-    m["fingertip_error_px.dark_wallpaper"] = {median(dark_tip), "<= 4",
+        upper_median(dark_corner), "<= 3", std::to_string(dark_regions) + " frames with a region"};
+    m["fingertip_error_px.dark_wallpaper"] = {upper_median(dark_tip), "<= 4",
                                               std::to_string(dark_tips) + " of " +
                                                   std::to_string(dark_truth) +
                                                   " frames with the true tip inside the screen"};

@@ -1,7 +1,10 @@
 #include "nodes/eval/evaluator.hpp"
 
 #include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -110,6 +113,13 @@ void register_evaluator(Evaluator e) {
 const Evaluator* find_evaluator(const std::string& graph_name) {
   auto it = evaluators().find(graph_name);
   return it == evaluators().end() ? nullptr : &it->second;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 bool meets(double value, const std::string& target) {

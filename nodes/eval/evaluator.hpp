@@ -41,6 +41,9 @@ struct Evaluator {
 void register_evaluator(Evaluator e);
 const Evaluator* find_evaluator(const std::string& graph_name);
 
+// The median (the mean of the two middle values for an even count); NaN when empty.
+double median(std::vector<double> v);
+
 // True when `value` meets `target` ("<= x", ">= x", "== x"); true for an empty target.
 bool meets(double value, const std::string& target);
 

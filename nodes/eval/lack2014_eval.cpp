@@ -48,13 +48,6 @@ constexpr int kNumberDueFrames = 15;
 using lack::NumberedFingers;
 using synth::GroundTruth;
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 struct Frame {
   const GroundTruth* truth = nullptr;
   const NumberedFingers* fingers = nullptr;

@@ -59,13 +59,6 @@ namespace hf::eval {
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // The camera node's value of `param` in the graph file after the user's --set, or `def`.
 double camera_param(const EvalOptions& opts, const std::string& param, double def) {
   GraphConfig g = load_graph_file(opts.graph.graph);

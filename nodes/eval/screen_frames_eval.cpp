@@ -60,12 +60,6 @@ std::map<std::string, Label> read_labels(const std::filesystem::path& path) {
   return out;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
 Metrics screen_frames_evaluate(const EvalOptions& opts) {
   std::ostream* log = opts.log;
   const char* env_frames = std::getenv("HANDFLOW_SCREEN_FRAMES");

@@ -19,12 +19,12 @@ double quad_area(const Quad& q) {
   return std::abs(a) / 2;
 }
 
-namespace {
-
 cv::Point2d unit(cv::Point2d v) {
   const double n = std::hypot(v.x, v.y);
   return n > 0 ? v / n : cv::Point2d(0, 0);
 }
+
+namespace {
 
 // The inward normal of side a->b of a clockwise (image y down) quadrilateral.
 cv::Point2d inward(cv::Point2d d) {

@@ -85,6 +85,9 @@ class DisplayEdges {
   double dark_level_ = 0;
 };
 
+// v / |v| (0 for the zero vector).
+cv::Point2d unit(cv::Point2d v);
+
 // Area of a quadrilateral (shoelace), px^2.
 double quad_area(const Quad& q);
 

@@ -71,11 +71,7 @@ NodeSpec DisplayQuad::spec() {
 namespace {
 
 using screen::Quad;
-
-cv::Point2d unit(cv::Point2d v) {
-  const double n = std::hypot(v.x, v.y);
-  return n > 0 ? v / n : cv::Point2d(0, 0);
-}
+using screen::unit;
 
 // A line through segments: a point, a unit direction, and the intervals (in t along the
 // direction) its segments cover, merged.
