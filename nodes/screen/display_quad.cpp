@@ -25,7 +25,7 @@ NodeSpec DisplayQuad::spec() {
       .optional_input<ScreenQuad>("prior", "last frame's quad (feedback @prev): tried first")
       .output<ScreenQuad>("quad", "TL, TR, BR, BL of the lit area; empty = no screen")
       .param(&Params::merge_px, "merge_px",
-             "segments this close (px) to one line and within 3 degrees of it are one line", 0.5,
+             "segments this close (px) to one line and within 5 degrees of it are one line", 0.5,
              100)
       .param(&Params::max_tilt_deg, "max_tilt_deg",
              "largest angle of a side from horizontal or vertical (degrees)", 1, 44)
@@ -94,13 +94,18 @@ struct Line {
   }
 };
 
+// Segments within `merge_px` of a line (both end points) and within kMergeDeg of its direction
+// join it, longest first. Segments a few pixels long at the detector's scale have directions
+// good to a few degrees only (1 px over 20 px is 2.9 degrees): a display's side, broken into
+// pieces by what the display shows, would otherwise become several short lines.
 std::vector<Line> merge_lines(const std::vector<cv::Vec4f>& segs, double merge_px) {
+  constexpr double kMergeDeg = 5;
   std::vector<const cv::Vec4f*> order;
   for (const auto& s : segs) order.push_back(&s);
   auto len = [](const cv::Vec4f& s) { return std::hypot(s[2] - s[0], s[3] - s[1]); };
   std::sort(order.begin(), order.end(),
             [&](const cv::Vec4f* a, const cv::Vec4f* b) { return len(*a) > len(*b); });
-  const double cos_max = std::cos(3 * CV_PI / 180);
+  const double cos_max = std::cos(kMergeDeg * CV_PI / 180);
   std::vector<Line> lines;
   for (const cv::Vec4f* s : order) {
     const cv::Point2d p((*s)[0], (*s)[1]), q((*s)[2], (*s)[3]);

@@ -2,7 +2,7 @@
 // frame, or nothing when no candidate is convincing: a wrong screen region is worse than none.
 // The screen-region stage of the egocentric system (002_..., Sec. II-C..E) on real frames, where
 // the seed's intersections-and-Harris chain picks the lid, a monitor behind or a window.
-//   1. Lines: segments within `merge_px` and 3 degrees of one line are one line; each line keeps
+//   1. Lines: segments within `merge_px` and 5 degrees of one line are one line; each line keeps
 //      the parts of it its segments cover.
 //   2. Candidates: every pair of near-horizontal and pair of near-vertical lines (within
 //      `max_tilt_deg`) whose crossings lie inside the frame, make a convex quadrilateral at least
