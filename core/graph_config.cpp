@@ -291,6 +291,18 @@ std::vector<ParamValue> check_params(const NodeSpec& s, const NodeConfig& c) {
                                           ", got " + to_string(val));
     values[p - s.params.data()] = std::move(val);
   }
+  if (s.check) {
+    if (const auto issue = s.check(ParamSet(&s, values))) {
+      // At the value as written (the last one, as --set appends), else at the node.
+      std::string where = c.location;
+      for (const auto& [name, src] : c.params)
+        if (name == issue->param) where = src.location;
+      const ParamSpec* p = s.find_param(issue->param);
+      throw ConfigError(where, "parameter '" + issue->param + "' of node '" + c.id + "' (" +
+                                   c.type + ") " + issue->why +
+                                   (p ? ", got " + to_string(values[p - s.params.data()]) : ""));
+    }
+  }
   return values;
 }
 

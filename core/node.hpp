@@ -55,6 +55,13 @@ struct PortSpec {
 class Node;
 class ParamSet;
 
+// What a spec's own check found wrong with a parameter value: which parameter, and why ("must
+// contain exactly one %d"). Reported like a range error, at the value's file:line:col.
+struct ParamIssue {
+  std::string param;
+  std::string why;
+};
+
 struct NodeSpec {
   std::string name;
   std::string stage;  // nodes/<stage>/ folder: capture, segment, hand, ...
@@ -69,6 +76,9 @@ struct NodeSpec {
   bool flush = false;
   // Builds the node from checked parameter values (every param present).
   std::function<std::unique_ptr<Node>(const ParamSet&)> factory;
+  // Checks the values beyond each one's type and range (a pattern's syntax, values that
+  // contradict each other) when the graph is validated; null = nothing more to check.
+  std::function<std::optional<ParamIssue>(const ParamSet&)> check;
 
   bool is_source() const { return inputs.empty(); }
   // Whether the node is called on the flush frame, given its inputs there (spec order): when it
@@ -270,6 +280,18 @@ class SpecBuilder {
   // output paths resolve under the run's output folder.
   SpecBuilder& path(std::string Params::*field, std::string name, std::string doc, PathRole role) {
     add(field, std::move(name), std::move(doc)).path = role;
+    return *this;
+  }
+
+  // A check of the parameter values, run by `validate` after every value passed its range: returns
+  // the parameter that is wrong and why, or nullopt. Errors found here are graph errors (exit 2)
+  // with the value's location, instead of a failure at open().
+  SpecBuilder& check(std::function<std::optional<ParamIssue>(const Params&)> fn) {
+    spec_.check = [fn = std::move(fn)](const ParamSet& values) {
+      Params p{};
+      values.apply(&p);
+      return fn(p);
+    };
     return *this;
   }
 

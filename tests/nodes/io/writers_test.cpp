@@ -63,9 +63,10 @@ TEST(ImageWriter, NamesFilesByFrameAndKeepsSixteenBitDepth) {
 }
 
 TEST(ImageWriter, PatternMustHaveOneConversion) {
-  hf::NodeRunner r("type: image_writer\nparams: { path: 'frame.png' }");
-  r.set("image", frame(0));
-  EXPECT_THROW(r.step(), hf::RuntimeError);
+  // A graph error, found when the parameters are checked (before open).
+  EXPECT_THROW(hf::NodeRunner("type: image_writer\nparams: { path: 'frame.png' }"),
+               hf::ConfigError);
+  EXPECT_THROW(hf::NodeRunner("type: image_writer\nparams: { path: '%s.png' }"), hf::ConfigError);
 }
 
 TEST(JsonlWriter, OneObjectPerFrameWithNullForEmpty) {

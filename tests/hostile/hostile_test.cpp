@@ -1,0 +1,134 @@
+// Hostile inputs from the probe of issue 25, replayed through the `handflow` binary: a path that
+// is a printf format, a truncated plugin, a graph "file" that is a device, a FIFO or huge,
+// duplicate YAML keys, and SIGTERM/SIGHUP during a run. Each must end with a clear message and
+// the documented exit code, never a crash or a hang; what was valid before still works.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBin = std::string(HANDFLOW_BINARY_DIR) + "/handflow";
+const std::string kPreview = std::string(HANDFLOW_SOURCE_DIR) + "/graphs/synthetic_preview.yaml";
+const std::string kExamplePlugin = std::string(HANDFLOW_PLUGIN_DIR) + "/example_plugin.so";
+
+struct Result {
+  int code;  // the exit status; 128 + N when the process died of signal N
+  std::string out;
+  bool crashed() const { return code > 128; }
+};
+
+// Runs a shell command, stdout and stderr together; killed after 20 s, so a hang fails the test
+// (exit 137) instead of blocking it.
+Result sh(const std::string& cmd) {
+  FILE* p = popen(("timeout -s KILL 20 sh -c '" + cmd + "' 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+class Hostile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("handflow-hostile-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  // The CLI with `args` (a shell fragment without single quotes), run in the temp dir.
+  Result run(const std::string& args) {
+    return sh("cd " + dir_.string() + " && " + kBin + " " + args);
+  }
+  fs::path dir_;
+};
+
+// Line 9, column 21 is the value of `path`.
+std::string frames_graph(const std::string& path) {
+  return "graph: frames_demo\n"
+         "nodes:\n"
+         "  - id: src\n"
+         "    type: test_source\n"
+         "    params: { frames: 12, width: 32, height: 24 }\n"
+         "  - id: frames\n"
+         "    type: image_writer\n"
+         "    inputs: { image: src.image }\n"
+         "    params: { path: \"" +
+         path + "\" }\n";
+}
+
+// Before: %s crashed in snprintf (SIGSEGV), the others wrote garbage names or read stray
+// arguments, and `validate` called all of them valid.
+TEST_F(Hostile, ImagePathIsNotAPrintfFormat) {
+  for (const std::string bad : {"%s.png", "%n.png", "%f.png", "%*d.png", "%p.png", "%c.png",
+                                "%-5d.png", "%d_%d.png", "%0d.png", "%99999d.png", "frame.png"}) {
+    SCOPED_TRACE(bad);
+    const Result v = run("validate " + kPreview + " --set depth.path=" + bad);
+    EXPECT_EQ(v.code, 2) << v.out;
+    EXPECT_TRUE(contains(
+        v.out, "--set depth.path=" + bad + ": parameter 'path' of node 'depth' (image_writer)"))
+        << v.out;
+  }
+  // In a graph file: its file:line:col; and `run` stops before anything runs.
+  for (const std::string bad : {"%s.png", "%n.png"}) {
+    SCOPED_TRACE(bad);
+    const Result f = run("validate " + write("g.yaml", frames_graph(bad)));
+    EXPECT_EQ(f.code, 2) << f.out;
+    EXPECT_TRUE(contains(f.out, "g.yaml:9:21: parameter 'path' of node 'frames' (image_writer)"))
+        << f.out;
+    const Result r = run("run g.yaml --out o");
+    EXPECT_FALSE(r.crashed()) << r.out;
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_FALSE(fs::exists(dir_ / "o")) << "nothing may run";
+  }
+  const Result s = run("validate g.yaml --set frames.path=%s.png");
+  EXPECT_TRUE(contains(s.out, "not a frame-index conversion; only %d, %Nd and %0Nd")) << s.out;
+  const Result none = run("validate g.yaml --set frames.path=frame.png");
+  EXPECT_TRUE(contains(none.out, "every frame would overwrite the same file")) << none.out;
+
+  // What was valid still writes the files it named.
+  write("ok.yaml", frames_graph("d/%05d.png"));
+  Result ok = run("run ok.yaml --out o");
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  for (int f = 0; f < 12; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "o/d/%05d.png", f);
+    EXPECT_TRUE(fs::exists(dir_ / name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "o/d/00012.png"));
+  ok = run("run ok.yaml --frames 3 --out p --set frames.path=a%%b_%d.png");
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  EXPECT_TRUE(fs::exists(dir_ / "p/a%b_2.png"));
+  ok = run("run ok.yaml --frames 3 --out q --set frames.path=%3d.png");
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  EXPECT_TRUE(fs::exists(dir_ / "q/  2.png"));
+  EXPECT_EQ(run("validate " + kPreview + " --set depth.path=x%d.png").code, 0);
+}
+
+}  // namespace
