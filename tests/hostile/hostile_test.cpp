@@ -131,4 +131,32 @@ TEST_F(Hostile, ImagePathIsNotAPrintfFormat) {
   EXPECT_EQ(run("validate " + kPreview + " --set depth.path=x%d.png").code, 0);
 }
 
+// Before: dlopen of a cut-short library died of SIGBUS (exit 135).
+TEST_F(Hostile, TruncatedPluginIsRefusedBeforeDlopen) {
+  std::ifstream in(kExamplePlugin, std::ios::binary);
+  const std::string lib((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(lib.size(), 30000u);
+  const std::string g = write("g.yaml", frames_graph("%06d.png"));
+  for (size_t size : {size_t{0}, size_t{10}, size_t{64}, size_t{1000}, size_t{30000},
+                      lib.size() / 2, lib.size() - 1}) {
+    SCOPED_TRACE(size);
+    std::ofstream(dir_ / "t.so", std::ios::binary | std::ios::trunc).write(lib.data(), size);
+    const Result r = run("validate g.yaml --plugin t.so");
+    EXPECT_FALSE(r.crashed()) << r.out;
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_TRUE(contains(r.out, "plugin 't.so': truncated or not an ELF shared object (")) << r.out;
+  }
+  const Result text = run("validate g.yaml --plugin g.yaml");
+  EXPECT_EQ(text.code, 2) << text.out;
+  EXPECT_TRUE(contains(text.out,
+                       "plugin 'g.yaml': truncated or not an ELF shared object (no ELF "
+                       "magic number)"))
+      << text.out;
+  const Result cut = run("validate g.yaml --plugin t.so");
+  EXPECT_TRUE(contains(cut.out, "bytes, but its section header table ends at byte")) << cut.out;
+  // The whole library still loads.
+  const Result whole = run("validate g.yaml --plugin " + kExamplePlugin);
+  EXPECT_EQ(whole.code, 0) << whole.out;
+}
+
 }  // namespace

@@ -37,7 +37,9 @@ TEST(PluginLoader, MissingFileAndNonLibraryAreRefused) {
   EXPECT_NE(load_error("/nonexistent/x.so").find("/nonexistent/x.so: plugin file not found"),
             std::string::npos);
   const std::string e = load_error(std::string(HANDFLOW_SOURCE_DIR_FOR_TEST));
-  EXPECT_NE(e.find("cannot load plugin"), std::string::npos) << e;
+  EXPECT_NE(e.find("truncated or not an ELF shared object (no ELF magic number)"),
+            std::string::npos)
+      << e;
 }
 
 TEST(PluginLoader, EnvironmentPathLoadsEveryPluginInTheFolder) {
