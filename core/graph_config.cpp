@@ -1,9 +1,13 @@
 #include "core/graph_config.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
 #include <set>
 #include <sstream>
 
@@ -190,12 +194,62 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
   return g;
 }
 
+namespace {
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+void check_graph_file_stat(const struct stat& st, const std::string& file) {
+  if (!S_ISREG(st.st_mode))
+    throw ConfigError(file, std::string("cannot read graph file: it is ") + file_kind(st.st_mode) +
+                                "; a graph file must be a regular file");
+  if (st.st_size > kMaxGraphFileBytes)
+    throw ConfigError(file, "cannot read graph file: it is " + std::to_string(st.st_size) +
+                                " bytes, more than the limit of " +
+                                std::to_string(kMaxGraphFileBytes) + " bytes");
+}
+}  // namespace
+
 GraphConfig load_graph_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path.string(), "cannot read graph file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_graph(ss.str(), path.string());
+  const std::string file = path.string();
+  // Stat first, so a device or FIFO is never opened (opening some devices does something); then
+  // check the opened file again (O_NONBLOCK: a FIFO swapped in meanwhile cannot block the open)
+  // and read no more than the limit, in case it was replaced or grew in between.
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0)
+    throw ConfigError(file, std::string("cannot read graph file: ") + std::strerror(errno));
+  check_graph_file_stat(st, file);
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0)
+    throw ConfigError(file, std::string("cannot read graph file: ") + std::strerror(errno));
+  std::string text;
+  try {
+    if (::fstat(fd, &st) != 0)
+      throw ConfigError(file, std::string("cannot read graph file: ") + std::strerror(errno));
+    check_graph_file_stat(st, file);
+    char buf[65536];
+    for (;;) {
+      const ssize_t n = ::read(fd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0)
+        throw ConfigError(file, std::string("cannot read graph file: ") + std::strerror(errno));
+      if (n == 0) break;
+      text.append(buf, static_cast<size_t>(n));
+      if (text.size() > static_cast<size_t>(kMaxGraphFileBytes))
+        throw ConfigError(file, "cannot read graph file: it grew past the limit of " +
+                                    std::to_string(kMaxGraphFileBytes) + " bytes while read");
+    }
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+  return parse_graph(text, file);
 }
 
 namespace {

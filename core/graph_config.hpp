@@ -48,8 +48,14 @@ struct GraphConfig {
   std::vector<NodeConfig> nodes;
 };
 
+// The largest graph file read. The biggest graph in graphs/ is a few KiB; the limit only stops a
+// wrong path (a log, a video, /dev/zero) from being read into memory and handed to the parser.
+inline constexpr long kMaxGraphFileBytes = 4L << 20;
+
 // Parses YAML text; throws ConfigError with file:line:col.
 GraphConfig parse_graph(const std::string& text, const std::string& file);
+// Reads and parses a graph file: a regular file (not a FIFO, device or directory) of at most
+// kMaxGraphFileBytes, else ConfigError naming the file and why.
 GraphConfig load_graph_file(const std::filesystem::path& path);
 
 // `--set id.param=value` (value is YAML: 60, true, [1, 2], text).

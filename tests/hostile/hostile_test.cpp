@@ -159,4 +159,35 @@ TEST_F(Hostile, TruncatedPluginIsRefusedBeforeDlopen) {
   EXPECT_EQ(whole.code, 0) << whole.out;
 }
 
+// Before: /dev/zero was read until memory ran out and a FIFO blocked for ever.
+TEST_F(Hostile, GraphFileMustBeARegularFileUnderTheLimit) {
+  ASSERT_EQ(mkfifo((dir_ / "fifo.yaml").c_str(), 0600), 0);
+  fs::create_directories(dir_ / "folder.yaml");
+  {
+    std::ofstream big(dir_ / "big.yaml");
+    big << frames_graph("%06d.png");
+    const std::string comment = "# " + std::string(1000, 'x') + "\n";
+    for (int i = 0; i < 5 * 1024; ++i) big << comment;  // ~5 MiB of comments: valid YAML
+  }
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"/dev/zero", "/dev/zero: cannot read graph file: it is a character device"},
+      {"fifo.yaml", "fifo.yaml: cannot read graph file: it is a FIFO"},
+      {"folder.yaml", "folder.yaml: cannot read graph file: it is a directory"},
+      {"big.yaml", "more than the limit of 4194304 bytes"},
+      {"missing.yaml", "missing.yaml: cannot read graph file: No such file or directory"}};
+  // Every command that loads a graph on /dev/zero; the other files with validate and run.
+  for (const auto& [file, message] : cases)
+    for (const std::string command : {"validate", "run", "dot", "bench", "eval"}) {
+      if (file != "/dev/zero" && command != "validate" && command != "run") continue;
+      SCOPED_TRACE(command + " " + file);
+      const Result r = run(command + " " + file);
+      EXPECT_EQ(r.code, 2) << r.out;
+      EXPECT_TRUE(contains(r.out, message)) << r.out;
+    }
+  // A graph file reached through a symlink is still a regular file.
+  write("g.yaml", frames_graph("%06d.png"));
+  fs::create_symlink(dir_ / "g.yaml", dir_ / "link.yaml");
+  EXPECT_EQ(run("validate link.yaml").code, 0);
+}
+
 }  // namespace
