@@ -52,6 +52,39 @@ int integer(const YAML::Node& n, const std::string& file, const std::string& wha
                                              ", " + std::to_string(hi) + "], got '" + s + "'");
 }
 
+// yaml-cpp keeps both entries of a repeated key (a lookup finds the first, iteration sees both,
+// so `frames: 5, frames: 7` in params ended as 7 and a second `nodes:` was ignored), and YAML says
+// keys are unique: so every map in the document is checked. An alias shares its anchor's node
+// (same Mark), so each collection is walked once however often it is referenced.
+void check_duplicate_keys(const YAML::Node& root, const std::string& file) {
+  std::set<std::pair<int, int>> seen;  // (position, type) of each collection walked
+  std::vector<YAML::Node> todo{root};
+  while (!todo.empty()) {
+    const YAML::Node n = todo.back();
+    todo.pop_back();
+    if (!n.IsMap() && !n.IsSequence()) continue;
+    if (!seen.insert({n.Mark().pos, static_cast<int>(n.Type())}).second) continue;
+    if (n.IsSequence()) {
+      for (const auto& e : n) todo.push_back(e);
+      continue;
+    }
+    std::map<std::string, YAML::Mark> keys;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (it->first.IsScalar()) {
+        const auto [first, fresh] = keys.emplace(it->first.Scalar(), it->first.Mark());
+        if (!fresh)
+          throw ConfigError(loc(file, it->first.Mark()),
+                            "duplicate key '" + it->first.Scalar() + "' (first at line " +
+                                std::to_string(first->second.line + 1) + ", column " +
+                                std::to_string(first->second.column + 1) +
+                                "); each key may appear once in a map");
+      }
+      todo.push_back(it->first);
+      todo.push_back(it->second);
+    }
+  }
+}
+
 // Text of a parameter value as YAML: scalars as written, sequences in flow style.
 std::string value_text(const YAML::Node& n) {
   if (n.IsScalar()) return n.Scalar();
@@ -161,6 +194,7 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(loc(file, e.mark), "invalid YAML: " + e.msg);
   }
+  check_duplicate_keys(root, file);
   if (!root.IsMap())
     throw ConfigError(file + ":1:1", "a graph file must be a map with 'graph' and 'nodes'");
   check_keys(root, {"graph", "description", "scheduler", "plugins", "nodes"}, file, "a graph file");
@@ -367,6 +401,7 @@ NodeConfig parse_node_snippet(const std::string& text, const std::string& file) 
   } catch (const YAML::Exception& e) {
     throw ConfigError(loc(file, e.mark), "invalid YAML: " + e.msg);
   }
+  check_duplicate_keys(n, file);
   if (n.IsMap() && !n["id"]) n["id"] = "node";
   return parse_node(n, file);
 }

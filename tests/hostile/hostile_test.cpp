@@ -190,4 +190,40 @@ TEST_F(Hostile, GraphFileMustBeARegularFileUnderTheLimit) {
   EXPECT_EQ(run("validate link.yaml").code, 0);
 }
 
+// Before: the last of two equal keys won silently (frames: 7), and a second `nodes:` was ignored.
+TEST_F(Hostile, DuplicateKeysAreValidationErrors) {
+  const std::string base =
+      "graph: dup\n"
+      "nodes:\n"
+      "  - id: src\n"
+      "    type: test_source\n";
+  write("params.yaml", base + "    params: { frames: 5, frames: 7 }\n");
+  Result r = run("validate params.yaml");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out,
+                       "params.yaml:5:26: duplicate key 'frames' (first at line 5, column "
+                       "15)"))
+      << r.out;
+  r = run("run params.yaml --out o");
+  EXPECT_EQ(r.code, 2) << r.out;
+
+  write("nodes.yaml", base + "nodes:\n  - { id: other, type: test_source }\n");
+  r = run("validate nodes.yaml");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "nodes.yaml:5:1: duplicate key 'nodes' (first at line 2, column 1)"))
+      << r.out;
+
+  write("block.yaml", base + "    type: identity\n");
+  r = run("validate block.yaml");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "block.yaml:5:5: duplicate key 'type'")) << r.out;
+
+  // Equal keys in different maps, and an alias used twice, are fine.
+  write("ok.yaml", base +
+                       "    params: &p { frames: 5, width: 8, height: 8 }\n"
+                       "  - id: src2\n    type: test_source\n    params: *p\n");
+  r = run("validate ok.yaml");
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
 }  // namespace
