@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <thread>
 
@@ -24,11 +25,60 @@ std::map<std::string, Command>& commands() {
 }
 
 std::atomic<Scheduler*> g_active{nullptr};
-std::atomic<int> g_interrupts{0};
+std::atomic<int> g_stop_signal{0};  // the first stop signal of the current run, 0 = none
 
-void on_sigint(int) {
-  if (g_interrupts.fetch_add(1) > 0) _exit(130);  // a second Ctrl-C: leave now
+// SIGINT (Ctrl-C), SIGTERM (kill, systemd, docker stop) and SIGHUP (the terminal closed) stop a
+// run alike: the sources stop, the frames in flight drain, every node is closed (outputs renamed
+// into place) and the exit code is 128 + the signal, the shell's convention (130, 143, 129).
+// A second one exits at once with 128 + that signal. A SIGHUP that was ignored when handflow
+// started (nohup) stays ignored.
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+void on_stop_signal(int sig) {
+  int none = 0;
+  if (!g_stop_signal.compare_exchange_strong(none, sig)) _exit(128 + sig);  // the second: leave
   if (Scheduler* s = g_active.load()) s->request_stop();
+}
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+  }
+  return "a signal";
+}
+
+// Installs on_stop_signal for the lifetime of a run, through the closing of its nodes, and puts
+// the previous handlers back.
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    for (size_t i = 0; i < std::size(kStopSignals); ++i) {
+      sigaction(kStopSignals[i], nullptr, &old_[i]);
+      if (kStopSignals[i] == SIGHUP && old_[i].sa_handler == SIG_IGN) continue;
+      sigaction(kStopSignals[i], &sa, nullptr);
+    }
+  }
+  ~StopSignals() {
+    for (size_t i = 0; i < std::size(kStopSignals); ++i)
+      sigaction(kStopSignals[i], &old_[i], nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_[std::size(kStopSignals)]{};
+};
+
+int interrupted_exit_code(const RunReport& r) {
+  return 128 + (r.stop_signal ? r.stop_signal : SIGINT);
 }
 
 const std::vector<std::string> kValueFlags = {"--set",    "--swap",    "--plugin",
@@ -96,7 +146,8 @@ void print_help() {
   std::cout
       << "\ncommon options: --set id.param=value  --swap id=type  --plugin PATH\n"
          "environment: HANDFLOW_PLUGIN_PATH (plugin folders), HANDFLOW_DATA (real data folder)\n"
-         "exit codes: 0 ok, 1 runtime error, 2 invalid graph or arguments, 130 interrupted\n";
+         "exit codes: 0 ok, 1 runtime error, 2 invalid graph or arguments, 128 + signal when\n"
+         "stopped by SIGINT (130), SIGTERM (143) or SIGHUP (129)\n";
 }
 
 int cmd_run(const std::vector<std::string>& args) {
@@ -123,8 +174,9 @@ int cmd_run(const std::vector<std::string>& args) {
     return kExitRuntime;
   }
   if (r.interrupted) {
-    std::fprintf(stderr, "handflow: interrupted; every node was drained and closed\n");
-    return 130;
+    std::fprintf(stderr, "handflow: interrupted by %s; every node was drained and closed\n",
+                 signal_name(r.stop_signal ? r.stop_signal : SIGINT));
+    return interrupted_exit_code(r);
   }
   return kExitOk;
 }
@@ -194,7 +246,7 @@ int cmd_bench(const std::vector<std::string>& args) {
     if (!parent.empty()) std::filesystem::create_directories(parent);
     write_file_atomic(a.json, r.to_json().dump(2) + "\n");
   }
-  return r.interrupted ? 130 : kExitOk;
+  return r.interrupted ? interrupted_exit_code(r) : kExitOk;
 }
 
 const bool kBuiltins = [] {
@@ -293,13 +345,9 @@ std::string default_out_dir(const ValidGraph& g) {
 RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress,
                     const std::string& trace_path) {
   Scheduler sched(g, opts);
-  g_interrupts = 0;
+  g_stop_signal = 0;
   g_active = &sched;
-  struct sigaction sa {
-  }, old_sa{};
-  sa.sa_handler = on_sigint;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_sa);
+  const StopSignals stop_signals;
   std::mutex mu;
   std::condition_variable cv;
   bool finished = false;
@@ -322,14 +370,14 @@ RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress,
       std::fprintf(stderr, "\n");
     });
   }
-  // Stops the progress line and restores Ctrl-C however run() ends (it throws when a node
-  // cannot open).
+  // Stops the progress line however run() ends (it throws when a node cannot open). The stop
+  // signals stay handled until every node is closed: a signal while outputs are being renamed
+  // into place must not kill the process half way.
   struct Restore {
     std::mutex& mu;
     std::condition_variable& cv;
     bool& finished;
     std::thread& reporter;
-    struct sigaction old_sa;
     ~Restore() {
       {
         std::lock_guard lock(mu);
@@ -338,12 +386,11 @@ RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress,
       cv.notify_all();
       if (reporter.joinable()) reporter.join();
       g_active = nullptr;
-      sigaction(SIGINT, &old_sa, nullptr);
     }
   };
   RunReport r;
   {
-    Restore restore{mu, cv, finished, reporter, old_sa};
+    Restore restore{mu, cv, finished, reporter};
     try {
       r = sched.run();
     } catch (...) {
@@ -353,6 +400,10 @@ RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress,
   }
   const std::string close_errors = sched.close();
   if (!close_errors.empty()) r.error += (r.error.empty() ? "" : "\n") + close_errors;
+  if (const int sig = g_stop_signal.load()) {
+    r.stop_signal = sig;
+    r.interrupted = r.error.empty();
+  }
   if (!trace_path.empty()) sched.write_trace(trace_path);
   return r;
 }

@@ -90,7 +90,8 @@ struct RunReport {
   std::vector<NodeReport> nodes;
   std::vector<SourceReport> sources;
   std::string error;         // empty when the run succeeded
-  bool interrupted = false;  // stopped by request (Ctrl-C)
+  bool interrupted = false;  // stopped by request (Ctrl-C, SIGTERM, SIGHUP)
+  int stop_signal = 0;       // the signal that stopped the run (run_graph), 0 = none
 
   nlohmann::json to_json() const;
   std::string table() const;  // the per-node table `handflow bench` prints

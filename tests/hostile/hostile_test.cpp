@@ -226,4 +226,66 @@ TEST_F(Hostile, DuplicateKeysAreValidationErrors) {
   EXPECT_EQ(r.code, 0) << r.out;
 }
 
+// Runs `handflow run` on a long graph, sends `sig` once the outputs are being written, and checks
+// the run drained and closed: exit 128 + sig, every output under its name, the video playable.
+void expect_stop_signal_closes_outputs(const fs::path& dir, int sig) {
+  const fs::path g = dir / "long.yaml";
+  std::ofstream(g) << R"(graph: long
+nodes:
+  - id: src
+    type: test_source
+    params: { frames: 100000000, width: 64, height: 48 }
+  - id: video
+    type: video_writer
+    inputs: { image: src.image }
+    params: { path: demo.avi }
+  - id: log
+    type: jsonl_writer
+    inputs: { in: src.image }
+    params: { path: log.jsonl }
+)";
+  const fs::path out = dir / ("o" + std::to_string(sig));
+  const pid_t pid = fork();
+  if (pid == 0) {
+    // A SIGHUP ignored by whoever started the tests (nohup) would stay ignored in handflow.
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) signal(s, SIG_DFL);
+    execl(kBin.c_str(), kBin.c_str(), "run", g.c_str(), "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(99);
+  }
+  for (int i = 0;
+       i < 3000 && !(fs::exists(out / "demo.partial.avi") && fs::exists(out / "log.partial.jsonl"));
+       ++i)
+    usleep(10 * 1000);
+  usleep(300 * 1000);
+  kill(pid, sig);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_FALSE(contains(e.path().filename().string(), ".partial")) << e.path();
+  cv::VideoCapture cap((out / "demo.avi").string());
+  ASSERT_TRUE(cap.isOpened());
+  cv::Mat f;
+  EXPECT_TRUE(cap.read(f));
+  EXPECT_GT(cap.get(cv::CAP_PROP_FRAME_COUNT), 0);
+  std::ifstream log(out / "log.jsonl");
+  std::string line, last;
+  int lines = 0;
+  while (std::getline(log, line)) {
+    last = line;
+    ++lines;
+  }
+  EXPECT_GT(lines, 0);
+  EXPECT_NO_THROW(nlohmann::json::parse(last)) << "the last line must be complete";
+}
+
+// Before: SIGTERM and SIGHUP killed the run outright: demo.partial.avi (no index) and
+// log.partial.jsonl were left behind.
+TEST_F(Hostile, TermAndHupDrainCloseAndRenameOutputs) {
+  expect_stop_signal_closes_outputs(dir_, SIGTERM);
+  expect_stop_signal_closes_outputs(dir_, SIGHUP);
+}
+
 }  // namespace
