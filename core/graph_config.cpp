@@ -1,9 +1,13 @@
 #include "core/graph_config.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
 #include <set>
 #include <sstream>
 
@@ -46,6 +50,39 @@ int integer(const YAML::Node& n, const std::string& file, const std::string& wha
   }
   throw ConfigError(loc(file, n.Mark()), what + " must be an integer in [" + std::to_string(lo) +
                                              ", " + std::to_string(hi) + "], got '" + s + "'");
+}
+
+// yaml-cpp keeps both entries of a repeated key (a lookup finds the first, iteration sees both,
+// so `frames: 5, frames: 7` in params ended as 7 and a second `nodes:` was ignored), and YAML says
+// keys are unique: so every map in the document is checked. An alias shares its anchor's node
+// (same Mark), so each collection is walked once however often it is referenced.
+void check_duplicate_keys(const YAML::Node& root, const std::string& file) {
+  std::set<std::pair<int, int>> seen;  // (position, type) of each collection walked
+  std::vector<YAML::Node> todo{root};
+  while (!todo.empty()) {
+    const YAML::Node n = todo.back();
+    todo.pop_back();
+    if (!n.IsMap() && !n.IsSequence()) continue;
+    if (!seen.insert({n.Mark().pos, static_cast<int>(n.Type())}).second) continue;
+    if (n.IsSequence()) {
+      for (const auto& e : n) todo.push_back(e);
+      continue;
+    }
+    std::map<std::string, YAML::Mark> keys;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (it->first.IsScalar()) {
+        const auto [first, fresh] = keys.emplace(it->first.Scalar(), it->first.Mark());
+        if (!fresh)
+          throw ConfigError(loc(file, it->first.Mark()),
+                            "duplicate key '" + it->first.Scalar() + "' (first at line " +
+                                std::to_string(first->second.line + 1) + ", column " +
+                                std::to_string(first->second.column + 1) +
+                                "); each key may appear once in a map");
+      }
+      todo.push_back(it->first);
+      todo.push_back(it->second);
+    }
+  }
 }
 
 // Text of a parameter value as YAML: scalars as written, sequences in flow style.
@@ -157,6 +194,7 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(loc(file, e.mark), "invalid YAML: " + e.msg);
   }
+  check_duplicate_keys(root, file);
   if (!root.IsMap())
     throw ConfigError(file + ":1:1", "a graph file must be a map with 'graph' and 'nodes'");
   check_keys(root, {"graph", "description", "scheduler", "plugins", "nodes"}, file, "a graph file");
@@ -190,12 +228,62 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
   return g;
 }
 
+namespace {
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+void check_graph_file_stat(const struct stat& st, const std::string& file) {
+  if (!S_ISREG(st.st_mode))
+    throw ConfigError(file, std::string("cannot read graph file: it is ") + file_kind(st.st_mode) +
+                                "; a graph file must be a regular file");
+  if (st.st_size > kMaxGraphFileBytes)
+    throw ConfigError(file, "cannot read graph file: it is " + std::to_string(st.st_size) +
+                                " bytes, more than the limit of " +
+                                std::to_string(kMaxGraphFileBytes) + " bytes");
+}
+}  // namespace
+
 GraphConfig load_graph_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path.string(), "cannot read graph file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_graph(ss.str(), path.string());
+  const std::string file = path.string();
+  // Stat first, so a device or FIFO is never opened (opening some devices does something); then
+  // check the opened file again (O_NONBLOCK: a FIFO swapped in meanwhile cannot block the open)
+  // and read no more than the limit, in case it was replaced or grew in between.
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0)
+    throw ConfigError(file, std::string("cannot read graph file: ") + std::strerror(errno));
+  check_graph_file_stat(st, file);
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0)
+    throw ConfigError(file, std::string("cannot read graph file: ") + std::strerror(errno));
+  std::string text;
+  try {
+    if (::fstat(fd, &st) != 0)
+      throw ConfigError(file, std::string("cannot read graph file: ") + std::strerror(errno));
+    check_graph_file_stat(st, file);
+    char buf[65536];
+    for (;;) {
+      const ssize_t n = ::read(fd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0)
+        throw ConfigError(file, std::string("cannot read graph file: ") + std::strerror(errno));
+      if (n == 0) break;
+      text.append(buf, static_cast<size_t>(n));
+      if (text.size() > static_cast<size_t>(kMaxGraphFileBytes))
+        throw ConfigError(file, "cannot read graph file: it grew past the limit of " +
+                                    std::to_string(kMaxGraphFileBytes) + " bytes while read");
+    }
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+  return parse_graph(text, file);
 }
 
 namespace {
@@ -291,6 +379,18 @@ std::vector<ParamValue> check_params(const NodeSpec& s, const NodeConfig& c) {
                                           ", got " + to_string(val));
     values[p - s.params.data()] = std::move(val);
   }
+  if (s.check) {
+    if (const auto issue = s.check(ParamSet(&s, values))) {
+      // At the value as written (the last one, as --set appends), else at the node.
+      std::string where = c.location;
+      for (const auto& [name, src] : c.params)
+        if (name == issue->param) where = src.location;
+      const ParamSpec* p = s.find_param(issue->param);
+      throw ConfigError(where, "parameter '" + issue->param + "' of node '" + c.id + "' (" +
+                                   c.type + ") " + issue->why +
+                                   (p ? ", got " + to_string(values[p - s.params.data()]) : ""));
+    }
+  }
   return values;
 }
 
@@ -301,6 +401,7 @@ NodeConfig parse_node_snippet(const std::string& text, const std::string& file) 
   } catch (const YAML::Exception& e) {
     throw ConfigError(loc(file, e.mark), "invalid YAML: " + e.msg);
   }
+  check_duplicate_keys(n, file);
   if (n.IsMap() && !n["id"]) n["id"] = "node";
   return parse_node(n, file);
 }
