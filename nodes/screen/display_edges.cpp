@@ -86,15 +86,6 @@ double DisplayEdges::sample(double x, double y) const {
                        std::clamp(y, 0.0, grey_.rows - 1.001));
 }
 
-double DisplayEdges::sample_inside(double x, double y) const {
-  const int xi = static_cast<int>(x), yi = static_cast<int>(y);
-  const float fx = static_cast<float>(x - xi), fy = static_cast<float>(y - yi);
-  const uchar* r0 = grey_.ptr<uchar>(yi) + xi;
-  const uchar* r1 = r0 + grey_.step[0];
-  const float top = r0[0] + fx * (r0[1] - r0[0]), bottom = r1[0] + fx * (r1[1] - r1[0]);
-  return top + fy * (bottom - top);
-}
-
 double DisplayEdges::support(cv::Point2d a, cv::Point2d b, double bow, double t0, double t1,
                              int n) const {
   const cv::Point2d d = unit(b - a), nn = inward(d);

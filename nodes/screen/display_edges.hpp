@@ -73,7 +73,15 @@ class DisplayEdges {
 
  private:
   double sample(double x, double y) const;
-  double sample_inside(double x, double y) const;  // 0 <= x < cols - 1, 0 <= y < rows - 1
+  // Bilinear, for 0 <= x < cols - 1, 0 <= y < rows - 1 (inline: the profiles' inner loop).
+  double sample_inside(double x, double y) const {
+    const int xi = static_cast<int>(x), yi = static_cast<int>(y);
+    const float fx = static_cast<float>(x - xi), fy = static_cast<float>(y - yi);
+    const uchar* r0 = grey_.ptr<uchar>(yi) + xi;
+    const uchar* r1 = r0 + grey_.step[0];
+    const float top = r0[0] + fx * (r0[1] - r0[0]), bottom = r1[0] + fx * (r1[1] - r1[0]);
+    return top + fy * (bottom - top);
+  }
   // Fraction of n positions t in [t0, t1] along a->b whose profile supports a display side.
   double support(cv::Point2d a, cv::Point2d b, double bow, double t0, double t1, int n) const;
   // The lit edge's offset (px along the inward normal of a->b) across the part [t0, t1] of the
