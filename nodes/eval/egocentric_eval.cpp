@@ -316,6 +316,29 @@ void evaluate_egogestar(const EvalOptions& opts, Metrics& m, std::ostream* log) 
   }
 }
 
+// Swipes scored and screen/fingertip errors gathered over runs of the graph.
+struct SwipeRuns {
+  SwipeScore swipes;
+  std::vector<double> corner_err, tip_err;
+  int region_frames = 0, tip_frames = 0, tip_truth = 0;
+  size_t frames = 0;
+};
+
+// Runs each sequence with `sets` and adds what it gives to `r`.
+void run_swipes(const EvalOptions& opts, std::initializer_list<const char*> sequences,
+                const std::vector<std::string>& sets, const std::string& what,
+                const std::vector<std::string>& ports, SwipeRuns& r, std::ostream* log) {
+  for (const char* seq : sequences) {
+    if (log) *log << "egocentric: " << seq << what << '\n';
+    std::vector<std::string> all = {std::string("camera.sequence=") + seq};
+    all.insert(all.end(), sets.begin(), sets.end());
+    const Collected c = run_collect(opts, all, ports);
+    score_swipes(c, r.swipes, log);
+    add_errors(c, r.corner_err, r.tip_err, r.region_frames, r.tip_frames, r.tip_truth);
+    r.frames += c.size();
+  }
+}
+
 // What a variant of the graph is evaluated on: everything (the documented graph), the synthetic
 // world only (a variant without real-data graphs of its own, e.g. the seed's screen chain), or
 // the fingertip and swipe metrics only (the screen region taken from the synthetic truth).
@@ -326,17 +349,10 @@ Metrics evaluate_egocentric(const EvalOptions& opts, Scope scope) {
   std::ostream* log = opts.log;
   const std::string reps = "camera.repeat=" + std::string(opts.quick ? "2" : "6");
   const std::vector<std::string> ports = {"camera.truth", "swipe.event", "tip.tip", "roi.region"};
-  SwipeScore sw;
-  std::vector<double> corner_err, tip_err;
-  int region_frames = 0, tip_frames = 0, tip_truth = 0;
-  size_t frames = 0;
-  for (const char* seq : {"swipe_left", "swipe_right", "swipe_up", "swipe_down"}) {
-    if (log) *log << "egocentric: " << seq << '\n';
-    const Collected c = run_collect(opts, {std::string("camera.sequence=") + seq, reps}, ports);
-    score_swipes(c, sw, log);
-    add_errors(c, corner_err, tip_err, region_frames, tip_frames, tip_truth);
-    frames += c.size();
-  }
+  SwipeRuns runs;
+  run_swipes(opts, {"swipe_left", "swipe_right", "swipe_up", "swipe_down"}, {reps}, "", ports, runs,
+             log);
+  const SwipeScore& sw = runs.swipes;
   m["swipe_accuracy"] = {sw.swipes ? static_cast<double>(sw.correct) / sw.swipes : 0.0, ">= 0.97",
                          std::to_string(sw.correct) + " of " + std::to_string(sw.swipes) +
                              " swipes detected once, right direction"};
@@ -347,48 +363,45 @@ Metrics evaluate_egocentric(const EvalOptions& opts, Scope scope) {
     const Collected c = run_collect(opts, {std::string("camera.sequence=") + seq, reps}, ports);
     SwipeScore s;
     score_swipes(c, s, log);
-    const int regions0 = region_frames, tips0 = tip_frames;
-    add_errors(c, corner_err, tip_err, region_frames, tip_frames, tip_truth);
+    const int regions0 = runs.region_frames, tips0 = runs.tip_frames;
+    add_errors(c, runs.corner_err, runs.tip_err, runs.region_frames, runs.tip_frames,
+               runs.tip_truth);
     if (log)
-      *log << "egocentric: " << seq << ": " << c.size() << " frames, " << region_frames - regions0
-           << " with a region, " << tip_frames - tips0 << " with a tip, " << s.stray_events
-           << " events\n";
-    frames += c.size();
+      *log << "egocentric: " << seq << ": " << c.size() << " frames, "
+           << runs.region_frames - regions0 << " with a region, " << runs.tip_frames - tips0
+           << " with a tip, " << s.stray_events << " events\n";
+    runs.frames += c.size();
     const double minutes = std::max(s.minutes, 1e-9);
     m[std::string("swipe_false_alarms.") + seq] = {
         s.stray_events / minutes, "<= 0.5",
         std::to_string(s.stray_events) + " events in " + std::to_string(s.minutes * 60) + " s"};
   }
-  m["screen_corner_error_px.median"] = {
-      upper_median(corner_err), "<= 3",
-      std::to_string(region_frames) + " of " + std::to_string(frames) + " frames with a region"};
-  m["fingertip_error_px.median"] = {upper_median(tip_err), "<= 4",
-                                    std::to_string(tip_frames) + " of " +
-                                        std::to_string(tip_truth) +
+  m["screen_corner_error_px.median"] = {upper_median(runs.corner_err), "<= 3",
+                                        std::to_string(runs.region_frames) + " of " +
+                                            std::to_string(runs.frames) + " frames with a region"};
+  m["fingertip_error_px.median"] = {upper_median(runs.tip_err), "<= 4",
+                                    std::to_string(runs.tip_frames) + " of " +
+                                        std::to_string(runs.tip_truth) +
                                         " frames with the true tip inside the screen"};
-  m["fingertip_detection_rate"] = {tip_truth ? static_cast<double>(tip_frames) / tip_truth : 0.0,
-                                   "", "frames with the true tip inside the screen"};
+  m["fingertip_detection_rate"] = {
+      runs.tip_truth ? static_cast<double>(runs.tip_frames) / runs.tip_truth : 0.0, "",
+      "frames with the true tip inside the screen"};
   {
     // The same swipes on dark display content (the graph's camera may show bright content).
-    SwipeScore dark;
-    std::vector<double> dark_corner, dark_tip;
-    int dark_regions = 0, dark_tips = 0, dark_truth = 0;
-    for (const char* seq : {"swipe_left", "swipe_up"}) {
-      if (log) *log << "egocentric: " << seq << " on a dark wallpaper\n";
-      const Collected c = run_collect(
-          opts, {std::string("camera.sequence=") + seq, reps, "camera.wallpaper=dark"}, ports);
-      score_swipes(c, dark, log);
-      add_errors(c, dark_corner, dark_tip, dark_regions, dark_tips, dark_truth);
-    }
+    SwipeRuns dark;
+    run_swipes(opts, {"swipe_left", "swipe_up"}, {reps, "camera.wallpaper=dark"},
+               " on a dark wallpaper", ports, dark, log);
+    const SwipeScore& s = dark.swipes;
     m["swipe_accuracy.dark_wallpaper"] = {
-        dark.swipes ? static_cast<double>(dark.correct) / dark.swipes : 0.0, ">= 0.97",
-        std::to_string(dark.correct) + " of " + std::to_string(dark.swipes) +
+        s.swipes ? static_cast<double>(s.correct) / s.swipes : 0.0, ">= 0.97",
+        std::to_string(s.correct) + " of " + std::to_string(s.swipes) +
             " swipes (swipe_left, swipe_up) on dark display content"};
     m["screen_corner_error_px.dark_wallpaper"] = {
-        upper_median(dark_corner), "<= 3", std::to_string(dark_regions) + " frames with a region"};
-    m["fingertip_error_px.dark_wallpaper"] = {upper_median(dark_tip), "<= 4",
-                                              std::to_string(dark_tips) + " of " +
-                                                  std::to_string(dark_truth) +
+        upper_median(dark.corner_err), "<= 3",
+        std::to_string(dark.region_frames) + " frames with a region"};
+    m["fingertip_error_px.dark_wallpaper"] = {upper_median(dark.tip_err), "<= 4",
+                                              std::to_string(dark.tip_frames) + " of " +
+                                                  std::to_string(dark.tip_truth) +
                                                   " frames with the true tip inside the screen"};
   }
   if (log && scope == Scope::all && (!opts.graph.sets.empty() || !opts.graph.swaps.empty())) {

@@ -13,22 +13,9 @@ double QuadEvidence::weakest_corner() const {
   return *std::min_element(corner.begin(), corner.end());
 }
 
-double quad_area(const Quad& q) {
-  double a = 0;
-  for (int i = 0; i < 4; ++i) a += q[i].x * q[(i + 1) % 4].y - q[(i + 1) % 4].x * q[i].y;
-  return std::abs(a) / 2;
-}
-
 cv::Point2d unit(cv::Point2d v) {
   const double n = std::hypot(v.x, v.y);
   return n > 0 ? v / n : cv::Point2d(0, 0);
-}
-
-namespace {
-
-// The inward normal of side a->b of a clockwise (image y down) quadrilateral.
-cv::Point2d inward(cv::Point2d d) {
-  return {-d.y, d.x};
 }
 
 bool cross_lines(cv::Point2d p1, cv::Point2d d1, cv::Point2d p2, cv::Point2d d2, cv::Point2d& out) {
@@ -38,6 +25,13 @@ bool cross_lines(cv::Point2d p1, cv::Point2d d1, cv::Point2d p2, cv::Point2d d2,
   const double t = (r.x * (-d2.y) - r.y * (-d2.x)) / det;
   out = p1 + t * d1;
   return true;
+}
+
+namespace {
+
+// The inward normal of side a->b of a clockwise (image y down) quadrilateral.
+cv::Point2d inward(cv::Point2d d) {
+  return {-d.y, d.x};
 }
 
 // The lit edge in a profile p over offsets o0, o0 + h, ... (inwards): from the darkest sample
@@ -100,7 +94,7 @@ double DisplayEdges::support(cv::Point2d a, cv::Point2d b, double bow, double t0
     for (int o = -4; o <= 0; ++o) bezel = std::min(bezel, at(o));
     for (int o = -9; o <= -6; ++o) outline = std::max(outline, at(o));
     for (int o = 2; o <= 5; ++o) lit += at(o) / 4;
-    // A lit step must sit on the side: the steepest rise within 5 px lies within 2 px of it
+    // A lit step must sit on the side: the steepest rise within 5 px lies within 3 px of it
     // (texture crossed by a wrong line rises anywhere).
     int rise = 0;
     for (int o = -5; o <= 4; ++o)

@@ -96,7 +96,7 @@ class DisplayEdges {
 // v / |v| (0 for the zero vector).
 cv::Point2d unit(cv::Point2d v);
 
-// Area of a quadrilateral (shoelace), px^2.
-double quad_area(const Quad& q);
+// Where the lines p1 + s d1 and p2 + t d2 cross; false when they are (nearly) parallel.
+bool cross_lines(cv::Point2d p1, cv::Point2d d1, cv::Point2d p2, cv::Point2d d2, cv::Point2d& out);
 
 }  // namespace hf::screen

@@ -85,13 +85,6 @@ struct Line {
     const cv::Point2d r = p - c;
     return std::abs(r.x * d.y - r.y * d.x);
   }
-  double coverage(cv::Point2d a, cv::Point2d b) const {
-    double ta = t(a), tb = t(b);
-    if (ta > tb) std::swap(ta, tb);
-    double on = 0;
-    for (const auto& [t0, t1] : cover) on += std::max(0.0, std::min(t1, tb) - std::max(t0, ta));
-    return on / std::max(1e-9, tb - ta);
-  }
 };
 
 // Segments within `merge_px` of a line (both end points) and within kMergeDeg of its direction
@@ -145,13 +138,6 @@ std::vector<Line> merge_lines(const std::vector<cv::Vec4f>& segs, double merge_p
   return lines;
 }
 
-std::optional<cv::Point2d> cross(const Line& a, const Line& b) {
-  const double det = a.d.x * (-b.d.y) - a.d.y * (-b.d.x);
-  if (std::abs(det) < 1e-6) return std::nullopt;
-  const cv::Point2d r = b.c - a.c;
-  return a.c + ((r.x * (-b.d.y) - r.y * (-b.d.x)) / det) * a.d;
-}
-
 struct Candidate {
   Quad q;
   double rank = 0;  // area weighted by closeness to the frame's centre: which ones are judged
@@ -195,7 +181,6 @@ void DisplayQuad::process(ProcessContext& ctx) {
   const screen::DisplayEdges edges(grey, ep);
   const double W = img.cols, H = img.rows;
 
-  // A refined quadrilateral that passes every check, and how it ranks.
   // Why a candidate failed, on stderr with `debug` (what a user tuning a scene needs to see).
   auto rejected = [&](const Quad& q, const char* why, double a = 0, double b = 0) {
     if (p_.debug)
@@ -206,9 +191,12 @@ void DisplayQuad::process(ProcessContext& ctx) {
                    q[2].y, q[3].x, q[3].y, why, a, b);
     return false;
   };
-  // tracking: q is the last frame's screen; that it was there is evidence too, so a hand over
-  // part of the display costs less support (track_mean_support, two corners).
-  auto judge = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank, bool tracking) {
+  // Refines q and checks the result; on success `rank` orders it among candidates and `score` is
+  // its weakest side's support. tracking: q is the last frame's screen; that it was there is
+  // evidence too, so a hand over part of the display costs less support (track_mean_support,
+  // two corners).
+  auto judge = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank, double& score,
+                   bool tracking) {
     Quad& out = refined_quad.corners;
     if (!tracking && !edges.worth_refining(q, 0.3))
       return rejected(q, "no dark-bezel steps along a side");
@@ -226,10 +214,9 @@ void DisplayQuad::process(ProcessContext& ctx) {
     const double h = (side_len(out, 1) + side_len(out, 3)) / 2;
     if (w < p_.min_width_frac * W || w / h < p_.min_aspect || w / h > p_.max_aspect)
       return rejected(out, "width or aspect (w, w/h)", w, w / h);
-    if (opposite_angle_deg(out, 0) > p_.max_opposite_deg ||
-        opposite_angle_deg(out, 1) > p_.max_opposite_deg)
-      return rejected(out, "opposite sides not parallel (deg)", opposite_angle_deg(out, 0),
-                      opposite_angle_deg(out, 1));
+    const double across = opposite_angle_deg(out, 0), along = opposite_angle_deg(out, 1);
+    if (across > p_.max_opposite_deg || along > p_.max_opposite_deg)
+      return rejected(out, "opposite sides not parallel (deg)", across, along);
     const screen::QuadEvidence e = edges.evidence(refined_quad);
     // Found anew, every side and every corner must show the display's edge; tracked, a hand in
     // front of the display may hide parts of the sides and two corners.
@@ -245,7 +232,8 @@ void DisplayQuad::process(ProcessContext& ctx) {
                       p_.min_corner_support);
     if (e.interior_std < p_.min_interior_std)
       return rejected(out, "uniform interior (std)", e.interior_std);
-    rank = screen::quad_area(out) * e.weakest_side() * e.weakest_side();
+    score = e.weakest_side();
+    rank = quad_area(out) * score * score;
     if (p_.debug) rejected(out, "passes (side, corner)", e.weakest_side(), e.weakest_corner());
     return true;
   };
@@ -259,9 +247,9 @@ void DisplayQuad::process(ProcessContext& ctx) {
 
   if (const auto* prior = ctx.get<ScreenQuad>("prior")) {
     screen::RefinedQuad out;
-    double rank = 0;
-    if (judge(prior->corners, out, rank, true)) {
-      emit(out.corners, edges.evidence(out).weakest_side());
+    double rank = 0, score = 0;
+    if (judge(prior->corners, out, rank, score, true)) {
+      emit(out.corners, score);
       return;
     }
   }
@@ -312,13 +300,14 @@ void DisplayQuad::process(ProcessContext& ctx) {
   std::vector<uint8_t> inside(at.size(), 0);
   for (size_t i = 0; i < hs.size(); ++i)
     for (size_t j = 0; j < vs.size(); ++j)
-      if (const auto p = cross(*hs[i], *vs[j])) {
-        at[i * vs.size() + j] = cv::Point2f(*p);
+      if (cv::Point2d p; screen::cross_lines(hs[i]->c, hs[i]->d, vs[j]->c, vs[j]->d, p)) {
+        at[i * vs.size() + j] = cv::Point2f(p);
         inside[i * vs.size() + j] =
-            p->x >= margin && p->y >= margin && p->x <= W - 1 - margin && p->y <= H - 1 - margin;
+            p.x >= margin && p.y >= margin && p.x <= W - 1 - margin && p.y <= H - 1 - margin;
       }
-  // Coverage between two crossings on a line from cumulative covered lengths: cum_h[h][v] is
-  // how much of horizontal line h its segments cover up to its crossing with vertical line v.
+  // Coverage between two crossings on a line from cumulative covered lengths: for crossing k of
+  // horizontal line h and vertical line v, th/tv[k] is where it lies along h/v and ch/cv_[k] how
+  // much of h/v its segments cover up to there.
   auto covered_to = [](const Line& l, double t) {
     double on = 0;
     for (const auto& [t0, t1] : l.cover) on += std::max(0.0, std::min(t1, t) - t0);
@@ -366,7 +355,7 @@ void DisplayQuad::process(ProcessContext& ctx) {
       if (!plausible_quad(q, 8)) continue;
       const cv::Point2d mid =
           (cv::Point2d(tl) + cv::Point2d(tr) + cv::Point2d(br) + cv::Point2d(bl)) / 4;
-      const double area = screen::quad_area(q);
+      const double area = quad_area(q);
       cands.push_back({q, area * (1 - cv::norm(mid - centre) / diag), area});
     }
   const size_t n = std::min(cands.size(), static_cast<size_t>(p_.candidates));
@@ -377,14 +366,15 @@ void DisplayQuad::process(ProcessContext& ctx) {
   std::sort(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(n),
             [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
   std::optional<screen::RefinedQuad> best;
-  double best_rank = 0;
+  double best_rank = 0, best_score = 0;
   for (size_t i = 0; i < n; ++i) {
     if (cands[i].area * 1.35 <= best_rank) break;
     screen::RefinedQuad out;
-    double rank = 0;
-    if (judge(cands[i].q, out, rank, false) && rank > best_rank) best = out, best_rank = rank;
+    double rank = 0, score = 0;
+    if (judge(cands[i].q, out, rank, score, false) && rank > best_rank)
+      best = out, best_rank = rank, best_score = score;
   }
-  if (best) emit(best->corners, edges.evidence(*best).weakest_side());
+  if (best) emit(best->corners, best_score);
 }
 
 HF_REGISTER_NODE(DisplayQuad)

@@ -98,12 +98,6 @@ double edge_support(const cv::Mat& edges, cv::Point2f a, cv::Point2f b) {
   return n ? static_cast<double>(on) / (kSamples + 1) : 0.0;
 }
 
-double quad_area(const Quad& q) {
-  double a = 0;
-  for (int i = 0; i < 4; ++i) a += q[i].x * q[(i + 1) % 4].y - q[(i + 1) % 4].x * q[i].y;
-  return std::abs(a) / 2;
-}
-
 // Line indices sorted by their mean coordinate across the image (y for horizontal, x for
 // vertical), so pairs (i < j) are (top, bottom) or (left, right).
 std::vector<int> order_by_position(const LineIntersections& in, bool horizontal, int max_lines) {

@@ -74,6 +74,12 @@ bool intersect_lines(const cv::Vec4f& a, const cv::Vec4f& b, cv::Point2f& out) {
   return true;
 }
 
+double quad_area(const std::array<cv::Point2f, 4>& q) {
+  double a = 0;
+  for (int i = 0; i < 4; ++i) a += q[i].x * q[(i + 1) % 4].y - q[(i + 1) % 4].x * q[i].y;
+  return std::abs(a) / 2;
+}
+
 bool plausible_quad(const std::array<cv::Point2f, 4>& q, double min_side_px) {
   for (int i = 0; i < 4; ++i) {
     const cv::Point2f a = q[i], b = q[(i + 1) % 4], c = q[(i + 2) % 4];

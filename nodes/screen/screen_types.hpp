@@ -71,6 +71,9 @@ void to_json(nlohmann::json& j, const ScreenPose& p);
 // false when they are (nearly) parallel.
 bool intersect_lines(const cv::Vec4f& a, const cv::Vec4f& b, cv::Point2f& out);
 
+// Area of a quadrilateral (shoelace), px^2.
+double quad_area(const std::array<cv::Point2f, 4>& q);
+
 // True when q is a convex quadrilateral in TL, TR, BR, BL order (image y down) whose edges are
 // at least min_side_px long.
 bool plausible_quad(const std::array<cv::Point2f, 4>& q, double min_side_px);
