@@ -12,6 +12,8 @@ add_library(handflow_core SHARED
   profiler.cpp
   registry.cpp
   scheduler.cpp
+  scheduler_sources.cpp
+  scheduler_wiring.cpp
 )
 target_include_directories(handflow_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handflow_core

@@ -1,6 +1,8 @@
 #include "nodes/capture/video_source.hpp"
 #include "core/registry.hpp"
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -73,6 +75,25 @@ void VideoSource::open(const NodeEnv&) {
   file_frames_ = live_ || n <= 0 ? -1 : static_cast<int64_t>(n);
 }
 
+// A live stream's media time: the stream's own clock where it has one that runs forwards;
+// else (an MJPEG-over-HTTP stream such as the ESP32 camera's reports -3.7e20 ms) the time since
+// the first frame was captured, so that time-based nodes (swipe_detector's windows) still work.
+double VideoSource::live_time(double stream_s) {
+  const auto now = std::chrono::steady_clock::now();
+  if (next_ == 0) {
+    first_capture_ = now;
+    stream_clock_ = std::isfinite(stream_s) && stream_s >= 0;
+    last_stream_s_ = stream_s;
+  } else if (stream_clock_ && !(std::isfinite(stream_s) && stream_s > last_stream_s_)) {
+    stream_clock_ = false;  // a clock that stands still or runs back is no clock
+  }
+  if (stream_clock_) {
+    last_stream_s_ = stream_s;
+    return stream_s;
+  }
+  return std::chrono::duration<double>(now - first_capture_).count();
+}
+
 void VideoSource::reset() {
   next_ = 0;
   if (!files_.empty() || live_) return;
@@ -106,7 +127,7 @@ void VideoSource::process(ProcessContext& ctx) {
       cap_.set(cv::CAP_PROP_POS_FRAMES, 0);
       if (!cap_.read(frame) || frame.empty()) return ctx.end_of_stream();
     }
-    if (live_) t = cap_.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+    if (live_) t = live_time(cap_.get(cv::CAP_PROP_POS_MSEC) / 1000.0);
   }
   if (frame.type() == CV_8UC1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);
   if (frame.type() == CV_8UC4) cv::cvtColor(frame, frame, cv::COLOR_BGRA2BGR);

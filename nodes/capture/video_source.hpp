@@ -1,7 +1,8 @@
 // video_source: frames from a video file, an image sequence (a glob such as
 // `frames/*.png`), a camera device index ("0") or a URL (rtsp://, http://), via cv::VideoCapture.
 // Cameras and URLs are live: the scheduler drops the oldest frames when the graph is behind
-// (override with `overflow: block` on the node).
+// (override with `overflow: block` on the node). A live frame's media time is the stream's own
+// clock when it has one, else the time since the first frame was captured (MJPEG over HTTP).
 //
 // Outputs: image (Mat 8UC3)
 // Parameters: uri, fps (media time of image sequences and files that report none), frames
@@ -13,6 +14,7 @@
 //     params: { uri: "${HANDFLOW_DATA:-../shared/data}/opencv-samples/tree.avi" }
 #pragma once
 
+#include <chrono>
 #include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
@@ -50,6 +52,11 @@ class VideoSource final : public Node {
   int64_t next_ = 0;
   double file_fps_ = 0;
   int64_t file_frames_ = -1;
+  // Live streams: see live_time().
+  double live_time(double stream_s);
+  std::chrono::steady_clock::time_point first_capture_;
+  bool stream_clock_ = false;
+  double last_stream_s_ = 0;
 };
 
 }  // namespace hf::nodes

@@ -58,4 +58,9 @@ TEST(GraphVariants, SeedChainDiffersOnlyInTheScreenChainAndTheTipTrack) {
                           "refined", "tip", "swipe"});
 }
 
+TEST(GraphVariants, LiveIsTheRealVideoGraphOnTheCameraStream) {
+  expect_same_apart_from("egocentric_swipe_real_video.yaml", "egocentric_swipe.live.yaml",
+                         {"camera"}, {"camera"});
+}
+
 }  // namespace
