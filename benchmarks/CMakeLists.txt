@@ -6,6 +6,8 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE handflow_builtin benchmark::benchmark)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/benchmarks)
 endforeach()
+# Graph files from the source tree.
+target_compile_definitions(live_stream_bench PRIVATE HANDFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The MediaPipe hands plugin (plugins/mediapipe_hands) needs XNNPACK; without it its benchmark
 # is left out of the default build.

@@ -211,7 +211,7 @@ struct RtNode {
   std::atomic<bool> ended{false};
   bool live = false;
   int max_in_flight = 1, queue_capacity = 2;
-  uint64_t admitted = 0;
+  uint64_t admitted = 0;  // frames the source delivered into the graph (not the flush frame)
   std::vector<Packet> scratch;
   std::mutex live_mu;
   std::deque<LiveFrame> ring;

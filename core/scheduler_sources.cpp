@@ -52,7 +52,7 @@ Msg Scheduler::Impl::admit(RtNode& s, const Timestamp& ts, std::vector<Packet>& 
   st->admitted[s.index] = 1;
   for (int o = 0; o < s.n_out; ++o) st->slots[s.out_base + o] = std::move(outs[o]);
   for (int d : s.direct_succ) st->ready_ns[d] = ready_ns;
-  ++s.admitted;
+  s.admitted += !ts.end_of_stream;  // the flush frame is no captured frame
   return st;
 }
 

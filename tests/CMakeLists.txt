@@ -1,5 +1,5 @@
 # One test binary per folder: tests/core -> core_tests, tests/nodes/<stage> -> nodes_<stage>_tests,
-# tests/e2e -> e2e_tests, tests/hostile -> hostile_tests. Every .cpp in a folder (tests and their helpers) goes into that folder's binary.
+# tests/e2e -> e2e_tests, tests/hostile -> hostile_tests, tests/live -> live_tests. Every .cpp in a folder (tests and their helpers) goes into that folder's binary.
 include(GoogleTest)
 
 function(handflow_test_binary name dir)
@@ -23,6 +23,11 @@ handflow_test_binary(core_tests ${CMAKE_CURRENT_SOURCE_DIR}/core)
 handflow_test_binary(e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
 if(TARGET e2e_tests)
   add_dependencies(e2e_tests handflow fail_plugin)
+endif()
+# Live inputs: graphs on a local MJPEG-over-HTTP stream (tests/common/mjpeg_server.hpp).
+handflow_test_binary(live_tests ${CMAKE_CURRENT_SOURCE_DIR}/live)
+if(TARGET live_tests)
+  add_dependencies(live_tests handflow)
 endif()
 # Hostile inputs (issue 25) replayed through the CLI binary; it truncates the example plugin.
 handflow_test_binary(hostile_tests ${CMAKE_CURRENT_SOURCE_DIR}/hostile)

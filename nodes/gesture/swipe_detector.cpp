@@ -96,6 +96,15 @@ std::optional<SwipeEvent> SwipeDetector::judge(double t, double w, double h) {
   last_direction_ = e.direction;
   e.time_s = t;
   e.duration_s = track_.back().t - track_.front().t;
+  // When the tip stopped: the first sample of the rest it came to (within rest x the side of
+  // where it is now); the last sample when the stroke was cut short.
+  e.stroke_end_s = track_.back().t;
+  for (auto it = track_.rbegin(); it != track_.rend(); ++it) {
+    if (std::abs(it->p.x - track_.back().p.x) > p_.rest * w ||
+        std::abs(it->p.y - track_.back().p.y) > p_.rest * h)
+      break;
+    e.stroke_end_s = it->t;
+  }
   e.start = track_.front().p;
   e.end = track_.back().p;
   e.displacement = std::abs(along);

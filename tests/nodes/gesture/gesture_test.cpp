@@ -125,6 +125,11 @@ TEST(SwipeDetector, WithSettleASlowStrokeIsOneSwipeOnceTheTipRests) {
     if (const auto* e = r.get<hf::SwipeEvent>("event")) {
       EXPECT_EQ(e->direction, "right");
       times.push_back(e->time_s);
+      // The tip came within rest x width = 12 px of where it rests (460) at smoothstep(u) =
+      // 168/180, u = 0.82, t = 1 + 0.82 x 1.5 = 2.23: that is when the stroke ended, and the
+      // detector waited at least settle_s after it.
+      EXPECT_NEAR(e->stroke_end_s, 2.23, 0.05);
+      EXPECT_GE(e->time_s - e->stroke_end_s, 0.3 - 1e-9);
     }
   }
   ASSERT_EQ(times.size(), 1u);
