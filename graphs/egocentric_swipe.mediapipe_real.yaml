@@ -26,15 +26,19 @@ nodes:
     type: mp_hand_landmarks
     inputs: { image: camera.image, palms: palm.palms }
     params: { model: lite, presence_threshold: 0.5, tracking: false, refine: 3 }
-  # TI1K's label convention (an adapter, not a model change): its tip label sits 0.16 of the
-  # DIP->TIP segment (landmarks 7->8, ~30 px here) back from landmark 8 and 0.12 of it to one side
-  # (clockwise of the finger on screen for this handedness). refine (0-3), tip_along and
-  # tip_across were chosen together on the even-numbered images only (grid 0.02; median index tip
-  # error, misses = diagonal); the odd-numbered ones are the held-out check (ti1k_median_odd).
+  # TI1K's label convention (an adapter, not a model change): where its tip label sits relative
+  # to landmark 8, in units of the DIP->TIP segment (landmarks 7->8): tip_along along it,
+  # tip_across across it (clockwise on screen for this handedness). Fitted in closed form, the
+  # median offset of the labels over the tuning part of the split (TI1K images 1-60 and the
+  # translation clip; `handflow eval` reports .ti1k_median_tuning / .ti1k_median_heldout):
+  # -0.02 / 0.06. The offset is not one convention: per recording it is +0.19 / -0.02
+  # (translation), +0.02 / 0.13 (rotation), -0.37 / 0.13 (scale), so no value fits every scene;
+  # the earlier -0.16 / 0.12, fitted on the garden images alone (every other image, a split by
+  # frame), made the bedroom clip worse (5.5 -> 8.8 px).
   - id: tip_raw
     type: mp_index_fingertip
     inputs: { landmarks: hand.landmarks }
-    params: { tip_along: -0.16, tip_across: 0.12 }
+    params: { tip_along: -0.02, tip_across: 0.06 }
   - id: tip
     type: one_euro_filter
     inputs: { tip: tip_raw.tip }

@@ -10,11 +10,14 @@ nodes:
     params: { uri: "${HANDFLOW_DATA:-../shared/data}/hands/egogestar/testvideo_left_1.mp4" }
   # Eq. (1)'s box, its brighter Otsu luminance class (soil and wood behind real hands share the
   # skin's chroma but are darker) and the clipped glare on a sunlit finger. open_px and
-  # tip_raw.cap_arc_px were chosen on the even-numbered TI1K images (odd ones held out).
+  # tip_raw.cap_arc_px were chosen on the tuning part of the evaluation's split (TI1K images
+  # 1-60 and the translation clip; grid open_px 3-11 x cap_arc_px 14-30, median index-tip error):
+  # 9 and 18, tuning 8.44 px, held out (images 61-120, rotation and scale clips) 8.22 px; the
+  # earlier 7 and 22 (chosen on every other image, a split by frame) give 10.10 / 9.09 px.
   - id: skin
     type: hand_skin_mask
     inputs: { image: camera.image }
-    params: { luma_split: otsu, clip_luma: 250, open_px: 7 }
+    params: { luma_split: otsu, clip_luma: 250, open_px: 9 }
   - id: hand
     type: hand_contour
     inputs: { mask: skin.mask }
@@ -22,7 +25,7 @@ nodes:
   - id: tip_raw
     type: pointing_fingertip
     inputs: { contour: hand.contour }
-    params: { cap_arc_px: 22 }
+    params: { cap_arc_px: 18 }
   - id: tip
     type: one_euro_filter
     inputs: { tip: tip_raw.tip }

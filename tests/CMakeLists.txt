@@ -15,8 +15,9 @@ function(handflow_test_binary name dir)
     HANDFLOW_BINARY_DIR="${CMAKE_BINARY_DIR}"
     HANDFLOW_PLUGIN_DIR="${HANDFLOW_PLUGIN_DIR}")
   # From the project root, so the default data folder ../shared/data resolves as for a user.
+  # Extra arguments are more test properties (e.g. RUN_SERIAL TRUE).
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES TIMEOUT 900)
+                       PROPERTIES TIMEOUT 900 ${ARGN})
 endfunction()
 
 handflow_test_binary(core_tests ${CMAKE_CURRENT_SOURCE_DIR}/core)
@@ -24,8 +25,10 @@ handflow_test_binary(e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
 if(TARGET e2e_tests)
   add_dependencies(e2e_tests handflow fail_plugin)
 endif()
-# Live inputs: graphs on a local MJPEG-over-HTTP stream (tests/common/mjpeg_server.hpp).
-handflow_test_binary(live_tests ${CMAKE_CURRENT_SOURCE_DIR}/live)
+# Live inputs: graphs on a local MJPEG-over-HTTP stream (tests/common/mjpeg_server.hpp). Alone
+# (RUN_SERIAL): a stream runs in real time, and a machine busy with other tests would drop its
+# frames and change what the graph sees.
+handflow_test_binary(live_tests ${CMAKE_CURRENT_SOURCE_DIR}/live RUN_SERIAL TRUE)
 if(TARGET live_tests)
   add_dependencies(live_tests handflow)
 endif()

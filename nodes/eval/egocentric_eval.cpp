@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -29,6 +30,17 @@ std::string video_graph_path(const std::string& real_graph) {
   std::filesystem::path p(real_graph);
   const auto video = p.parent_path() / (p.stem().string() + "_video" + p.extension().string());
   return std::filesystem::exists(video) ? video.string() : real_graph;
+}
+
+bool ti1k_tuning(const std::string& name) {
+  const std::string stem = std::filesystem::path(name).stem().string();
+  if (stem.rfind("TI1K_IMAGE_", 0) == 0) {
+    const std::string digits = stem.substr(11);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    return std::stoi(digits) <= 60;
+  }
+  return stem.rfind("translation_", 0) == 0;
 }
 
 bool egogestar_tuning(bool is_swipe, const std::string& number, int other_index) {
@@ -191,14 +203,10 @@ EvalOptions real_options(const EvalOptions& opts) {
   return r;
 }
 
-void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
-  const auto dir = data_dir() / "hands" / "ti1k";
-  std::ifstream in(dir / "labels.txt");
-  if (!in) {
-    if (log) *log << "egocentric: no TI1K data at " << dir << ", skipped\n";
-    return;
-  }
-  std::map<std::string, cv::Point2d> labels;  // normalised index tip, by file name
+// TI1K labels: name -> normalised index tip (labels.txt: name bbox(4) thumb(2) index(2)).
+std::map<std::string, cv::Point2d> read_ti1k_labels(const std::filesystem::path& file) {
+  std::map<std::string, cv::Point2d> labels;
+  std::ifstream in(file);
   std::string line;
   while (std::getline(in, line)) {
     std::istringstream ls(line);
@@ -208,6 +216,37 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
     for (double& x : v) ls >> x;
     if (ls) labels[name] = {v[6], v[7]};
   }
+  return labels;
+}
+
+// Index-tip errors of tip_raw.tip on the frames of `c` whose label `key(i)` names; a missed tip
+// counts as wrong by the image diagonal, so misses cannot improve a median.
+struct TipErrors {
+  std::vector<double> err;
+  int judged = 0, found = 0;
+};
+void add_tip_errors(const Collected& c, const std::map<std::string, cv::Point2d>& labels,
+                    const std::function<std::string(size_t)>& key, TipErrors& out) {
+  for (size_t i = 0; i < c.size(); ++i) {
+    auto it = labels.find(key(i));
+    const auto* img = get<cv::Mat>(c[i], "camera.image");
+    if (it == labels.end() || !img) continue;
+    ++out.judged;
+    const cv::Point2d truth(it->second.x * img->cols, it->second.y * img->rows);
+    const auto* tip = get<Fingertip>(c[i], "tip_raw.tip");
+    out.found += tip != nullptr;
+    out.err.push_back(tip ? cv::norm(cv::Point2d(tip->point) - truth)
+                          : std::hypot(img->cols, img->rows));
+  }
+}
+
+void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
+  const auto dir = data_dir() / "hands" / "ti1k";
+  if (!std::filesystem::exists(dir / "labels.txt")) {
+    if (log) *log << "egocentric: no TI1K data at " << dir << ", skipped\n";
+    return;
+  }
+  const auto labels = read_ti1k_labels(dir / "labels.txt");
   const std::string uri = (dir / "images" / "*.jpg").string();
   if (log) *log << "egocentric: TI1K, " << labels.size() << " images\n";
   const EvalOptions r = real_options(opts);
@@ -215,41 +254,66 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
   cv::glob(uri, files, false);
   std::sort(files.begin(), files.end());
   const Collected c = run_collect(r, {"camera.uri=" + uri}, {"camera.image", "tip_raw.tip"});
-  std::vector<double> err, err_split[2];  // [0]: even-numbered images, [1]: odd-numbered
-  int found = 0, judged = 0;
-  for (size_t i = 0; i < c.size() && i < files.size(); ++i) {
-    auto it = labels.find(std::filesystem::path(files[i]).filename().string());
-    const auto* img = get<cv::Mat>(c[i], "camera.image");
-    if (it == labels.end() || !img) continue;
-    ++judged;
-    const cv::Point2d truth(it->second.x * img->cols, it->second.y * img->rows);
-    const auto* tip = get<Fingertip>(c[i], "tip_raw.tip");
-    // A missed tip counts as wrong by the image diagonal, so misses cannot improve the median.
-    const double e =
-        tip ? cv::norm(cv::Point2d(tip->point) - truth) : std::hypot(img->cols, img->rows);
-    found += tip != nullptr;
-    err.push_back(e);
-    const std::string stem = std::filesystem::path(files[i]).stem().string();
-    const auto digits = stem.find_last_not_of("0123456789");
-    if (digits + 1 < stem.size()) err_split[(stem.back() - '0') % 2].push_back(e);
+  // All images, and the two parts of the split (ti1k_tuning) over images and clips.
+  TipErrors images, part[2];
+  auto name_of = [&](size_t i) {
+    return i < files.size() ? std::filesystem::path(files[i]).filename().string() : "";
+  };
+  add_tip_errors(c, labels, name_of, images);
+  for (int k = 0; k < 2; ++k)
+    add_tip_errors(
+        c, labels,
+        [&](size_t i) { return ti1k_tuning(name_of(i)) == (k == 0) ? name_of(i) : ""; }, part[k]);
+  const bool learned = r.graph.graph.find("mediapipe") != std::string::npos;
+  auto note = [](const TipErrors& t, const std::string& what) {
+    return std::to_string(t.judged) + " " + what + ", " + std::to_string(t.found) +
+           " with a tip; misses = diagonal";
+  };
+  // The clips: <motion>_1.mp4 with <motion>_1.txt ("Frame_<n>" from 1, the same columns).
+  TipErrors clips;
+  std::vector<std::filesystem::path> clip_files;
+  if (std::filesystem::is_directory(dir / "clips"))
+    for (const auto& e : std::filesystem::directory_iterator(dir / "clips"))
+      if (e.path().extension() == ".mp4") clip_files.push_back(e.path());
+  std::sort(clip_files.begin(), clip_files.end());
+  for (const auto& clip : clip_files) {
+    auto clip_labels = read_ti1k_labels(std::filesystem::path(clip).replace_extension(".txt"));
+    const Collected cc =
+        run_collect(r, {"camera.uri=" + clip.string()}, {"camera.image", "tip_raw.tip"});
+    auto frame_key = [](size_t i) { return "Frame_" + std::to_string(i + 1); };
+    TipErrors one;
+    add_tip_errors(cc, clip_labels, frame_key, one);
+    if (log)
+      *log << "egocentric: TI1K clip " << clip.filename().string()
+           << (ti1k_tuning(clip.filename().string()) ? " (tuning)" : " (held out)") << ": "
+           << one.judged << " labelled frames, " << one.found << " with a tip, median "
+           << upper_median(one.err) << " px\n";
+    m["fingertip_error_px.ti1k_clip." + clip.stem().string()] = {
+        upper_median(one.err), "",
+        note(one, std::string("labelled frames (") +
+                      (ti1k_tuning(clip.filename().string()) ? "tuning" : "held out") + ")")};
+    for (TipErrors* t : {&clips, &part[ti1k_tuning(clip.filename().string()) ? 0 : 1]}) {
+      t->err.insert(t->err.end(), one.err.begin(), one.err.end());
+      t->judged += one.judged, t->found += one.found;
+    }
   }
-  const double within = err.empty()
-                            ? 0.0
-                            : static_cast<double>(std::count_if(err.begin(), err.end(),
-                                                                [](double e) { return e <= 20; })) /
-                                  err.size();
-  const std::string note = std::to_string(judged) + " of " + std::to_string(labels.size()) +
-                           " labelled images, " + std::to_string(found) + " with a tip";
-  m["fingertip_error_px.ti1k_median"] = {upper_median(err), "<= 12", note + "; misses = diagonal"};
+  const auto& err = images.err;
+  const double within =
+      err.empty() ? 0.0
+                  : static_cast<double>(std::count_if(err.begin(), err.end(),
+                                                      [](double e) { return e <= 20; })) /
+                        err.size();
+  m["fingertip_error_px.ti1k_median"] = {upper_median(err), learned ? "<= 6" : "<= 12",
+                                         note(images, "labelled images")};
   m["fingertip_error_px.ti1k_within_20px"] = {within, "", "fraction of the images"};
-  // Parameters of graphs/egocentric_swipe_real.yaml were chosen on the even-numbered images; the
-  // odd-numbered ones are the held-out check.
-  m["fingertip_error_px.ti1k_median_even"] = {
-      upper_median(err_split[0]), "",
-      std::to_string(err_split[0].size()) + " even-numbered images (tuning set)"};
-  m["fingertip_error_px.ti1k_median_odd"] = {
-      upper_median(err_split[1]), "",
-      std::to_string(err_split[1].size()) + " odd-numbered images (held out)"};
+  m["fingertip_error_px.ti1k_clips_median"] = {upper_median(clips.err), "",
+                                               note(clips, "labelled clip frames")};
+  m["fingertip_error_px.ti1k_median_tuning"] = {
+      upper_median(part[0].err), "",
+      note(part[0], "frames (images 1-60, translation clip): parameters are chosen here")};
+  m["fingertip_error_px.ti1k_median_heldout"] = {
+      upper_median(part[1].err), learned ? "<= 5" : "<= 12",
+      note(part[1], "frames (images 61-120, rotation and scale clips): held out")};
 }
 
 EvalOptions video_options(const EvalOptions& opts) {
@@ -302,15 +366,20 @@ void evaluate_egogestar(const EvalOptions& opts, Metrics& m, std::ostream* log) 
   }
   const char* suffix[3] = {"", "_tuning", "_heldout"};
   const char* what[3] = {"", " (tuning split)", " (held out)"};
+  // Issue 22's targets hold on data nobody tuned on: the held-out part carries them too, the
+  // MediaPipe graphs' stricter ones.
+  const bool learned = r.graph.graph.find("mediapipe") != std::string::npos;
+  const std::string acc_target = learned ? ">= 0.95" : ">= 0.9";
+  const std::string alarm_target = learned ? "<= 0.1" : "<= 0.15";
   for (int k = 0; k < 3; ++k) {
     m[std::string("swipe_accuracy.egogestar") + suffix[k]] = {
         swipes[k] ? static_cast<double>(correct[k]) / swipes[k] : std::nan(""),
-        k == 0 ? ">= 0.9" : "",
+        k == 1 ? "" : acc_target,
         std::to_string(correct[k]) + " of " + std::to_string(swipes[k]) + " swipe videos" +
             what[k]};
     m[std::string("swipe_false_alarm_rate.egogestar") + suffix[k]] = {
         others[k] ? static_cast<double>(alarms[k]) / others[k] : std::nan(""),
-        k == 0 ? "<= 0.15" : "",
+        k == 1 ? "" : alarm_target,
         std::to_string(alarms[k]) + " of " + std::to_string(others[k]) + " non-swipe videos" +
             what[k]};
   }

@@ -3,10 +3,14 @@
 // the last decimal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "nodes/eval/egocentric_eval.hpp"
 #include "nodes/eval/evaluator.hpp"
+#include "tests/common/test_data.hpp"
 
 namespace {
 
@@ -32,9 +36,9 @@ TEST(EgocentricEval, QuickRunMeetsConservativeThresholds) {
     EXPECT_LE(m.at("fingertip_error_px.ti1k_median").value, 20.0);
     EXPECT_GE(m.at("fingertip_error_px.ti1k_within_20px").value, 0.6);
     // The held-out half does not fall apart against the half the parameters were chosen on.
-    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_odd"));
-    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_even"));
-    EXPECT_LE(m.at("fingertip_error_px.ti1k_median_odd").value, 20.0);
+    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_heldout"));
+    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_tuning"));
+    EXPECT_LE(m.at("fingertip_error_px.ti1k_median_heldout").value, 20.0);
   }
 }
 
@@ -61,6 +65,63 @@ TEST(EgocentricEval, EgoGestARTuningSplit) {
   int tuning = 0;
   for (int i = 0; i < 9; ++i) tuning += hf::eval::egogestar_tuning(false, "1", i);
   EXPECT_EQ(tuning, 5);  // of the 9 non-swipe videos: the 1st, 3rd, 5th, 7th, 9th
+}
+
+// The TI1K split is by recording: images in two contiguous ranges (neighbouring images are
+// frames of one session, near-duplicates), each clip wholly on one side; both sides hold images
+// and clips. Checked on every file of the data folder, not a list.
+TEST(EgocentricEval, TI1KSplitNeverPutsOneRecordingOnBothSides) {
+  HF_REQUIRE_DATA(dir, "hands/ti1k");
+  std::vector<std::string> images;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "images"))
+    images.push_back(e.path().filename().string());
+  std::sort(images.begin(), images.end());
+  ASSERT_GE(images.size(), 100u);
+  // In name order the tuning images are a prefix: one cut, no interleaving.
+  size_t cut = 0;
+  while (cut < images.size() && hf::eval::ti1k_tuning(images[cut])) ++cut;
+  EXPECT_GT(cut, 0u);
+  EXPECT_LT(cut, images.size());
+  for (size_t i = cut; i < images.size(); ++i)
+    EXPECT_FALSE(hf::eval::ti1k_tuning(images[i])) << images[i] << " after the cut at " << cut;
+  int clips[2] = {};
+  for (const auto& e : std::filesystem::directory_iterator(dir / "clips")) {
+    if (e.path().extension() != ".mp4") continue;
+    // A clip and its label file go together.
+    const auto labels = std::filesystem::path(e.path()).replace_extension(".txt");
+    ASSERT_TRUE(std::filesystem::exists(labels)) << labels;
+    EXPECT_EQ(hf::eval::ti1k_tuning(e.path().filename().string()),
+              hf::eval::ti1k_tuning(labels.filename().string()));
+    ++clips[hf::eval::ti1k_tuning(e.path().filename().string()) ? 0 : 1];
+  }
+  EXPECT_GE(clips[0], 1);
+  EXPECT_GE(clips[1], 1);
+  // Names that are no TI1K image are no tuning image.
+  EXPECT_FALSE(hf::eval::ti1k_tuning("TI1K_IMAGE_.jpg"));
+  EXPECT_FALSE(hf::eval::ti1k_tuning("TI1K_IMAGE_00x1.jpg"));
+}
+
+// EgoGestAR: each video is one recording; both sides get swipes of every direction and
+// non-swipe videos, over every video in the folder.
+TEST(EgocentricEval, EgoGestARSplitHasEveryDirectionOnBothSides) {
+  HF_REQUIRE_DATA(dir, "hands/egogestar");
+  std::vector<std::string> videos;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".mp4") videos.push_back(e.path().stem().string());
+  std::sort(videos.begin(), videos.end());
+  std::map<std::string, int> side[2];
+  int other_index = 0;
+  for (const auto& v : videos) {
+    const auto a = v.find('_'), b = v.rfind('_');
+    const std::string label = v.substr(a + 1, b - a - 1), number = v.substr(b + 1);
+    const bool is_swipe = label == "left" || label == "right" || label == "up" || label == "down";
+    const bool tuning =
+        hf::eval::egogestar_tuning(is_swipe, number, is_swipe ? 0 : other_index++);
+    ++side[tuning ? 0 : 1][is_swipe ? label : "other"];
+  }
+  for (int k = 0; k < 2; ++k)
+    for (const char* l : {"left", "right", "up", "down", "other"})
+      EXPECT_GE(side[k][l], 1) << l << " on side " << k;
 }
 
 }  // namespace
