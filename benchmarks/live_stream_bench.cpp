@@ -104,6 +104,7 @@ int main(int argc, char** argv) {
     hf::GraphConfig g =
         hf::load_graph_file(std::string(HANDFLOW_SOURCE_DIR) + "/graphs/egocentric_swipe.live.yaml");
     hf::apply_set(g, "camera.uri=" + server.url());
+    g.allow_outside_out = true;  // the events file in the temp folder
     hf::apply_set(g, "events.path=" +
                          (std::filesystem::temp_directory_path() / "live_bench_swipes.jsonl").string());
     hf::NodeConfig c;

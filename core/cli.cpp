@@ -151,8 +151,9 @@ void print_help() {
 }
 
 int cmd_run(const std::vector<std::string>& args) {
-  const GraphArgs a = parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames",
-                                              "--threads", "--out", "--profile", "--show"});
+  const GraphArgs a =
+      parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames", "--threads", "--out",
+                              "--profile", "--show", "--allow-outside-out"});
   const ValidGraph g = load_graph(a);
   RunOptions o;
   o.threads = a.threads;
@@ -182,7 +183,8 @@ int cmd_run(const std::vector<std::string>& args) {
 }
 
 int cmd_validate(const std::vector<std::string>& args) {
-  const ValidGraph g = load_graph(parse_graph_args(args, {"--set", "--swap", "--plugin"}));
+  const ValidGraph g =
+      load_graph(parse_graph_args(args, {"--set", "--swap", "--plugin", "--allow-outside-out"}));
   int sources = 0;
   for (const auto& n : g.nodes) sources += n.spec->is_source();
   std::printf("%s: graph '%s' is valid: %zu nodes (%d sources)\n", g.file.c_str(), g.name.c_str(),
@@ -226,8 +228,9 @@ int cmd_nodes(const std::vector<std::string>& args) {
 }
 
 int cmd_bench(const std::vector<std::string>& args) {
-  GraphArgs a = parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames", "--warmup",
-                                        "--threads", "--out", "--json", "--profile"});
+  GraphArgs a =
+      parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames", "--warmup", "--threads",
+                              "--out", "--json", "--profile", "--allow-outside-out"});
   const ValidGraph g = load_graph(a);
   RunOptions o;
   o.threads = a.threads;
@@ -253,15 +256,19 @@ const bool kBuiltins = [] {
   register_command(
       {"run",
        "run GRAPH [--set id.param=v]... [--swap id=type]... [--frames N] [--threads N] "
-       "[--out DIR] [--profile trace.json] [--show]",
-       "run a graph; outputs go under DIR (default out/<graph>/)", cmd_run});
-  register_command({"validate", "validate GRAPH [--set ...] [--swap ...]",
+       "[--out DIR] [--profile trace.json] [--show] [--allow-outside-out]",
+       "run a graph; outputs go under DIR (default out/<graph>/); a writer's path outside DIR "
+       "is refused unless --allow-outside-out",
+       cmd_run});
+  register_command({"validate", "validate GRAPH [--set ...] [--swap ...] [--allow-outside-out]",
                     "check a graph file without running it", cmd_validate});
   register_command({"nodes", "nodes [NAME] [--markdown | --json] [--out FILE]",
                     "the node catalogue: every node with its ports and parameters", cmd_nodes});
   register_command({"dot", "dot GRAPH", "print the graph as Graphviz DOT", cmd_dot});
   register_command(
-      {"bench", "bench GRAPH [--frames N] [--warmup N] [--threads N] [--json FILE]",
+      {"bench",
+       "bench GRAPH [--frames N] [--warmup N] [--threads N] [--json FILE] [--out DIR] "
+       "[--allow-outside-out]",
        "run a graph and print per-node latency (p50/p90/p99/max), throughput and memory",
        cmd_bench});
   return true;
@@ -312,14 +319,18 @@ GraphArgs parse_graph_args(const std::vector<std::string>& args,
       a.warmup = to_int(flag, value, 0);
     else if (flag == "--threads")
       a.threads = static_cast<int>(to_int(flag, value, 0));
-    else if (flag == "--out")
+    else if (flag == "--out") {
+      if (value.empty()) throw ConfigError("--out needs a folder (got an empty value)");
       a.out = value;
+    }
     else if (flag == "--profile")
       a.profile = value;
     else if (flag == "--json")
       a.json = value;
     else if (flag == "--show")
       a.show = true;
+    else if (flag == "--allow-outside-out")
+      a.allow_outside_out = true;
   }
   if (a.graph.empty()) throw ConfigError("no graph file given");
   return a;
@@ -329,6 +340,7 @@ ValidGraph load_graph(const GraphArgs& a) {
   load_plugins_from_env();
   for (const auto& p : a.plugins) load_plugin(p);
   GraphConfig g = load_graph_file(a.graph);
+  g.allow_outside_out = a.allow_outside_out;
   for (const auto& p : g.plugins) load_plugin(p);
   std::vector<std::string> notes;
   for (const auto& s : a.swaps) apply_swap(g, s, &notes);

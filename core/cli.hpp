@@ -28,6 +28,7 @@ struct GraphArgs {
   int threads = -1;
   std::string out, profile, json;
   bool show = false;
+  bool allow_outside_out = false;  // writers may write outside --out (GraphConfig)
 };
 
 // Parses `args` (after the command name); `allowed` lists the flags this command takes.

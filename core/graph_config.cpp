@@ -6,8 +6,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -202,6 +205,16 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
   g.file = file;
   if (!root["graph"]) throw ConfigError(file + ":1:1", "missing 'graph: <name>'");
   g.name = scalar(root["graph"], file, "'graph'");
+  // The name is a folder name too (the default output folder out/<graph>/).
+  const bool plain = !g.name.empty() && std::isalnum(static_cast<unsigned char>(g.name[0])) &&
+                     std::all_of(g.name.begin(), g.name.end(), [](unsigned char ch) {
+                       return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '.';
+                     });
+  if (!plain)
+    throw ConfigError(loc(file, root["graph"].Mark()),
+                      "graph name '" + g.name +
+                          "' must be letters, digits, '_', '-' and '.', starting with a letter "
+                          "or digit (it names the output folder out/<graph>/)");
   if (root["description"]) g.description = scalar(root["description"], file, "'description'");
   if (const YAML::Node s = root["scheduler"]) {
     if (!s.IsMap()) throw ConfigError(loc(file, s.Mark()), "'scheduler' must be a map");
@@ -359,6 +372,14 @@ bool types_compatible(const std::string& given, const std::string& wanted) {
   return given == wanted || given == "any" || wanted == "any";
 }
 
+// Where parameter `name` of node `c` was written (its last value: --set appends), else the node.
+std::string param_location(const NodeConfig& c, const std::string& name) {
+  std::string where = c.location;
+  for (const auto& [n, src] : c.params)
+    if (n == name) where = src.location;
+  return where;
+}
+
 }  // namespace
 
 std::vector<ParamValue> check_params(const NodeSpec& s, const NodeConfig& c) {
@@ -381,10 +402,7 @@ std::vector<ParamValue> check_params(const NodeSpec& s, const NodeConfig& c) {
   }
   if (s.check) {
     if (const auto issue = s.check(ParamSet(&s, values))) {
-      // At the value as written (the last one, as --set appends), else at the node.
-      std::string where = c.location;
-      for (const auto& [name, src] : c.params)
-        if (name == issue->param) where = src.location;
+      const std::string where = param_location(c, issue->param);
       const ParamSpec* p = s.find_param(issue->param);
       throw ConfigError(where, "parameter '" + issue->param + "' of node '" + c.id + "' (" +
                                    c.type + ") " + issue->why +
@@ -406,8 +424,38 @@ NodeConfig parse_node_snippet(const std::string& text, const std::string& file) 
   return parse_node(n, file);
 }
 
+namespace {
+
+// Every output path stays inside the output folder (unless allowed), and no two writers share
+// one: `outputs` maps each normalised path to where it was given.
+void check_output_paths(const GraphConfig& g, const NodeConfig& c, const NodeSpec& s,
+                        const std::vector<ParamValue>& values,
+                        std::map<std::string, std::string>& outputs) {
+  for (size_t i = 0; i < s.params.size(); ++i) {
+    if (s.params[i].path != PathRole::output) continue;
+    const auto* text = std::get_if<std::string>(&values[i]);
+    if (!text || text->empty()) continue;
+    const std::string where = param_location(c, s.params[i].name);
+    const std::filesystem::path p = std::filesystem::path(*text).lexically_normal();
+    const bool leaves = p.is_absolute() || (!p.empty() && *p.begin() == "..");
+    if (leaves && !g.allow_outside_out)
+      throw ConfigError(where, "output '" + s.params[i].name + "' of node '" + c.id + "' is '" +
+                                   *text +
+                                   "', outside the output folder (--out): give a path inside "
+                                   "it, or run with --allow-outside-out");
+    const auto [it, fresh] = outputs.emplace(p.string(), where);
+    if (!fresh)
+      throw ConfigError(where, "output '" + s.params[i].name + "' of node '" + c.id + "' is '" +
+                                   *text + "', which another writer already writes (" +
+                                   it->second + "): each output needs its own path");
+  }
+}
+
+}  // namespace
+
 ValidGraph validate(const GraphConfig& g, const Registry& reg) {
   const size_t n = g.nodes.size();
+  std::map<std::string, std::string> outputs;  // output path -> where it was given
   std::map<std::string, size_t> index;
   std::vector<const NodeSpec*> specs(n);
   for (size_t i = 0; i < n; ++i) {
@@ -434,6 +482,7 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
     v.id = c.id;
     v.spec = &s;
     v.params = check_params(s, c);
+    check_output_paths(g, c, s, v.params, outputs);
     v.inputs.resize(s.inputs.size());
     std::vector<bool> bound(s.inputs.size(), false);
     bool has_same_frame_input = false;

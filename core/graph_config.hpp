@@ -46,6 +46,9 @@ struct GraphConfig {
   int max_in_flight = 4;
   std::vector<std::string> plugins;  // resolved relative to the graph file
   std::vector<NodeConfig> nodes;
+  // Output paths (PathRole::output parameters) must stay inside the output folder (--out):
+  // relative, without ".." leaving it. --allow-outside-out sets this.
+  bool allow_outside_out = false;
 };
 
 // The largest graph file read. The biggest graph in graphs/ is a few KiB; the limit only stops a

@@ -105,14 +105,13 @@ void ImageWriter::process(ProcessContext& ctx) {
   if (!img || img->empty() || ctx.frame() % p_.every != 0) return;
   StagedFile f(env_.output_path(pattern_.name(ctx.frame())));
   bool ok = false;
+  f.create_for_library();
   try {
     ok = cv::imwrite(f.staging().string(), *img);
   } catch (const cv::Exception& e) {
     throw RuntimeError("cannot write '" + f.final_path().string() + "': " + e.what());
   }
-  if (!ok)
-    throw RuntimeError("cannot write '" + f.final_path().string() + "' (" + describe_mat(*img) +
-                       ")");
+  if (!ok) throw RuntimeError(f.failure("OpenCV could not write the " + describe_mat(*img)));
   f.commit();
 }
 

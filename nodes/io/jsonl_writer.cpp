@@ -1,4 +1,10 @@
 #include "nodes/io/jsonl_writer.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include "core/registry.hpp"
 
 namespace hf::nodes {
@@ -28,16 +34,31 @@ void JsonlWriter::process(ProcessContext& ctx) {
   if (!p.empty() && !p.has_json())
     throw RuntimeError(std::string("input 'in': packets of type ") + p.type() +
                        " have no JSON form");
-  if (!out_.is_open()) {
-    out_.open(file_.staging());
-    if (!out_) throw RuntimeError("cannot write '" + file_.final_path().string() + "'");
+  if (!out_) {
+    const int fd = file_.create();
+    out_ = ::fdopen(fd, "w");
+    if (!out_) {
+      ::close(fd);
+      throw RuntimeError(file_.failure(std::strerror(errno)));
+    }
   }
-  out_ << p.to_json().dump() << '\n';
+  const std::string line = p.to_json().dump() + '\n';
+  if (std::fwrite(line.data(), 1, line.size(), out_) != line.size()) {
+    failed_ = true;
+    throw RuntimeError(file_.failure(std::strerror(errno)));
+  }
 }
 
 void JsonlWriter::close() {
-  if (!out_.is_open()) return;
-  out_.close();
+  if (!out_) return;
+  // fclose flushes: a full disk shows here for the last buffered lines.
+  const bool flushed = std::fflush(out_) == 0 && ::fsync(::fileno(out_)) == 0;
+  const int err = errno;
+  const bool closed = std::fclose(out_) == 0;
+  out_ = nullptr;
+  if (failed_ || !flushed || !closed)
+    throw RuntimeError(file_.failure(failed_ ? "a line could not be written"
+                                             : std::strerror(flushed ? errno : err)));
   file_.commit();
 }
 

@@ -1,5 +1,6 @@
 // jsonl_writer: one JSON object per frame, {"frame", "t", "type", "value"}, for any packet
-// type with a JSON form. The file appears under its name at close.
+// type with a JSON form. The file appears under its name at close, and only when every line was
+// written (a failed or short write, e.g. a full disk, stops the run and leaves the .partial file).
 //
 // Inputs: in (any)   Parameters: path, skip_empty
 //
@@ -9,7 +10,7 @@
 //     params: { path: pose.jsonl }
 #pragma once
 
-#include <fstream>
+#include <cstdio>
 #include <string>
 
 #include "core/node.hpp"
@@ -27,6 +28,9 @@ class JsonlWriter final : public Node {
   using Params = JsonlWriterParams;
   static NodeSpec spec();
   explicit JsonlWriter(const Params& p) : p_(p) {}
+  ~JsonlWriter() override {
+    if (out_) std::fclose(out_);
+  }
   void open(const NodeEnv& env) override;
   void process(ProcessContext& ctx) override;
   void close() override;
@@ -34,7 +38,8 @@ class JsonlWriter final : public Node {
  private:
   Params p_;
   StagedFile file_;
-  std::ofstream out_;
+  std::FILE* out_ = nullptr;
+  bool failed_ = false;  // a write failed: close() keeps the .partial file
 };
 
 }  // namespace hf::nodes

@@ -1,4 +1,6 @@
 #include "nodes/io/video_writer.hpp"
+
+#include <opencv2/videoio.hpp>
 #include "core/registry.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -33,6 +35,7 @@ void VideoWriter::process(ProcessContext& ctx) {
   if (!writer_.isOpened()) {
     size_ = img->size();
     const auto& c = p_.codec;
+    file_.create_for_library();
     if (!writer_.open(file_.staging().string(), cv::VideoWriter::fourcc(c[0], c[1], c[2], c[3]),
                       p_.fps, size_, true))
       throw RuntimeError("cannot open video '" + file_.final_path().string() +
@@ -54,6 +57,15 @@ void VideoWriter::process(ProcessContext& ctx) {
 void VideoWriter::close() {
   if (!writer_.isOpened()) return;
   writer_.release();
+  // OpenCV reports no failed write (a full disk leaves a short file without an index): the file
+  // must read back with every frame written before it is renamed into place.
+  cv::VideoCapture check(file_.staging().string());
+  const double frames = check.isOpened() ? check.get(cv::CAP_PROP_FRAME_COUNT) : -1;
+  if (static_cast<int64_t>(frames) != written_)
+    throw RuntimeError(file_.failure(std::to_string(written_) + " frames written, " +
+                                     (frames < 0 ? std::string("the file does not open")
+                                                 : std::to_string(static_cast<int64_t>(frames)) +
+                                                       " in the file: disk full?")));
   file_.commit();
 }
 

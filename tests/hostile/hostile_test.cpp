@@ -19,55 +19,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/hostile/hostile_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using hf::test::contains;
+using hf::test::Hostile;
+using hf::test::kBin;
+using hf::test::Result;
+using hf::test::sh;
 
-const std::string kBin = std::string(HANDFLOW_BINARY_DIR) + "/handflow";
 const std::string kPreview = std::string(HANDFLOW_SOURCE_DIR) + "/graphs/synthetic_preview.yaml";
 const std::string kExamplePlugin = std::string(HANDFLOW_PLUGIN_DIR) + "/example_plugin.so";
-
-struct Result {
-  int code;  // the exit status; 128 + N when the process died of signal N
-  std::string out;
-  bool crashed() const { return code > 128; }
-};
-
-// Runs a shell command, stdout and stderr together; killed after 20 s, so a hang fails the test
-// (exit 137) instead of blocking it.
-Result sh(const std::string& cmd) {
-  FILE* p = popen(("timeout -s KILL 20 sh -c '" + cmd + "' 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-class Hostile : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("handflow-hostile-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-  // The CLI with `args` (a shell fragment without single quotes), run in the temp dir.
-  Result run(const std::string& args) {
-    return sh("cd " + dir_.string() + " && " + kBin + " " + args);
-  }
-  fs::path dir_;
-};
 
 // Line 9, column 21 is the value of `path`.
 std::string frames_graph(const std::string& path) {
