@@ -1,5 +1,7 @@
 #include "core/node.hpp"
 
+#include <thread>
+
 #include <cstring>
 
 namespace hf {
@@ -69,6 +71,16 @@ std::filesystem::path NodeEnv::output_path(const std::string& p) const {
   if (path.is_relative()) path = out_dir / path;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   return path;
+}
+
+bool ProcessContext::wait_until(std::chrono::steady_clock::time_point t) const {
+  constexpr auto kSlice = std::chrono::milliseconds(10);
+  while (!stopping()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= t) return true;
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(t - now, kSlice));
+  }
+  return false;
 }
 
 void ProcessContext::no_port(const char* kind, std::string_view port) const {

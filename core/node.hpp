@@ -26,6 +26,9 @@
 //   HF_REGISTER_NODE(Identity)   // in the .cpp
 #pragma once
 
+#include <atomic>
+#include <chrono>
+
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -166,6 +169,13 @@ class ProcessContext {
   bool ended() const { return end_of_stream_; }
   // Sources only: the time within the stream of this frame (seconds).
   void set_media_time(double s) { ts_.media_time_s = s; }
+  // Sources only: whether the run is stopping (Ctrl-C, an error elsewhere). A source that waits
+  // for its next frame (a paced or live one) waits with wait_until(), which returns false as
+  // soon as the run stops (within 10 ms), so a stop never waits for the next frame.
+  bool stopping() const { return stop_ && stop_->load(std::memory_order_relaxed); }
+  bool wait_until(std::chrono::steady_clock::time_point t) const;
+  // The scheduler's stop flag (null in a NodeRunner: never stopping).
+  void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
 
  private:
   // Inline: every emit() looks its port up by name, and a call into the library costs more than
@@ -188,6 +198,7 @@ class ProcessContext {
   Packet* outputs_;
   Packet* const* owned_;
   bool end_of_stream_ = false;
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 class Node {

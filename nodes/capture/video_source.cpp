@@ -15,6 +15,7 @@ bool is_device_index(const std::string& s) {
 bool is_url(const std::string& s) {
   return s.find("://") != std::string::npos;
 }
+constexpr int kUrlOpenTimeoutMs = 10000, kUrlReadTimeoutMs = 5000;
 bool is_glob(const std::string& s) {
   return s.find_first_of("*?[") != std::string::npos;
 }
@@ -65,10 +66,29 @@ void VideoSource::open(const NodeEnv&) {
     if (p_.width) cap_.set(cv::CAP_PROP_FRAME_WIDTH, p_.width);
     if (p_.height) cap_.set(cv::CAP_PROP_FRAME_HEIGHT, p_.height);
   } else {
-    if (!is_url(p_.uri) && !std::filesystem::exists(p_.uri))
-      throw RuntimeError("no such file: '" + p_.uri + "'");
-    if (!cap_.open(p_.uri))
-      throw RuntimeError("cannot open video '" + p_.uri + "' (unknown format or codec)");
+    if (!is_url(p_.uri)) {
+      const auto st = std::filesystem::status(p_.uri);
+      if (!std::filesystem::exists(st)) throw RuntimeError("no such file: '" + p_.uri + "'");
+      // A FIFO or socket would block open() until a writer appears (no Ctrl-C gets through);
+      // a folder is no video. Regular files and devices (/dev/video0) are read.
+      if (std::filesystem::is_fifo(st) || std::filesystem::is_socket(st) ||
+          std::filesystem::is_directory(st))
+        throw RuntimeError("'" + p_.uri + "' is a " +
+                           (std::filesystem::is_directory(st) ? std::string("folder")
+                                                              : std::string("FIFO or socket")) +
+                           ", not a video file (for a folder of images give a glob: '" + p_.uri +
+                           "/*.png')");
+    }
+    // A URL that does not answer, or a stream that stalls, ends within seconds instead of
+    // blocking the capture thread (and a Ctrl-C) for as long as the network stack waits.
+    const std::vector<int> timeouts = {cv::CAP_PROP_OPEN_TIMEOUT_MSEC, kUrlOpenTimeoutMs,
+                                       cv::CAP_PROP_READ_TIMEOUT_MSEC, kUrlReadTimeoutMs};
+    const bool opened =
+        is_url(p_.uri) ? cap_.open(p_.uri, cv::CAP_FFMPEG, timeouts) : cap_.open(p_.uri);
+    if (!opened)
+      throw RuntimeError("cannot open video '" + p_.uri +
+                         (is_url(p_.uri) ? "' (no answer, or not a stream FFmpeg can read)"
+                                         : "' (unknown format or codec)"));
   }
   file_fps_ = cap_.get(cv::CAP_PROP_FPS);
   const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);

@@ -37,7 +37,10 @@ void TestSource::process(ProcessContext& ctx) {
     if (start_ns_ == 0) start_ns_ = now_ns();
     const int64_t due = start_ns_ + static_cast<int64_t>(next_ * 1e9 / p_.fps);
     const int64_t wait = due - now_ns();
-    if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+    // A stop (Ctrl-C) ends the wait at once: a slow camera never holds up the shutdown.
+    if (wait > 0 &&
+        !ctx.wait_until(std::chrono::steady_clock::now() + std::chrono::nanoseconds(wait)))
+      return ctx.end_of_stream();
   }
   cv::Mat img(p_.height, p_.width, CV_8UC3);
   const int k = static_cast<int>(next_ % 256);

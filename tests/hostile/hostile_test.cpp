@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -250,6 +251,65 @@ nodes:
 TEST_F(Hostile, TermAndHupDrainCloseAndRenameOutputs) {
   expect_stop_signal_closes_outputs(dir_, SIGTERM);
   expect_stop_signal_closes_outputs(dir_, SIGHUP);
+}
+
+// Before: a FIFO as video_source's uri blocked in open() and ignored the first SIGINT.
+TEST_F(Hostile, AFifoOrFolderIsNoVideo) {
+  ASSERT_EQ(mkfifo((dir_ / "pipe").c_str(), 0600), 0);
+  fs::create_directories(dir_ / "folder");
+  for (const std::string what : {"pipe", "folder"}) {
+    write("g.yaml", "graph: fifo\nnodes:\n  - id: cam\n    type: video_source\n    params: { uri: " +
+                        (dir_ / what).string() +
+                        " }\n  - id: log\n    type: jsonl_writer\n    inputs: { in: cam.image }\n");
+    const Result r = run("run g.yaml --out out");
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_TRUE(contains(r.out, "cam")) << r.out;
+    EXPECT_TRUE(contains(r.out, "not a video file")) << r.out;
+  }
+}
+
+// Before: a live source paced at 0.02 fps held SIGINT until its next frame (still running 23 s
+// later); a second SIGINT exited and left a 0-byte log.partial.jsonl. Now the wait ends with the
+// stop: the run exits long before the next frame (20 s away) with its outputs renamed.
+TEST_F(Hostile, LiveSourceStopsWithoutWaitingForItsNextFrame) {
+  const fs::path g = dir_ / "slow.yaml";
+  std::ofstream(g) << R"(graph: slow_camera
+nodes:
+  - id: src
+    type: test_source
+    params: { frames: 10, width: 64, height: 48, fps: 0.05, live: true }
+  - id: log
+    type: jsonl_writer
+    inputs: { in: src.image }
+    params: { path: log.jsonl }
+)";
+  const fs::path out = dir_ / "out";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    signal(SIGINT, SIG_DFL);
+    execl(kBin.c_str(), kBin.c_str(), "run", g.c_str(), "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(99);
+  }
+  for (int i = 0; i < 3000 && !fs::exists(out / "log.partial.jsonl"); ++i) usleep(10 * 1000);
+  usleep(300 * 1000);  // frame 0 is through; frame 1 is due in ~20 s
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(pid, SIGINT);
+  int status = 0;
+  // Waits at most 10 s (then kills): a run still waiting for frame 1 fails here, not by hanging.
+  pid_t done = 0;
+  for (int i = 0; i < 1000 && (done = waitpid(pid, &status, WNOHANG)) == 0; ++i) usleep(10 * 1000);
+  if (done == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    FAIL() << "still running 10 s after SIGINT: the stop waited for the next frame";
+  }
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_LT(waited, 10.0);  // an ordering: before frame 1 (20 s), not a speed target
+  EXPECT_TRUE(fs::exists(out / "log.jsonl"));
+  EXPECT_FALSE(fs::exists(out / "log.partial.jsonl"));
 }
 
 }  // namespace
