@@ -131,6 +131,15 @@ NodeConfig parse_node(const YAML::Node& n, const std::string& file) {
   if (!n["type"]) throw ConfigError(c.location, "node has no 'type'");
   c.id = scalar(n["id"], file, "'id'");
   c.location = loc(file, n["id"].Mark());
+  // Ids are read back in "id.port" and "--set id.param=v": letters, digits, '_' and '-'.
+  const bool plain_id = !c.id.empty() && !std::isdigit(static_cast<unsigned char>(c.id[0])) &&
+                        std::all_of(c.id.begin(), c.id.end(), [](unsigned char ch) {
+                          return std::isalnum(ch) || ch == '_' || ch == '-';
+                        });
+  if (!plain_id)
+    throw ConfigError(c.location, "node id '" + c.id +
+                                      "' must be letters, digits, '_' and '-', not starting "
+                                      "with a digit (ids are read back in 'id.port')");
   c.type = scalar(n["type"], file, "'type'");
   c.type_location = loc(file, n["type"].Mark());
   if (c.id.empty() || c.id.find_first_of(".@ ") != std::string::npos)
@@ -394,7 +403,17 @@ std::vector<ParamValue> check_params(const NodeSpec& s, const NodeConfig& c) {
                         "unknown parameter '" + name + "' for node '" + c.id + "' (" + c.type +
                             "); known parameters: " + (known.empty() ? "none" : join(known)));
     }
-    ParamValue val = parse_param(*p, src.text, src.location);
+    ParamValue val;
+    try {
+      val = parse_param(*p, src.text, src.location);
+    } catch (const ConfigError& e) {
+      // "<where>: parameter 'x' expects ..." -> "<where>: parameter 'x' of node 'id' (type) ..."
+      std::string msg = e.what();
+      const std::string key = "parameter '" + name + "'";
+      if (const auto at = msg.find(key); at != std::string::npos)
+        msg.insert(at + key.size(), " of node '" + c.id + "' (" + c.type + ")");
+      throw ConfigError(msg);
+    }
     if (std::string why = p->check(val); !why.empty())
       throw ConfigError(src.location, "parameter '" + name + "' of node '" + c.id + "' " + why +
                                           ", got " + to_string(val));
@@ -624,6 +643,14 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
     }
   }
 
+  // What the scheduler would refuse, refused here too (validate and run agree).
+  size_t n_sources = 0;
+  for (const NodeSpec* sp : specs) n_sources += sp->is_source();
+  if (n > 0 && n_sources == 0)
+    throw ConfigError(g.file, "graph '" + g.name + "' has no source node");
+  if (n > 0 && n_sources == n)
+    throw ConfigError(g.file, "graph '" + g.name + "' has only sources; add a sink");
+
   ValidGraph vg;
   vg.name = g.name;
   vg.description = g.description;
@@ -640,20 +667,35 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
   return vg;
 }
 
+namespace {
+// A DOT double-quoted string's content.
+std::string dot_escape(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out;
+}
+}  // namespace
+
 std::string to_dot(const ValidGraph& g) {
+  // Ids and graph names are plain (parse checks), plugin type and port names need not be.
+  auto q = [](const std::string& s) { return "\"" + dot_escape(s) + "\""; };
   std::ostringstream o;
-  o << "digraph \"" << g.name
-    << "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  o << "digraph " << q(g.name)
+    << " {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
   for (const auto& n : g.nodes)
-    o << "  \"" << n.id << "\" [label=\"" << n.id << "\\n(" << n.spec->name << ")\""
+    o << "  " << q(n.id) << " [label=\"" << dot_escape(n.id) << "\\n("
+      << dot_escape(n.spec->name) << ")\""
       << (n.spec->is_source() ? ", style=filled, fillcolor=\"#e0f0ff\"" : "") << "];\n";
   for (const auto& n : g.nodes)
     for (size_t p = 0; p < n.inputs.size(); ++p) {
       const ValidInput& in = n.inputs[p];
       if (in.from_node < 0) continue;
       const ValidNode& f = g.nodes[in.from_node];
-      o << "  \"" << f.id << "\" -> \"" << n.id << "\" [label=\""
-        << f.spec->outputs[in.from_output].name << " -> " << n.spec->inputs[p].name << "\""
+      o << "  " << q(f.id) << " -> " << q(n.id) << " [label="
+        << q(f.spec->outputs[in.from_output].name + " -> " + n.spec->inputs[p].name)
         << (in.prev ? ", style=dashed, constraint=false" : "") << "];\n";
     }
   o << "}\n";

@@ -141,7 +141,9 @@ TEST(GraphValidation, WrongValueTypeIsReported) {
   std::string y = kValid;
   y.replace(y.find("frames: 10"), 10, "frames: many");
   const std::string e = error_of(y);
-  EXPECT_NE(e.find("g.yaml:5:23: parameter 'frames' expects int, got 'many'"), std::string::npos)
+  EXPECT_NE(e.find("g.yaml:5:23: parameter 'frames' of node 'src' (test_source) expects int, "
+                   "got 'many'"),
+            std::string::npos)
       << e;
 }
 

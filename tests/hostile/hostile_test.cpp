@@ -186,7 +186,8 @@ TEST_F(Hostile, DuplicateKeysAreValidationErrors) {
   // Equal keys in different maps, and an alias used twice, are fine.
   write("ok.yaml", base +
                        "    params: &p { frames: 5, width: 8, height: 8 }\n"
-                       "  - id: src2\n    type: test_source\n    params: *p\n");
+                       "  - id: src2\n    type: test_source\n    params: *p\n"
+                       "  - id: sink\n    type: null_sink\n    inputs: { in: src.image }\n");
   r = run("validate ok.yaml");
   EXPECT_EQ(r.code, 0) << r.out;
 }
@@ -251,6 +252,28 @@ nodes:
 TEST_F(Hostile, TermAndHupDrainCloseAndRenameOutputs) {
   expect_stop_signal_closes_outputs(dir_, SIGTERM);
   expect_stop_signal_closes_outputs(dir_, SIGHUP);
+}
+
+// Before: `validate` called a graph of only sources valid and `run` refused it; an id with a
+// quote broke `handflow dot`'s output; "expects int" did not say which node.
+TEST_F(Hostile, ValidateAgreesWithRunAndNamesTheNode) {
+  const std::string src = "graph: g\nnodes:\n  - id: src\n    type: test_source\n    params: { frames: 2";
+  write("only.yaml", src + " }\n");
+  for (const std::string cmd : {"validate", "run", "dot"}) {
+    const Result r = run(cmd + " only.yaml");
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.out;
+    EXPECT_TRUE(contains(r.out, "has only sources")) << r.out;
+  }
+  write("typed.yaml", src + ", width: nope }\n  - id: log\n    type: jsonl_writer\n"
+                            "    inputs: { in: src.image }\n");
+  const Result typed = run("validate typed.yaml");
+  EXPECT_EQ(typed.code, 2);
+  EXPECT_TRUE(contains(typed.out, "typed.yaml:5:33: parameter 'width' of node 'src' (test_source) "
+                                  "expects int")) << typed.out;
+  write("quoted.yaml", "graph: g\nnodes:\n  - id: \"a\\\"b\"\n    type: test_source\n");
+  const Result quoted = run("dot quoted.yaml");
+  EXPECT_EQ(quoted.code, 2) << quoted.out;
+  EXPECT_TRUE(contains(quoted.out, "quoted.yaml:3:9: node id")) << quoted.out;
 }
 
 // Before: a FIFO as video_source's uri blocked in open() and ignored the first SIGINT.
