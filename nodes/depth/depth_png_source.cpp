@@ -41,6 +41,24 @@ std::vector<std::filesystem::path> depth_png_files(const std::filesystem::path& 
   return out;
 }
 
+namespace {
+
+int64_t stem_number(const std::filesystem::path& p) {
+  const std::string s = p.stem().string();
+  return !s.empty() && s.size() < 16 && std::all_of(s.begin(), s.end(), ::isdigit) ? std::stoll(s)
+                                                                                  : -1;
+}
+
+}  // namespace
+
+double DepthPngSource::media_frame(size_t i) const {
+  // Numbered names count from the first one; without numbers on all, frames are consecutive.
+  const int64_t first = stem_number(files_.front());
+  for (const auto& f : files_)
+    if (stem_number(f) < 0) return static_cast<double>(i);
+  return static_cast<double>(stem_number(files_[i]) - first);
+}
+
 void DepthPngSource::open(const NodeEnv&) {
   if (!std::filesystem::is_directory(p_.dir))
     throw RuntimeError("no such folder: '" + p_.dir + "'");
@@ -62,7 +80,7 @@ void DepthPngSource::process(ProcessContext& ctx) {
   grey.setTo(0, mm == 0);
   cv::Mat color;
   cv::cvtColor(grey, color, cv::COLOR_GRAY2BGR);
-  ctx.set_media_time(next_ / p_.fps);
+  ctx.set_media_time(media_frame(next_) / p_.fps);
   ctx.emit("depth", std::move(mm));
   ctx.emit("color", std::move(color));
   ++next_;

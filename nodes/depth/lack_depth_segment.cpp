@@ -91,6 +91,7 @@ void DepthSegment::process(ProcessContext& ctx) {
   out.seed = seed->point;
   out.radius_px = static_cast<float>(r);
   out.depth_mm = static_cast<float>(z0);
+  out.band_mm = static_cast<float>(p_.depth_band_mm);
   ctx.emit("segment", std::move(out));
 }
 

@@ -28,6 +28,22 @@ NodeSpec Fingertips::spec() {
              "a tip has a reading within this of the palm depth nearby, or is dropped", 1, 2000)
       .param(&Params::cut_margin_px, "cut_margin_px",
              "hull points this close to the segmentation disc edge are the cut, not tips", 0, 100)
+      .param(&Params::continuity_mm, "continuity_mm",
+             "where a reading just outside the mask is within this of its neighbour inside, the "
+             "depth band cut a continuing surface (the forearm): hull points within "
+             "cut_margin_px of such a stretch are no tips (0 = off)",
+             0, 1000)
+      .param(&Params::split_dip_factor, "split_dip_factor",
+             "hull neighbours within merge_px / merge_deg are still two tips when the contour "
+             "between them dips deeper than this many palm radii (the valley between two "
+             "fingers; 0 = the thesis' rule alone)",
+             0, 5)
+      .param(&Params::max_width_factor, "max_width_factor",
+             "a hull point where the hand is wider than this many palm radii, "
+             "width_probe_factor radii behind it towards the palm, is no tip (0 = off)",
+             0, 10)
+      .param(&Params::width_probe_factor, "width_probe_factor",
+             "where the width test looks behind a hull point (palm radii)", 0, 5)
       .param(&Params::max_tips, "max_tips", "keep at most this many (furthest from the palm)", 1,
              20)
       .parallel()
@@ -37,8 +53,69 @@ NodeSpec Fingertips::spec() {
       .build();
 }
 
+int band_cut_pixels(const cv::Mat& mask, const cv::Mat& depth, cv::Point at, int radius,
+                    float band_from_mm, float band_mm, double continuity_mm) {
+  const cv::Rect frame(0, 0, mask.cols, mask.rows);
+  int cut = 0;
+  for (int y = at.y - radius; y <= at.y + radius; ++y)
+    for (int x = at.x - radius; x <= at.x + radius; ++x) {
+      if ((x - at.x) * (x - at.x) + (y - at.y) * (y - at.y) > radius * radius ||
+          !frame.contains({x, y}) || mask.at<uint8_t>(y, x))
+        continue;
+      const uint16_t d = depth.at<uint16_t>(y, x);
+      // Outside the band (in it, the mask ended for another reason: a cut between two fingers).
+      if (!d || std::abs(d - band_from_mm) < band_mm) continue;
+      bool continues = false;
+      for (int ny = -1; ny <= 1 && !continues; ++ny)
+        for (int nx = -1; nx <= 1 && !continues; ++nx) {
+          const cv::Point n(x + nx, y + ny);
+          if (!frame.contains(n) || !mask.at<uint8_t>(n)) continue;
+          const uint16_t dn = depth.at<uint16_t>(n);
+          continues = dn && std::abs(d - dn) <= continuity_mm;
+        }
+      cut += continues;
+    }
+  return cut;
+}
+
+double contour_dip(const std::vector<cv::Point>& contour, int from, int to, int dir) {
+  const int n = static_cast<int>(contour.size());
+  if (n == 0) return 0;
+  const cv::Point2f a = contour[from], b = contour[to];
+  const cv::Point2f ab = b - a;
+  const float len = std::hypot(ab.x, ab.y);
+  double dip = 0;
+  for (int k = from, steps = 0; k != to && steps < n; k = (k + dir + n) % n, ++steps) {
+    const cv::Point2f q = cv::Point2f(contour[k]) - a;
+    const double d = len > 0 ? std::abs(ab.x * q.y - ab.y * q.x) / len : std::hypot(q.x, q.y);
+    dip = std::max(dip, d);
+  }
+  return dip;
+}
+
+double width_behind(const cv::Mat& mask, cv::Point2f tip, const PalmCircle& palm,
+                    double probe_factor) {
+  cv::Point2f u = palm.center - tip;
+  const float len = std::hypot(u.x, u.y);
+  if (len <= 0) return 0;
+  u *= 1.0f / len;
+  const cv::Point2f b = tip + u * static_cast<float>(probe_factor * palm.radius);
+  const cv::Point2f v(-u.y, u.x);
+  const cv::Rect frame(0, 0, mask.cols, mask.rows);
+  const auto on = [&](cv::Point2f q) {
+    const cv::Point r(cvRound(q.x), cvRound(q.y));
+    return frame.contains(r) && mask.at<uint8_t>(r);
+  };
+  if (!on(b)) return 0;
+  const int reach = static_cast<int>(std::ceil(4 * palm.radius));
+  double width = 1;
+  for (int side : {-1, 1})
+    for (int k = 1; k <= reach && on(b + v * static_cast<float>(side * k)); ++k) width += 1;
+  return width;
+}
+
 std::vector<cv::Point2f> find_fingertips(const HandSegment& seg, const PalmCircle& palm,
-                                         const FingertipsParams& p) {
+                                         const FingertipsParams& p, const cv::Mat* depth) {
   check_mat(seg.mask, CV_8UC1, "segment mask");
   // The contours of the hand's box grown by one background pixel (clipped to the frame) are the
   // whole frame's, in the same order; tracing the frame would copy and scan 300 KiB a frame.
@@ -59,30 +136,59 @@ std::vector<cv::Point2f> find_fingertips(const HandSegment& seg, const PalmCircl
   const auto ang = [&](cv::Point2f q) {
     return std::atan2(q.y - palm.center.y, q.x - palm.center.x);
   };
-  // Candidates: far enough from the palm, not on the segmentation disc's cut or the image edge.
+  const float band = seg.band_mm > 0 ? seg.band_mm : static_cast<float>(p.depth_band_mm);
+  // Candidates: far enough from the palm, not on the segmentation disc's cut, the depth band's cut
+  // or the image edge.
   std::vector<cv::Point2f> cand;
+  std::vector<int> cand_index;  // into the contour
   for (int i : hull) {
     const cv::Point2f q = c[i];
     if (dist(q, palm.center) < p.min_tip_factor * palm.radius) continue;
     if (seg.radius_px > 0 && dist(q, seg.seed) > seg.radius_px - p.cut_margin_px) continue;
     if (q.x < 1 || q.y < 1 || q.x > seg.mask.cols - 2 || q.y > seg.mask.rows - 2) continue;
+    // Three: one stray pixel at a real tip is no cut; a cut's corner has a few within reach.
+    if (depth && p.continuity_mm > 0 &&
+        band_cut_pixels(seg.mask, *depth, c[i], cvRound(p.cut_margin_px), seg.depth_mm, band,
+                        p.continuity_mm) >= 3)
+      continue;
+    if (p.max_width_factor > 0 &&
+        width_behind(seg.mask, q, palm, p.width_probe_factor) > p.max_width_factor * palm.radius)
+      continue;
     cand.push_back(q);
+    cand_index.push_back(i);
   }
   if (cand.empty()) return {};
-  const auto same_tip = [&](cv::Point2f a, cv::Point2f b) {
+  // The hull's direction along the contour, so that the arc between two hull points is known.
+  int dir = 1;
+  if (hull.size() >= 3) {
+    int up = 0;
+    const int n = static_cast<int>(c.size());
+    for (size_t k = 0; k < hull.size(); ++k)
+      up += ((hull[(k + 1) % hull.size()] - hull[k] + n) % n) < n / 2 ? 1 : -1;
+    dir = up >= 0 ? 1 : -1;
+  }
+  const auto valley = [&](size_t a, size_t b) {
+    return contour_dip(c, cand_index[a], cand_index[b], dir);
+  };
+  // Consecutive hull points i, j (candidates) are one tip by the thesis' 20 px / 10 degree rule,
+  // unless the contour between them dips deeper than split_dip_factor palm radii (the valley
+  // between two fingers; hull points on one rounded tip are joined by a nearly straight arc).
+  const auto same_tip = [&](size_t i, size_t j) {
+    const cv::Point2f a = cand[i], b = cand[j];
     double d = std::abs(ang(a) - ang(b)) * 180 / CV_PI;
     d = std::min(d, 360 - d);
-    return dist(a, b) < p.merge_px && d < p.merge_deg;
+    if (!(dist(a, b) < p.merge_px && d < p.merge_deg)) return false;
+    return p.split_dip_factor <= 0 || valley(i, j) <= p.split_dip_factor * palm.radius;
   };
   // Groups of consecutive hull points; the hull is closed, so the last group may join the first.
   std::vector<std::vector<cv::Point2f>> groups{{cand[0]}};
   for (size_t i = 1; i < cand.size(); ++i) {
-    if (same_tip(groups.back().back(), cand[i]))
+    if (same_tip(i - 1, i))
       groups.back().push_back(cand[i]);
     else
       groups.push_back({cand[i]});
   }
-  if (groups.size() > 1 && same_tip(groups.back().back(), groups.front().front())) {
+  if (groups.size() > 1 && same_tip(cand.size() - 1, 0)) {
     groups.front().insert(groups.front().end(), groups.back().begin(), groups.back().end());
     groups.pop_back();
   }
@@ -110,7 +216,7 @@ void Fingertips::process(ProcessContext& ctx) {
   if (depth) check_mat(*depth, CV_16UC1, "input 'depth'");
   if (!seg || !palm) return;
   FingertipSet out;
-  out.tips = find_fingertips(*seg, *palm, p_);
+  out.tips = find_fingertips(*seg, *palm, p_, depth);
   std::vector<cv::Point2f> kept;
   for (const cv::Point2f& t : out.tips) {
     float z = palm->depth_mm;

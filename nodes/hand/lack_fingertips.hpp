@@ -8,12 +8,16 @@
 // looked up in the depth map; when it is not on the hand (dilated edge, no reading), the nearest
 // hand pixel within `search_px` whose depth is within `depth_band_mm` of the palm's is used (the
 // thesis' region query); a tip with none is dropped (it lies on the background the segmentation
-// band took in).
+// band took in). A tip also needs an edge of the object under it: where readings just outside the
+// mask leave the segment's depth band but continue the surface inside (within `continuity_mm` of
+// a neighbour inside), the mask ends because the band cut the forearm, not because a finger does
+// (a real tip ends at a jump to the background or at missing readings); a hull point with three
+// such pixels within `cut_margin_px` is no tip, as at the segmentation disc's cut.
 //
 // Inputs: segment (HandSegment), palm (PalmCircle), depth (Mat 16UC1 mm, optional)
 // Outputs: tips (FingertipSet, in hull order; empty when the hand has no contour)
 // Parameters: min_tip_factor, merge_px (20), merge_deg (10), search_px, depth_band_mm,
-//   cut_margin_px, max_tips
+//   cut_margin_px, continuity_mm, max_tips
 //
 //   - id: tips
 //     type: lack_fingertips
@@ -33,7 +37,27 @@ struct FingertipsParams {
   double depth_band_mm = 100;
   int max_tips = 5;
   double cut_margin_px = 8;
+  double continuity_mm = 20;
+  double split_dip_factor = 0.5;
+  double max_width_factor = 0.8;
+  double width_probe_factor = 0.5;
 };
+
+// The deepest point of the contour arc from index `from` to `to` (stepping by `dir`) below the
+// chord between them (px).
+double contour_dip(const std::vector<cv::Point>& contour, int from, int to, int dir);
+
+// The mask's width across the line from `tip` to the palm centre, `probe_factor` palm radii
+// behind the tip (px; 0 when that point is off the mask).
+double width_behind(const cv::Mat& mask, cv::Point2f tip, const PalmCircle& palm,
+                    double probe_factor);
+
+// How many pixels within `radius` of `at` lie outside `mask` with a reading outside the band (at
+// least `band_mm` from `band_from_mm`) within `continuity_mm` of a neighbour inside the mask: where
+// the mask ends only because the band does while the surface goes on (the band's cut through the
+// forearm); a real edge has a jump or no readings.
+int band_cut_pixels(const cv::Mat& mask, const cv::Mat& depth, cv::Point at, int radius,
+                    float band_from_mm, float band_mm, double continuity_mm);
 
 class Fingertips final : public Node {
  public:
@@ -46,8 +70,10 @@ class Fingertips final : public Node {
   Params p_;
 };
 
-// The 2D part (for tests): tips of `seg` around `palm`, in hull order.
+// The 2D part (for tests): tips of `seg` around `palm`, in hull order; with `depth`, hull points
+// at a depth-band cut (band_cut_pixels) are no candidates.
 std::vector<cv::Point2f> find_fingertips(const HandSegment& seg, const PalmCircle& palm,
-                                         const FingertipsParams& p);
+                                         const FingertipsParams& p,
+                                         const cv::Mat* depth = nullptr);
 
 }  // namespace hf::lack

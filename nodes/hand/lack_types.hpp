@@ -23,7 +23,8 @@ struct HandSeed {
   bool tracked = false;  // from the previous frame's palm centre (false: found by search)
 };
 
-// The segmented hand (Sec. 3.2): a full-size 8UC1 mask (255 = hand) and the disc it was cut from.
+// The segmented hand (Sec. 3.2): a full-size 8UC1 mask (255 = hand) and the disc and depth band
+// (readings within `band_mm` of `depth_mm`; 0 = not known) it was cut from.
 // `roi` bounds the non-zero pixels (every pixel outside it is 0), so readers can restrict their
 // work to it; empty = not known (the whole mask). Use mask_roi() to read it.
 struct HandSegment {
@@ -32,6 +33,7 @@ struct HandSegment {
   float radius_px = 0;
   float depth_mm = 0;
   cv::Rect roi;
+  float band_mm = 0;
 };
 
 // The part of `seg.mask` that can hold hand pixels: `roi` clipped to the mask, or the whole mask.

@@ -31,6 +31,9 @@ double widest_gap(const std::vector<FingerObservation>& obs, const PalmCircle& p
   return widest;
 }
 
+// Radians of assignment cost per radian of turn: breaks ties between equally good turns.
+constexpr double kTurnTieBreak = 0.05;
+
 NumberedFinger from_obs(const FingerObservation& o) {
   return {true, o.tip, o.joint, o.centroid, o.tip_depth_mm};
 }
@@ -65,8 +68,13 @@ NodeSpec FingerNumbering::spec() {
              0, 360)
       .param(&Params::min_wrist_gap_deg, "min_wrist_gap_deg",
              "an initialisation needs a gap of at least this between two neighbouring fingers' "
-             "joints (the wrist; degrees)",
+             "joints (the wrist; degrees; the five base joints lie on one side of the palm, so a "
+             "narrower gap means one of the five is no finger, e.g. the forearm)",
              0, 360)
+      .param(&Params::fps, "fps",
+             "frame rate the frame counts (settle_frames, lost_frames) are at: frames further "
+             "apart in media time count as the frames between them",
+             0.001, 1e6)
       .example(
           "- id: numbering\n  type: lack_finger_numbering\n"
           "  inputs: { joints: joints.joints, palm: palm.palm }")
@@ -74,6 +82,13 @@ NodeSpec FingerNumbering::spec() {
 }
 
 void FingerNumbering::reset() {
+  forget();
+  timed_ = false;
+  last_time_s_ = 0;
+  elapsed_ = 1;
+}
+
+void FingerNumbering::forget() {
   initialised_ = false;
   direction_ = 0;
   missing_ = 0;
@@ -140,6 +155,59 @@ double FingerNumbering::turn_of(const std::vector<FingerObservation>& obs,
   return (sx == 0 && sy == 0) ? 0 : std::atan2(sy, sx);
 }
 
+bool FingerNumbering::turn_known(const std::array<int, kFingers>& match) const {
+  for (int f = 1; f < kFingers; ++f)
+    if (match[f] >= 0 && age_[f] >= p_.settle_frames) return true;
+  return false;
+}
+
+double FingerNumbering::assignment(const std::vector<FingerObservation>& obs,
+                                   const std::vector<int>& fingers, const std::vector<int>& fresh,
+                                   const PalmCircle& palm, double turn,
+                                   std::vector<std::pair<int, int>>* pairs) const {
+  if (fresh.empty() || fingers.empty()) return 0;
+  // Every injective map of the fewer onto the more; the cheapest.
+  const bool more_fresh = fresh.size() > fingers.size();
+  std::vector<int> big = more_fresh ? fresh : fingers;
+  const std::vector<int>& small = more_fresh ? fingers : fresh;
+  std::sort(big.begin(), big.end());
+  double best = 1e18;
+  std::vector<int> best_big;
+  do {
+    double cost = 0;
+    for (size_t i = 0; i < small.size(); ++i) {
+      const int f = more_fresh ? small[i] : big[i];
+      const int o = more_fresh ? big[i] : small[i];
+      cost += std::abs(wrap(angle_of(obs[o].joint, palm) - (map_angle_[f] + turn)));
+    }
+    if (cost < best) best = cost, best_big.assign(big.begin(), big.begin() + small.size());
+  } while (std::next_permutation(big.begin(), big.end()));
+  if (pairs)
+    for (size_t i = 0; i < small.size(); ++i)
+      pairs->push_back(more_fresh ? std::pair{small[i], best_big[i]}
+                                  : std::pair{best_big[i], small[i]});
+  return best;
+}
+
+double FingerNumbering::aligned_turn(const std::vector<FingerObservation>& obs,
+                                     const PalmCircle& palm) const {
+  // The turn that lays the observations' joints best onto the joint map: tried at every angle
+  // that puts one observation on one mapped joint; among equally good ones, the smallest (with a
+  // single finger every candidate fits, and the nearest mapped joint is the likeliest).
+  std::vector<int> fingers(kFingers), fresh(obs.size());
+  std::iota(fingers.begin(), fingers.end(), 0);
+  std::iota(fresh.begin(), fresh.end(), 0);
+  double best = 1e18, best_turn = 0;
+  for (size_t o = 0; o < obs.size(); ++o)
+    for (int f = 0; f < kFingers; ++f) {
+      const double turn = wrap(angle_of(obs[o].joint, palm) - map_angle_[f]);
+      const double cost = assignment(obs, fingers, fresh, palm, turn, nullptr) +
+                          kTurnTieBreak * std::abs(turn);
+      if (cost < best) best = cost, best_turn = turn;
+    }
+  return best_turn;
+}
+
 bool FingerNumbering::in_wrist_sector(const FingerObservation& o, const PalmCircle& palm,
                                       double turn) const {
   // The thumb's joint swings by tens of degrees with its abduction, so the sector is centred on
@@ -148,7 +216,8 @@ bool FingerNumbering::in_wrist_sector(const FingerObservation& o, const PalmCirc
   return reach > 0 && std::abs(wrap(angle_of(o.joint, palm) - (wrist_angle_ + turn))) < reach;
 }
 
-void FingerNumbering::track(const std::vector<FingerObservation>& obs, const PalmCircle& palm) {
+void FingerNumbering::track(const std::vector<FingerObservation>& obs, const PalmCircle& palm,
+                            double fallback_turn) {
   const int n = static_cast<int>(obs.size());
   std::array<int, kFingers> match;
   match.fill(-1);
@@ -183,36 +252,17 @@ void FingerNumbering::track(const std::vector<FingerObservation>& obs, const Pal
   // the PCA of a partial cluster, is unreliable): its number is decided again by the joint map.
   for (int f = 0; f < kFingers; ++f)
     if (match[f] >= 0 && age_[f] < p_.settle_frames) used[match[f]] = 0, match[f] = -1;
-  // Reappearing fingers: the joint map, turned as the settled fingers' joints turned.
-  const double turn = turn_of(obs, match, palm);
+  // Reappearing fingers: the joint map, turned as the settled fingers' joints turned (when none
+  // was found again, e.g. frames far apart, as the observations lie best on the map).
+  const double turn = turn_known(match) ? turn_of(obs, match, palm) : fallback_turn;
   std::vector<int> hidden, fresh;
   for (int f = 0; f < kFingers; ++f)
     if (match[f] < 0) hidden.push_back(f);
   for (int o = 0; o < n; ++o)
     if (!used[o]) fresh.push_back(o);
-  if (!fresh.empty() && !hidden.empty()) {
-    // Try every injective map of the fewer onto the more; keep the cheapest.
-    const bool more_fresh = fresh.size() > hidden.size();
-    std::vector<int> big = more_fresh ? fresh : hidden;
-    const std::vector<int>& small = more_fresh ? hidden : fresh;
-    std::sort(big.begin(), big.end());
-    double best = 1e18;
-    std::vector<int> best_big;
-    do {
-      double cost = 0;
-      for (size_t i = 0; i < small.size(); ++i) {
-        const int f = more_fresh ? small[i] : big[i];
-        const int o = more_fresh ? big[i] : small[i];
-        cost += std::abs(wrap(angle_of(obs[o].joint, palm) - (map_angle_[f] + turn)));
-      }
-      if (cost < best) best = cost, best_big.assign(big.begin(), big.begin() + small.size());
-    } while (std::next_permutation(big.begin(), big.end()));
-    for (size_t i = 0; i < small.size(); ++i) {
-      const int f = more_fresh ? small[i] : best_big[i];
-      const int o = more_fresh ? best_big[i] : small[i];
-      match[f] = o;
-    }
-  }
+  std::vector<std::pair<int, int>> pairs_found;
+  assignment(obs, hidden, fresh, palm, turn, &pairs_found);
+  for (const auto& [f, o] : pairs_found) match[f] = o;
   // Algorithm 7: numbers must follow the angle around the palm; sort them when they do not.
   std::vector<int> ids, os;
   for (int f = 0; f < kFingers; ++f)
@@ -229,14 +279,21 @@ void FingerNumbering::track(const std::vector<FingerObservation>& obs, const Pal
   for (int f = 0; f < kFingers; ++f) finger_[f].visible = false;
   for (size_t i = 0; i < ids.size(); ++i) finger_[ids[i]] = from_obs(obs[os[i]]);
   for (int f = 0; f < kFingers; ++f)
-    age_[f] = !finger_[f].visible ? 0 : was[f] < 0 ? 1 : std::min(was[f] + 1, p_.settle_frames);
+    age_[f] = !finger_[f].visible ? 0
+              : was[f] < 0    ? 1
+                              : std::min(was[f] + elapsed_, p_.settle_frames);
 }
 
 void FingerNumbering::process(ProcessContext& ctx) {
+  const double t = ctx.timestamp().media_time_s;
+  elapsed_ = timed_ ? std::max(1, static_cast<int>(std::lround((t - last_time_s_) * p_.fps))) : 1;
+  timed_ = true;
+  last_time_s_ = t;
   const BaseJoints* joints = ctx.get<BaseJoints>("joints");
   const PalmCircle* palm = ctx.get<PalmCircle>("palm");
   if (!palm) {
-    if (++missing_ > p_.lost_frames) reset();
+    missing_ += elapsed_;
+    if (missing_ > p_.lost_frames) forget();
     return;
   }
   missing_ = 0;
@@ -245,8 +302,11 @@ void FingerNumbering::process(ProcessContext& ctx) {
   // Once the wrist is known, a cluster in its direction (the forearm at the segment's edge) is no
   // finger, and does not count towards the five of an initialisation.
   std::vector<FingerObservation> kept;
+  double turn = 0;
   if (initialised_) {
-    // The turn from the settled fingers found again by centroid (Alg. 5 alone).
+    // The turn from the settled fingers found again by centroid (Alg. 5 alone); when none is
+    // (the hand moved further than track_px since the last frame), from how the observations lie
+    // on the joint map, so that a stale wrist direction does not take a finger for the forearm.
     std::array<int, kFingers> near;
     near.fill(-1);
     for (int f = 0; f < kFingers; ++f)
@@ -255,7 +315,7 @@ void FingerNumbering::process(ProcessContext& ctx) {
           near[f] = static_cast<int>(o);
           break;
         }
-    const double turn = turn_of(obs, near, *palm);
+    turn = turn_known(near) ? turn_of(obs, near, *palm) : aligned_turn(obs, *palm);
     for (const FingerObservation& o : obs)
       if (!in_wrist_sector(o, *palm, turn)) kept.push_back(o);
   }
@@ -264,7 +324,7 @@ void FingerNumbering::process(ProcessContext& ctx) {
       widest_gap(fingers, *palm) >= p_.min_wrist_gap_deg * CV_PI / 180)
     initialise(fingers, *palm);
   else if (initialised_)
-    track(fingers, *palm);
+    track(fingers, *palm, turn);
   NumberedFingers out;
   out.initialised = initialised_;
   out.palm = *palm;

@@ -3,18 +3,24 @@
 // centre starting after the widest gap (the wrist), and the end with the wider gap to its
 // neighbour is the thumb (`thumb_side` can fix it instead); the joint map (each base joint's angle
 // around the palm centre) and the wrist direction (the middle of the widest gap) are stored; the
-// widest gap must be at least `min_wrist_gap_deg`. Afterwards, each frame:
+// widest gap must be at least `min_wrist_gap_deg` (170: the five base joints lie on one side of
+// the palm, so a narrower gap means one of the five is no finger — on real depth, the forearm's end
+// where the segmentation band cut it). Afterwards, each frame:
 //  - a cluster whose joint lies in a sector `wrist_sector_deg` wide centred on the wrist
 //    direction (the forearm at the segment's edge) is no finger (the thesis' "boundary
-//    constraints");
+//    constraints"); the wrist turns with the hand, by the settled fingers found again by centroid,
+//    or, when none is (frames far apart, a fast turn), by the turn that lays all observations best
+//    onto the joint map, so that a stale wrist direction neither drops a finger nor blocks the
+//    five of a re-initialisation;
 //  - Algorithm 5: a numbered finger takes the observation whose centroid moved less than
 //    `track_px` (thesis: 15 px), nearest pairs first;
 //  - Algorithm 6: a finger without one is still there when its last centroid lies inside a
 //    cluster's outline (polygon test), otherwise it is hidden;
 //  - reappearing fingers: one new cluster and one hidden finger match directly; with several, the
 //    joint map (rotated by how the visible fingers' joints turned, the thumb's excepted)
-//    estimates the hidden fingers' joints and the assignment with the smallest total angular
-//    distance to the new clusters' joints is chosen (all permutations; at most 5! = 120). A finger
+//    estimates the hidden fingers' joints (turned as above) and the assignment with the smallest
+//    total angular distance to the new clusters' joints is chosen (all permutations; at most 5! =
+//    120). A finger
 //    that reappeared less than `settle_frames` frames ago takes part again (a finger still emerging
 //    from behind the palm has an unreliable PCA joint), so its number is final once it is out;
 //  - Algorithm 7: visible fingers must be in angular order, counted from the wrist; if not, their
@@ -25,13 +31,14 @@
 //    thesis fails a test when "a single finger is falsely assigned during the procedure"). The
 //    tracking itself is unchanged. Fingers numbered by an initialisation are shown at once.
 // Five visible fingers (outside the wrist sector) re-initialise; `lost_frames` frames without a
-// palm forget the hand.
+// palm forget the hand. Frame counts (settle_frames, lost_frames) are at `fps`: two calls further
+// apart in media time (a recording that keeps every 20th frame) count the frames between them.
 // Serial: it keeps state across frames.
 //
 // Inputs: joints (BaseJoints), palm (PalmCircle)
 // Outputs: fingers (NumberedFingers; empty while there is no palm)
 // Parameters: track_px, thumb_side (auto|left|right), lost_frames, settle_frames, hide_settling,
-// wrist_sector_deg, min_wrist_gap_deg
+// wrist_sector_deg, min_wrist_gap_deg, fps
 //
 //   - id: numbering
 //     type: lack_finger_numbering
@@ -52,7 +59,8 @@ struct FingerNumberingParams {
   int settle_frames = 8;
   bool hide_settling = true;
   double wrist_sector_deg = 100;
-  double min_wrist_gap_deg = 90;
+  double min_wrist_gap_deg = 170;
+  double fps = 30;
 };
 
 class FingerNumbering final : public Node {
@@ -65,17 +73,33 @@ class FingerNumbering final : public Node {
 
  private:
   void initialise(const std::vector<FingerObservation>& obs, const PalmCircle& palm);
-  void track(const std::vector<FingerObservation>& obs, const PalmCircle& palm);
+  // `fallback_turn`: how far the hand turned when no settled finger is found again.
+  void track(const std::vector<FingerObservation>& obs, const PalmCircle& palm,
+             double fallback_turn);
+  void forget();  // the hand: numbers, joint map, wrist (not the clock)
+  // The cheapest injective assignment between `fingers` and the observations `fresh` by angular
+  // distance of the joints to the map turned by `turn`; its cost (radians), the pairs
+  // (finger, observation) into `pairs`.
+  double assignment(const std::vector<FingerObservation>& obs, const std::vector<int>& fingers,
+                    const std::vector<int>& fresh, const PalmCircle& palm, double turn,
+                    std::vector<std::pair<int, int>>* pairs) const;
+  // The turn of the joint map that lays all observations best onto it.
+  double aligned_turn(const std::vector<FingerObservation>& obs, const PalmCircle& palm) const;
   // How far the hand turned since the joint map: the mean angle change of the settled fingers
   // other than the thumb in `match` (finger -> observation, -1: none); 0 without one.
   double turn_of(const std::vector<FingerObservation>& obs, const std::array<int, kFingers>& match,
                  const PalmCircle& palm) const;
+  // True when a settled finger other than the thumb is in `match` (turn_of has something to go by).
+  bool turn_known(const std::array<int, kFingers>& match) const;
   bool in_wrist_sector(const FingerObservation& o, const PalmCircle& palm, double turn) const;
 
   Params p_;
   bool initialised_ = false;
   int direction_ = 0;  // +1: numbers grow with the angle around the palm centre, -1: they fall
   int missing_ = 0;
+  int elapsed_ = 1;  // frames at `fps` since the previous call (from the media time)
+  double last_time_s_ = 0;
+  bool timed_ = false;
   std::array<NumberedFinger, kFingers> finger_{};
   std::array<double, kFingers> map_angle_{};     // the joint map (radians)
   std::array<int, kFingers> age_{};              // frames visible since reappearing (max settle)
