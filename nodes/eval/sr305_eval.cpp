@@ -9,6 +9,7 @@
 #include "core/data.hpp"
 #include "core/error.hpp"
 #include "nodes/depth/depth_png_source.hpp"
+#include "nodes/eval/depth_stats.hpp"
 #include "nodes/eval/evaluator.hpp"
 #include "nodes/hand/lack_types.hpp"
 #include "nodes/synth/hand_model.hpp"
@@ -74,6 +75,11 @@ int score_frame(const FingertipLabel& label, const FingertipPrediction& pred, Nu
 
 namespace {
 
+// The depth statistics' synthetic side: a hand held open facing the camera, then occluded.
+constexpr const char* kSyntheticGraph = "lack2014_hand_pose.headless.yaml";
+constexpr const char* kStatsSequence = "occlusion_1";
+constexpr int64_t kStatsFrames = 150;
+
 std::string ratio(int a, int b) {
   return std::to_string(a) + " of " + std::to_string(b);
 }
@@ -87,6 +93,56 @@ std::map<std::string, int> gesture_of(const std::filesystem::path& root) {
   int gesture = 0, left = 0, right = 0, subject = 0;
   while (in >> dir >> gesture >> left >> right >> subject) out[dir] = gesture;
   return out;
+}
+
+// The synthetic sensor's depth measured as the real frames are: the Lack chain on synthetic_rgbd
+// (the synthetic graph beside the SR305 one, as written) with `depth_noise` = `preset`.
+std::vector<DepthStats> synthetic_stats(const EvalOptions& opts, const std::string& preset) {
+  EvalOptions syn = opts;
+  syn.graph.graph =
+      (std::filesystem::path(opts.graph.graph).parent_path() / kSyntheticGraph).string();
+  syn.graph.sets.clear();  // the user's --set values name the SR305 graph's nodes
+  syn.graph.swaps.clear();
+  const Collected c = run_collect(
+      syn, {"camera.sequence=" + std::string(kStatsSequence), "camera.depth_noise=" + preset},
+      {"camera.depth", "palm.palm"}, opts.quick ? 40 : kStatsFrames);
+  std::vector<DepthStats> out;
+  for (const auto& f : c) {
+    const auto dp = f.find("camera.depth"), pp = f.find("palm.palm");
+    if (dp == f.end() || pp == f.end() || !pp->second.holds<lack::PalmCircle>()) continue;
+    if (auto st = measure_hand_depth(dp->second.get<cv::Mat>(), pp->second.get<lack::PalmCircle>()))
+      out.push_back(*st);
+  }
+  return out;
+}
+
+void compare_depth(const EvalOptions& opts, const std::vector<DepthStats>& real, Metrics& m) {
+  if (real.empty()) return;
+  const DepthStats r = median_stats(real);
+  const std::vector<DepthStats> pre = synthetic_stats(opts, "sr305");
+  const std::vector<DepthStats> kin = synthetic_stats(opts, "kinect");
+  if (pre.empty() || kin.empty()) throw RuntimeError("sr305 eval: no synthetic frame to measure");
+  const DepthStats p = median_stats(pre), k = median_stats(kin);
+  const struct {
+    const char* name;
+    double DepthStats::*field;
+  } stats[] = {{"rim_holes", &DepthStats::rim_holes},
+               {"inner_holes", &DepthStats::inner_holes},
+               {"palm_noise_mm", &DepthStats::palm_noise_mm},
+               {"flying", &DepthStats::flying},
+               {"step_mm", &DepthStats::step_mm}};
+  for (const auto& st : stats) {
+    const std::string base = std::string("sr305.depth.") + st.name;
+    const double rv = r.*st.field, pv = p.*st.field, kv = k.*st.field;
+    m[base + ".real"] = {rv, "", std::to_string(real.size()) + " real frames (median)"};
+    m[base + ".synthetic_sr305"] = {pv, "",
+                                    std::to_string(pre.size()) + " synthetic frames; kinect: " +
+                                        std::to_string(kv)};
+    // A real figure of zero gets a floor of 0.001 (a tenth of a per cent), so a synthetic one that
+    // is not zero too misses.
+    m[base + ".rel_diff"] = {std::abs(pv - rv) / std::max(rv, 1e-3), "<= 0.3",
+                             "|synthetic sr305 - real| / real"};
+  }
 }
 
 Metrics sr305_evaluate(const EvalOptions& opts) {
@@ -109,6 +165,7 @@ Metrics sr305_evaluate(const EvalOptions& opts) {
   std::sort(sequences.begin(), sequences.end());
   if (sequences.empty()) throw RuntimeError("sr305 eval: no sequence folders in " + root.string());
   const std::map<std::string, int> gesture = gesture_of(root);
+  std::vector<DepthStats> real_stats;
   Metrics m;
   NumberingScore all;
   for (const auto& dir : sequences) {
@@ -119,7 +176,8 @@ Metrics sr305_evaluate(const EvalOptions& opts) {
       if (!labels.count(seq + "/" + f.filename().string()))
         throw RuntimeError("sr305 eval: frame '" + seq + "/" + f.filename().string() +
                            "' has no label in '" + labels_path.string() + "'");
-    const Collected c = run_collect(opts, {"camera.dir=" + dir.string()}, {"kalman.fingers"});
+    const Collected c =
+        run_collect(opts, {"camera.dir=" + dir.string()}, {"kalman.fingers", "camera.depth", "palm.palm"});
     if (c.size() != files.size())
       throw RuntimeError("sr305 eval: the graph gave " + std::to_string(c.size()) +
                          " frames for the " + std::to_string(files.size()) + " of " +
@@ -134,6 +192,11 @@ Metrics sr305_evaluate(const EvalOptions& opts) {
       if (nf)
         for (int k = 0; k < 5; ++k)
           if (nf->finger[k].visible) pred[k] = cv::Point2d(nf->finger[k].tip);
+      const auto dp = c[i].find("camera.depth"), pp = c[i].find("palm.palm");
+      if (dp != c[i].end() && pp != c[i].end() && dp->second.holds<cv::Mat>() &&
+          pp->second.holds<lack::PalmCircle>())
+        if (auto st = measure_hand_depth(dp->second.get<cv::Mat>(), pp->second.get<lack::PalmCircle>()))
+          real_stats.push_back(*st);
       const int wrong_before = s.wrong, labelled_before = s.labelled;
       const int right = score_frame(labels.at(key), pred, s);
       if (log)
@@ -165,6 +228,7 @@ Metrics sr305_evaluate(const EvalOptions& opts) {
   m["sr305.fingertip_error_px.median"] = {median(all.tip_err), "<= 6",
                                           std::to_string(all.tip_err.size()) +
                                               " rightly named fingers"};
+  compare_depth(opts, real_stats, m);
   return m;
 }
 

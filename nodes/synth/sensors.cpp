@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "nodes/synth/desk_world.hpp"
+#include "nodes/synth/sr305_depth.hpp"
 
 namespace hf::synth {
 
@@ -221,6 +222,7 @@ struct RgbdSensor::Impl {
   std::unique_ptr<ViewRenderer> view;
   HandModel model;
   DepthModel depth_model;
+  Sr305Model sr305;
   NoiseTable depth_noise;
   uint8_t distractor_material = 0;
 
@@ -240,7 +242,8 @@ struct RgbdSensor::Impl {
                                           hash_combine(static_cast<uint64_t>(c.seed), 0xC0));
     depth_model.min_mm = c.min_range_mm;
     depth_model.max_mm = c.max_range_mm;
-    depth_model.noise = c.depth_noise;
+    depth_model.noise = c.depth_noise_scale;
+    sr305.noise_mm *= c.depth_noise_scale;
     depth_model.focal_px = cam.fx;
     depth_noise = NoiseTable(cv::Size(cam.width, cam.height), 0, hash_combine(c.seed, 0xD0));
   }
@@ -279,7 +282,9 @@ SensorFrame RgbdSensor::render(int64_t n) const {
   });
   motion_blur(s.view->background(), buf, rect, motion, out.color);
   s.view->finish(out.color, frame_key(s.cfg.seed, n, 1));
-  out.depth = kinect_depth(buf, s.depth_model, s.depth_noise, frame_key(s.cfg.seed, n, 2));
+  out.depth = s.cfg.depth_noise == "sr305"
+                  ? sr305_depth(buf, s.depth_model, s.sr305, s.depth_noise, frame_key(s.cfg.seed, n, 2))
+                  : kinect_depth(buf, s.depth_model, s.depth_noise, frame_key(s.cfg.seed, n, 2));
   out.mask = hand_mask(buf.label);
   std::array<int, kFingers> pixels;
   int hand_pixels;

@@ -28,7 +28,8 @@ struct RgbdConfig {
   bool user = true;
   double color_noise = 3;
   double motion_blur = 0;
-  double depth_noise = 1;
+  std::string depth_noise = "kinect";  // kinect | sr305 (nodes/synth/sr305_depth.hpp)
+  double depth_noise_scale = 1;
   double min_range_mm = 250;
   double max_range_mm = 4000;
 };

@@ -20,8 +20,12 @@ NodeSpec SyntheticRgbd::spec() {
       .output<GroundTruth>("truth", "ground truth: joints, angles, visibility, pose");
   add_sensor_params<SpecBuilder<SyntheticRgbd>, Params>(b, SensorKind::rgbd, 3);
   return b.param(&Params::user, "user", "render the person (torso, head) behind the hand")
-      .param(&Params::depth_noise, "depth_noise", "scales the depth noise sigma (1 = Kinect v1)", 0,
-             10)
+      .choice(&Params::depth_noise, "depth_noise",
+              "depth sensor model: kinect (Kinect v1: disparity steps, edge dropouts) or sr305 (the "
+              "real Intel SR305 frames' holes, flying pixels and noise; nodes/synth/sr305_depth.hpp)",
+              {"kinect", "sr305"})
+      .param(&Params::depth_noise_scale, "depth_noise_scale",
+             "scales the depth noise sigma (1 = the sensor's)", 0, 10)
       .param(&Params::min_range_mm, "min_range_mm",
              "no depth nearer than this (Kinect v1: 600, near mode: 400)", 0, 10000)
       .param(&Params::max_range_mm, "max_range_mm", "no depth farther than this", 100, 20000)

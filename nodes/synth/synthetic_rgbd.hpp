@@ -14,7 +14,8 @@
 // Outputs: color (Mat 8UC3 BGR), depth (Mat 16UC1 mm), mask (Mat 8UC1, 255 = hand and forearm),
 //   truth (GroundTruth)
 // Parameters: sequence, seed, repeat, frames, fps, clutter, hand_scale, skin_tone, forearm,
-//   color_noise, motion_blur, user (the person behind the hand), depth_noise, min_range_mm,
+//   color_noise, motion_blur, user (the person behind the hand), depth_noise (kinect | sr305: the
+//   real SR305 frames' depth, nodes/synth/sr305_depth.hpp), depth_noise_scale, min_range_mm,
 //   max_range_mm
 //
 //   - id: kinect
