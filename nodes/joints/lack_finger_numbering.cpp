@@ -33,6 +33,15 @@ double widest_gap(const std::vector<FingerObservation>& obs, const PalmCircle& p
 
 // Radians of assignment cost per radian of turn: breaks ties between equally good turns.
 constexpr double kTurnTieBreak = 0.05;
+// How much better (radians of summed joint-angle distance) the observations must lie on the map
+// turned by their best fit than by the centroids' turn before the centroids are not followed.
+constexpr double kTurnMargin = 0.2;
+// The mean joint-angle distance to the map (radians, 20 degrees: more than half the spacing of two
+// neighbouring joints) up to which the centroids' turn is followed anyway.
+constexpr double kFollowRad = 20 * CV_PI / 180;
+// In judging a turn an observation costs at most this (radians): one that fits no joint (the
+// forearm before the wrist sector drops it) is no evidence for or against a turn.
+constexpr double kOutlierRad = 45 * CV_PI / 180;
 
 NumberedFinger from_obs(const FingerObservation& o) {
   return {true, o.tip, o.joint, o.centroid, o.tip_depth_mm};
@@ -164,7 +173,7 @@ bool FingerNumbering::turn_known(const std::array<int, kFingers>& match) const {
 double FingerNumbering::assignment(const std::vector<FingerObservation>& obs,
                                    const std::vector<int>& fingers, const std::vector<int>& fresh,
                                    const PalmCircle& palm, double turn,
-                                   std::vector<std::pair<int, int>>* pairs) const {
+                                   std::vector<std::pair<int, int>>* pairs, double cap) const {
   if (fresh.empty() || fingers.empty()) return 0;
   // Every injective map of the fewer onto the more; the cheapest.
   const bool more_fresh = fresh.size() > fingers.size();
@@ -178,7 +187,7 @@ double FingerNumbering::assignment(const std::vector<FingerObservation>& obs,
     for (size_t i = 0; i < small.size(); ++i) {
       const int f = more_fresh ? small[i] : big[i];
       const int o = more_fresh ? big[i] : small[i];
-      cost += std::abs(wrap(angle_of(obs[o].joint, palm) - (map_angle_[f] + turn)));
+      cost += std::min(cap, std::abs(wrap(angle_of(obs[o].joint, palm) - (map_angle_[f] + turn))));
     }
     if (cost < best) best = cost, best_big.assign(big.begin(), big.begin() + small.size());
   } while (std::next_permutation(big.begin(), big.end()));
@@ -187,6 +196,14 @@ double FingerNumbering::assignment(const std::vector<FingerObservation>& obs,
       pairs->push_back(more_fresh ? std::pair{small[i], best_big[i]}
                                   : std::pair{best_big[i], small[i]});
   return best;
+}
+
+double FingerNumbering::map_cost(const std::vector<FingerObservation>& obs,
+                                 const PalmCircle& palm, double turn) const {
+  std::vector<int> fingers(kFingers), all(obs.size());
+  std::iota(fingers.begin(), fingers.end(), 0);
+  std::iota(all.begin(), all.end(), 0);
+  return assignment(obs, fingers, all, palm, turn, nullptr, kOutlierRad);
 }
 
 double FingerNumbering::aligned_turn(const std::vector<FingerObservation>& obs,
@@ -201,7 +218,7 @@ double FingerNumbering::aligned_turn(const std::vector<FingerObservation>& obs,
   for (size_t o = 0; o < obs.size(); ++o)
     for (int f = 0; f < kFingers; ++f) {
       const double turn = wrap(angle_of(obs[o].joint, palm) - map_angle_[f]);
-      const double cost = assignment(obs, fingers, fresh, palm, turn, nullptr) +
+      const double cost = assignment(obs, fingers, fresh, palm, turn, nullptr, kOutlierRad) +
                           kTurnTieBreak * std::abs(turn);
       if (cost < best) best = cost, best_turn = turn;
     }
@@ -217,11 +234,14 @@ bool FingerNumbering::in_wrist_sector(const FingerObservation& o, const PalmCirc
 }
 
 void FingerNumbering::track(const std::vector<FingerObservation>& obs, const PalmCircle& palm,
-                            double fallback_turn) {
+                            double fallback_turn, bool followed) {
   const int n = static_cast<int>(obs.size());
   std::array<int, kFingers> match;
   match.fill(-1);
   std::vector<char> used(n, 0);
+  // Algorithms 5 and 6 only while centroid tracking follows the hand; otherwise every finger is
+  // numbered by the joint map (below).
+  for (int f = 0; f < kFingers && !followed; ++f) match[f] = -2;
   // Algorithm 5, nearest pairs first.
   struct Pair {
     double d;
@@ -237,10 +257,10 @@ void FingerNumbering::track(const std::vector<FingerObservation>& obs, const Pal
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.d < y.d; });
   for (const Pair& pr : pairs)
-    if (match[pr.f] < 0 && !used[pr.o]) match[pr.f] = pr.o, used[pr.o] = 1;
+    if (match[pr.f] == -1 && !used[pr.o]) match[pr.f] = pr.o, used[pr.o] = 1;
   // Algorithm 6: a finger whose last centroid is inside a cluster is still that cluster.
   for (int f = 0; f < kFingers; ++f) {
-    if (!finger_[f].visible || match[f] >= 0) continue;
+    if (!finger_[f].visible || match[f] != -1) continue;
     for (int o = 0; o < n; ++o)
       if (!used[o] && obs[o].outline.size() >= 3 &&
           cv::pointPolygonTest(obs[o].outline, finger_[f].centroid, false) >= 0) {
@@ -303,6 +323,7 @@ void FingerNumbering::process(ProcessContext& ctx) {
   // finger, and does not count towards the five of an initialisation.
   std::vector<FingerObservation> kept;
   double turn = 0;
+  bool followed = true;  // false: the centroids' matches contradict the joint map
   if (initialised_) {
     // The turn from the settled fingers found again by centroid (Alg. 5 alone); when none is
     // (the hand moved further than track_px since the last frame), from how the observations lie
@@ -315,7 +336,20 @@ void FingerNumbering::process(ProcessContext& ctx) {
           near[f] = static_cast<int>(o);
           break;
         }
-    turn = turn_known(near) ? turn_of(obs, near, *palm) : aligned_turn(obs, *palm);
+    // The centroids' turn unless it lays the observations badly onto the map (more than
+    // kFollowRad a finger on average) and another turn lays them clearly better: after a large
+    // turn between two frames a finger's centroid can land near another's old one. (A small
+    // mismatch is no reason: two or three fingers fit some other turn with other numbers well.)
+    turn = aligned_turn(obs, *palm);
+    if (turn_known(near)) {
+      const double by_centroids = turn_of(obs, near, *palm);
+      const double cost = map_cost(obs, *palm, by_centroids);
+      if (cost <= kFollowRad * static_cast<double>(obs.size()) ||
+          cost <= map_cost(obs, *palm, turn) + kTurnMargin)
+        turn = by_centroids;
+      else
+        followed = false;
+    }
     for (const FingerObservation& o : obs)
       if (!in_wrist_sector(o, *palm, turn)) kept.push_back(o);
   }
@@ -324,7 +358,7 @@ void FingerNumbering::process(ProcessContext& ctx) {
       widest_gap(fingers, *palm) >= p_.min_wrist_gap_deg * CV_PI / 180)
     initialise(fingers, *palm);
   else if (initialised_)
-    track(fingers, *palm, turn);
+    track(fingers, *palm, turn, followed);
   NumberedFingers out;
   out.initialised = initialised_;
   out.palm = *palm;

@@ -9,9 +9,11 @@
 //  - a cluster whose joint lies in a sector `wrist_sector_deg` wide centred on the wrist
 //    direction (the forearm at the segment's edge) is no finger (the thesis' "boundary
 //    constraints"); the wrist turns with the hand, by the settled fingers found again by centroid,
-//    or, when none is (frames far apart, a fast turn), by the turn that lays all observations best
-//    onto the joint map, so that a stale wrist direction neither drops a finger nor blocks the
-//    five of a re-initialisation;
+//    or, when none is or when the observations lie clearly better (by more than kTurnMargin) on
+//    the joint map turned by their own best fit (frames far apart, a fast turn: a finger's centroid
+//    can land on another's old place), by that best fit, so that a stale wrist direction neither
+//    drops a finger nor blocks the five of a re-initialisation; in that case Algorithms 5 and 6
+//    are skipped and the joint map numbers every finger;
 //  - Algorithm 5: a numbered finger takes the observation whose centroid moved less than
 //    `track_px` (thesis: 15 px), nearest pairs first;
 //  - Algorithm 6: a finger without one is still there when its last centroid lies inside a
@@ -73,16 +75,20 @@ class FingerNumbering final : public Node {
 
  private:
   void initialise(const std::vector<FingerObservation>& obs, const PalmCircle& palm);
-  // `fallback_turn`: how far the hand turned when no settled finger is found again.
+  // `fallback_turn`: how far the hand turned when no settled finger is found again; `followed`:
+  // centroid tracking (Algorithms 5, 6) followed the hand (otherwise the joint map numbers all).
   void track(const std::vector<FingerObservation>& obs, const PalmCircle& palm,
-             double fallback_turn);
+             double fallback_turn, bool followed);
   void forget();  // the hand: numbers, joint map, wrist (not the clock)
   // The cheapest injective assignment between `fingers` and the observations `fresh` by angular
-  // distance of the joints to the map turned by `turn`; its cost (radians), the pairs
-  // (finger, observation) into `pairs`.
+  // distance of the joints to the map turned by `turn` (each pair's distance capped at `cap`); its
+  // cost (radians), the pairs (finger, observation) into `pairs`.
   double assignment(const std::vector<FingerObservation>& obs, const std::vector<int>& fingers,
                     const std::vector<int>& fresh, const PalmCircle& palm, double turn,
-                    std::vector<std::pair<int, int>>* pairs) const;
+                    std::vector<std::pair<int, int>>* pairs, double cap = 1e9) const;
+  // The cost of laying all observations onto the map turned by `turn` (assignment()).
+  double map_cost(const std::vector<FingerObservation>& obs, const PalmCircle& palm,
+                  double turn) const;
   // The turn of the joint map that lays all observations best onto it.
   double aligned_turn(const std::vector<FingerObservation>& obs, const PalmCircle& palm) const;
   // How far the hand turned since the joint map: the mean angle change of the settled fingers
