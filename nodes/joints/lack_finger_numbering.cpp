@@ -336,16 +336,21 @@ void FingerNumbering::process(ProcessContext& ctx) {
           near[f] = static_cast<int>(o);
           break;
         }
-    // The centroids' turn unless it lays the observations badly onto the map (more than
-    // kFollowRad a finger on average) and another turn lays them clearly better: after a large
-    // turn between two frames a finger's centroid can land near another's old one. (A small
-    // mismatch is no reason: two or three fingers fit some other turn with other numbers well.)
-    turn = aligned_turn(obs, *palm);
+    // At the stream's frame rate the centroids are followed (the thesis' tracking; without a
+    // settled finger found again the hand has not turned). Between frames further apart a hand
+    // can turn further than track_px and a finger's centroid land near another's old one: there
+    // the centroids' turn is followed unless it lays the observations badly onto the map (more
+    // than kFollowRad a finger on average) and their own best fit lays them clearly better, and
+    // with no settled finger found again the best fit is the turn. (A small mismatch is no
+    // reason: two or three fingers fit some other turn with other numbers well.)
+    const bool far_apart = elapsed_ > 1;
+    const double aligned = far_apart ? aligned_turn(obs, *palm) : 0;
+    turn = aligned;
     if (turn_known(near)) {
       const double by_centroids = turn_of(obs, near, *palm);
-      const double cost = map_cost(obs, *palm, by_centroids);
-      if (cost <= kFollowRad * static_cast<double>(obs.size()) ||
-          cost <= map_cost(obs, *palm, turn) + kTurnMargin)
+      const double cost = far_apart ? map_cost(obs, *palm, by_centroids) : 0;
+      if (!far_apart || cost <= kFollowRad * static_cast<double>(obs.size()) ||
+          cost <= map_cost(obs, *palm, aligned) + kTurnMargin)
         turn = by_centroids;
       else
         followed = false;

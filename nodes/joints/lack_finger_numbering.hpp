@@ -8,12 +8,14 @@
 // where the segmentation band cut it). Afterwards, each frame:
 //  - a cluster whose joint lies in a sector `wrist_sector_deg` wide centred on the wrist
 //    direction (the forearm at the segment's edge) is no finger (the thesis' "boundary
-//    constraints"); the wrist turns with the hand, by the settled fingers found again by centroid,
-//    or, when none is or when the observations lie clearly better (by more than kTurnMargin) on
-//    the joint map turned by their own best fit (frames far apart, a fast turn: a finger's centroid
-//    can land on another's old place), by that best fit, so that a stale wrist direction neither
-//    drops a finger nor blocks the five of a re-initialisation; in that case Algorithms 5 and 6
-//    are skipped and the joint map numbers every finger;
+//    constraints"); the wrist turns with the hand, by the settled fingers found again by centroid;
+//    between frames further apart than one at `fps` (a recording keeping every 20th frame) a hand
+//    can turn beyond track_px, so there, when no settled finger is found again, or when the
+//    centroids' turn lays the observations badly on the joint map (over kFollowRad a finger) and
+//    their own best fit clearly better (a finger's centroid landed on another's old place), that
+//    best fit is the turn and the joint map numbers every finger (Algorithms 5 and 6 skipped), so
+//    that a stale wrist direction neither drops a finger nor blocks the five of a
+//    re-initialisation;
 //  - Algorithm 5: a numbered finger takes the observation whose centroid moved less than
 //    `track_px` (thesis: 15 px), nearest pairs first;
 //  - Algorithm 6: a finger without one is still there when its last centroid lies inside a

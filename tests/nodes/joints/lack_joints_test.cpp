@@ -142,9 +142,7 @@ TEST(LackFingerNumbering, ThumbSideAndReset) {
 
 // A finger still emerging at an ambiguous angle (the thumb coming out from behind the palm nearer
 // the index finger's joint) is renumbered while it settles: it ends as the thumb. Without the
-// settling (settle_frames 0) the first guess is shown, and kept until the finger sits so far from
-// the index finger's joint (more than 20 degrees a finger on average, issue 24) that the joint map
-// renumbers it.
+// settling (settle_frames 0) the first guess sticks, which is what the occlusion runs showed.
 std::string emerging_thumb(int settle_frames, bool hide = false,
                            std::vector<std::string>* shown = nullptr) {
   NodeRunner r(
@@ -176,9 +174,7 @@ std::string emerging_thumb(int settle_frames, bool hide = false,
 
 TEST(LackFingerNumbering, AnEmergingFingerIsRenumberedUntilItSettles) {
   EXPECT_EQ(emerging_thumb(8), "04");
-  std::vector<std::string> shown;
-  EXPECT_EQ(emerging_thumb(0, false, &shown), "04");
-  EXPECT_EQ(shown.front().substr(0, 2), "1?") << "without settling the first guess is shown";
+  EXPECT_EQ(emerging_thumb(0), "1?04") << "the first guess sticks without settling";
 }
 
 // hide_settling: while the thumb settles it has no number (never a provisional wrong one); it is
@@ -198,10 +194,8 @@ TEST(LackFingerNumbering, ASettlingFingerIsShownWithoutANumber) {
   // without it, the first frames back show the thumb under the index finger's number
   ASSERT_FALSE(without.empty());
   EXPECT_EQ(without[0].substr(0, 1), "1") << without[0];
-  // settle_frames 0: nothing to hide, the first guess is shown
-  std::vector<std::string> unsettled;
-  emerging_thumb(0, true, &unsettled);
-  EXPECT_EQ(unsettled.front().substr(0, 2), "1?");
+  // settle_frames 0: nothing to hide, the first guess sticks as before
+  EXPECT_EQ(emerging_thumb(0, true), "1?04");
 }
 
 TEST(LackFingerNumbering, AClusterTowardsTheWristIsNoFinger) {
