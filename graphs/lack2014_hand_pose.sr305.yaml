@@ -23,9 +23,10 @@ nodes:
   # candidate_ratio 0.8 (graph default 0.9): in frames 6-7 the hand points down and the forearm,
   # raised towards the camera, is wider in the image than the palm: the palm's distance peak is
   # 0.86-0.87 of the forearm's, so at 0.9 the forearm is the only candidate and takes the palm
-  # centre (then the hull misses tips). 0.70-0.85 all give five real tips in 7 of 8 frames
-  # (frames 0-5 unchanged; checked on the overlays); chosen on this sequence, the only SR305 one
-  # with an open palm, so it is no held-out figure.
+  # centre (then the hull misses tips). 0.70-0.85 all gave five tips in 7 of 8 frames (frames 0-5
+  # unchanged); chosen on this sequence, the only SR305 one with an open palm, so it is no held-out
+  # figure. Against the hand-labelled tips (issue 24) one of those five was the forearm's end in
+  # four frames; `handflow eval graphs/lack2014_hand_pose.sr305.yaml` scores the chain.
   - id: palm
     type: lack_palm_center
     inputs: { segment: morph.segment, depth: camera.depth }

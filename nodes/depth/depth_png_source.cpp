@@ -46,7 +46,7 @@ namespace {
 int64_t stem_number(const std::filesystem::path& p) {
   const std::string s = p.stem().string();
   return !s.empty() && s.size() < 16 && std::all_of(s.begin(), s.end(), ::isdigit) ? std::stoll(s)
-                                                                                  : -1;
+                                                                                   : -1;
 }
 
 }  // namespace

@@ -86,7 +86,8 @@ std::optional<DepthStats> measure_hand_depth(const cv::Mat& depth_mm, const lack
     for (int x = std::max(0, cvFloor(c.x - rp)); x <= std::min(d.cols - 1, cvCeil(c.x + rp)); ++x) {
       const float dx = x - c.x, dy = y - c.y;
       const uint16_t v = d.at<uint16_t>(y, x);
-      if (v && s.at<uint8_t>(y, x) && dx * dx + dy * dy <= rp * rp) pts.push_back({dx, dy, double(v)});
+      if (v && s.at<uint8_t>(y, x) && dx * dx + dy * dy <= rp * rp)
+        pts.push_back({dx, dy, double(v)});
     }
   if (pts.size() < 10) return std::nullopt;
   cv::Mat A(static_cast<int>(pts.size()), 3, CV_64F), b(static_cast<int>(pts.size()), 1, CV_64F);

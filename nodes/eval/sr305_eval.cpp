@@ -56,7 +56,8 @@ int score_frame(const FingertipLabel& label, const FingertipPrediction& pred, Nu
     int nearest = -1;
     double nd = 1e18;
     for (int j = 0; j < 5; ++j)
-      if (label[j] && cv::norm(*pred[k] - *label[j]) < nd) nd = cv::norm(*pred[k] - *label[j]), nearest = j;
+      if (label[j] && cv::norm(*pred[k] - *label[j]) < nd)
+        nd = cv::norm(*pred[k] - *label[j]), nearest = j;
     if (nearest == k && nd <= kOnFingerPx) {
       ++right;
       s.tip_err.push_back(nd);
@@ -135,9 +136,8 @@ void compare_depth(const EvalOptions& opts, const std::vector<DepthStats>& real,
     const std::string base = std::string("sr305.depth.") + st.name;
     const double rv = r.*st.field, pv = p.*st.field, kv = k.*st.field;
     m[base + ".real"] = {rv, "", std::to_string(real.size()) + " real frames (median)"};
-    m[base + ".synthetic_sr305"] = {pv, "",
-                                    std::to_string(pre.size()) + " synthetic frames; kinect: " +
-                                        std::to_string(kv)};
+    m[base + ".synthetic_sr305"] = {
+        pv, "", std::to_string(pre.size()) + " synthetic frames; kinect: " + std::to_string(kv)};
     // A real figure of zero gets a floor of 0.001 (a tenth of a per cent), so a synthetic one that
     // is not zero too misses.
     m[base + ".rel_diff"] = {std::abs(pv - rv) / std::max(rv, 1e-3), "<= 0.3",
@@ -176,12 +176,11 @@ Metrics sr305_evaluate(const EvalOptions& opts) {
       if (!labels.count(seq + "/" + f.filename().string()))
         throw RuntimeError("sr305 eval: frame '" + seq + "/" + f.filename().string() +
                            "' has no label in '" + labels_path.string() + "'");
-    const Collected c =
-        run_collect(opts, {"camera.dir=" + dir.string()}, {"kalman.fingers", "camera.depth", "palm.palm"});
+    const Collected c = run_collect(opts, {"camera.dir=" + dir.string()},
+                                    {"kalman.fingers", "camera.depth", "palm.palm"});
     if (c.size() != files.size())
       throw RuntimeError("sr305 eval: the graph gave " + std::to_string(c.size()) +
-                         " frames for the " + std::to_string(files.size()) + " of " +
-                         dir.string());
+                         " frames for the " + std::to_string(files.size()) + " of " + dir.string());
     NumberingScore s;
     for (size_t i = 0; i < files.size(); ++i) {
       const std::string key = seq + "/" + files[i].filename().string();
@@ -195,7 +194,8 @@ Metrics sr305_evaluate(const EvalOptions& opts) {
       const auto dp = c[i].find("camera.depth"), pp = c[i].find("palm.palm");
       if (dp != c[i].end() && pp != c[i].end() && dp->second.holds<cv::Mat>() &&
           pp->second.holds<lack::PalmCircle>())
-        if (auto st = measure_hand_depth(dp->second.get<cv::Mat>(), pp->second.get<lack::PalmCircle>()))
+        if (auto st =
+                measure_hand_depth(dp->second.get<cv::Mat>(), pp->second.get<lack::PalmCircle>()))
           real_stats.push_back(*st);
       const int wrong_before = s.wrong, labelled_before = s.labelled;
       const int right = score_frame(labels.at(key), pred, s);
@@ -225,9 +225,8 @@ Metrics sr305_evaluate(const EvalOptions& opts) {
           std::to_string(sequences.size()) + " sequences"};
   m["sr305.wrong_names"] = {static_cast<double>(all.wrong), "",
                             "reported fingers on another labelled finger or on none"};
-  m["sr305.fingertip_error_px.median"] = {median(all.tip_err), "<= 6",
-                                          std::to_string(all.tip_err.size()) +
-                                              " rightly named fingers"};
+  m["sr305.fingertip_error_px.median"] = {
+      median(all.tip_err), "<= 6", std::to_string(all.tip_err.size()) + " rightly named fingers"};
   compare_depth(opts, real_stats, m);
   return m;
 }

@@ -1,7 +1,8 @@
 // `handflow eval graphs/lack2014_hand_pose.sr305.yaml`: the Lack 2014 chain on the real Intel
 // SR305 depth frames ($HANDFLOW_DATA/hands/depth-sr305/<sequence>/*.png, every sequence folder and
 // every frame in it) against hand-labelled fingertips ($HANDFLOW_SR305_LABELS, default
-// tests/data/sr305_fingertip_labels.json beside the graph's folder: {"frames": {"<sequence>/<file>":
+// tests/data/sr305_fingertip_labels.json beside the graph's folder: {"frames":
+// {"<sequence>/<file>":
 // {"thumb": [x, y], ...}}}, a finger listed only when it is visible; every frame must have an
 // entry). Without the data folder the evaluation is skipped, and fails under CI=true.
 //

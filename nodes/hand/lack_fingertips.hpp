@@ -73,7 +73,6 @@ class Fingertips final : public Node {
 // The 2D part (for tests): tips of `seg` around `palm`, in hull order; with `depth`, hull points
 // at a depth-band cut (band_cut_pixels) are no candidates.
 std::vector<cv::Point2f> find_fingertips(const HandSegment& seg, const PalmCircle& palm,
-                                         const FingertipsParams& p,
-                                         const cv::Mat* depth = nullptr);
+                                         const FingertipsParams& p, const cv::Mat* depth = nullptr);
 
 }  // namespace hf::lack

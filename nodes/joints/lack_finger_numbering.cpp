@@ -198,8 +198,8 @@ double FingerNumbering::assignment(const std::vector<FingerObservation>& obs,
   return best;
 }
 
-double FingerNumbering::map_cost(const std::vector<FingerObservation>& obs,
-                                 const PalmCircle& palm, double turn) const {
+double FingerNumbering::map_cost(const std::vector<FingerObservation>& obs, const PalmCircle& palm,
+                                 double turn) const {
   std::vector<int> fingers(kFingers), all(obs.size());
   std::iota(fingers.begin(), fingers.end(), 0);
   std::iota(all.begin(), all.end(), 0);
@@ -300,8 +300,8 @@ void FingerNumbering::track(const std::vector<FingerObservation>& obs, const Pal
   for (size_t i = 0; i < ids.size(); ++i) finger_[ids[i]] = from_obs(obs[os[i]]);
   for (int f = 0; f < kFingers; ++f)
     age_[f] = !finger_[f].visible ? 0
-              : was[f] < 0    ? 1
-                              : std::min(was[f] + elapsed_, p_.settle_frames);
+              : was[f] < 0        ? 1
+                                  : std::min(was[f] + elapsed_, p_.settle_frames);
 }
 
 void FingerNumbering::process(ProcessContext& ctx) {

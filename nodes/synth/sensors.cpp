@@ -282,9 +282,10 @@ SensorFrame RgbdSensor::render(int64_t n) const {
   });
   motion_blur(s.view->background(), buf, rect, motion, out.color);
   s.view->finish(out.color, frame_key(s.cfg.seed, n, 1));
-  out.depth = s.cfg.depth_noise == "sr305"
-                  ? sr305_depth(buf, s.depth_model, s.sr305, s.depth_noise, frame_key(s.cfg.seed, n, 2))
-                  : kinect_depth(buf, s.depth_model, s.depth_noise, frame_key(s.cfg.seed, n, 2));
+  out.depth =
+      s.cfg.depth_noise == "sr305"
+          ? sr305_depth(buf, s.depth_model, s.sr305, s.depth_noise, frame_key(s.cfg.seed, n, 2))
+          : kinect_depth(buf, s.depth_model, s.depth_noise, frame_key(s.cfg.seed, n, 2));
   out.mask = hand_mask(buf.label);
   std::array<int, kFingers> pixels;
   int hand_pixels;

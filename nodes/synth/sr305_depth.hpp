@@ -23,9 +23,9 @@ struct Sr305Model {
   double noise_mm = 1.2;  // sigma at 600 mm, white per pixel
   int edge_px = 1;        // the band of lost readings reaches this far from an occluding edge
   double edge_drop = 0.06;
-  double flying = 0.0;    // of the pixels next to an occluding edge (the far side)
+  double flying = 0.0;        // of the pixels next to an occluding edge (the far side)
   double hole_rate = 0.0008;  // seeds of 2x2 clusters of lost readings, per pixel
-  double jump_mm = 25;       // an occluding edge: a depth step at least this (or 3 % of depth)
+  double jump_mm = 25;        // an occluding edge: a depth step at least this (or 3 % of depth)
 };
 
 cv::Mat sr305_depth(const Buffers& buf, const DepthModel& range, const Sr305Model& model,

@@ -20,10 +20,11 @@ NodeSpec SyntheticRgbd::spec() {
       .output<GroundTruth>("truth", "ground truth: joints, angles, visibility, pose");
   add_sensor_params<SpecBuilder<SyntheticRgbd>, Params>(b, SensorKind::rgbd, 3);
   return b.param(&Params::user, "user", "render the person (torso, head) behind the hand")
-      .choice(&Params::depth_noise, "depth_noise",
-              "depth sensor model: kinect (Kinect v1: disparity steps, edge dropouts) or sr305 (the "
-              "real Intel SR305 frames' holes, flying pixels and noise; nodes/synth/sr305_depth.hpp)",
-              {"kinect", "sr305"})
+      .choice(
+          &Params::depth_noise, "depth_noise",
+          "depth sensor model: kinect (Kinect v1: disparity steps, edge dropouts) or sr305 (the "
+          "real Intel SR305 frames' holes, flying pixels and noise; nodes/synth/sr305_depth.hpp)",
+          {"kinect", "sr305"})
       .param(&Params::depth_noise_scale, "depth_noise_scale",
              "scales the depth noise sigma (1 = the sensor's)", 0, 10)
       .param(&Params::min_range_mm, "min_range_mm",

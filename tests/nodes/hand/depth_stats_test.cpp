@@ -49,8 +49,7 @@ TEST(DepthStats, MeasuresKnownHolesNoiseFlyingPixelsAndSteps) {
   EXPECT_NEAR(measure_hand_depth(coarse, palm)->step_mm, 2.0, 0.1);
   // No palm depth, or a palm on no hand: nothing to measure.
   EXPECT_FALSE(measure_hand_depth(d, lack::PalmCircle{cv::Point2f(c), 40, 0}).has_value());
-  EXPECT_FALSE(
-      measure_hand_depth(cv::Mat(300, 300, CV_16UC1, cv::Scalar(0)), palm).has_value());
+  EXPECT_FALSE(measure_hand_depth(cv::Mat(300, 300, CV_16UC1, cv::Scalar(0)), palm).has_value());
   EXPECT_NEAR(median_stats({*st, *st}).palm_noise_mm, st->palm_noise_mm, 1e-9);
 }
 

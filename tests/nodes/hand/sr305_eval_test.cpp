@@ -53,8 +53,9 @@ std::filesystem::path write(const std::string& name, const std::string& text) {
 }
 
 TEST(Sr305Eval, LabelReaderNamesWhatIsWrong) {
-  const auto ok = write("hf_sr305_ok.json",
-                        R"({"frames": {"a/0.png": {"thumb": [1, 2], "little": [3.5, 4]}, "a/20.png": {}}})");
+  const auto ok =
+      write("hf_sr305_ok.json",
+            R"({"frames": {"a/0.png": {"thumb": [1, 2], "little": [3.5, 4]}, "a/20.png": {}}})");
   const auto l = read_fingertip_labels(ok);
   ASSERT_EQ(l.size(), 2u);
   EXPECT_EQ(*l.at("a/0.png")[0], cv::Point2d(1, 2));
