@@ -2,6 +2,7 @@
 // it does not know (1-sigma intrinsics, board tilts, warnings) against the ground truth and
 // against cv::calibrateCamera (the extended overload) run directly on the same corners.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -91,7 +92,9 @@ SyntheticViews make_views(double tilt_lo, double tilt_hi, int n, uint64_t seed,
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("handflow-calibrate-camera-test-" + name);
+  // The pid: two test runs at once (CI and a developer's) must not share a folder.
+  const fs::path d = fs::temp_directory_path() / ("handflow-calibrate-camera-test-" +
+                                                  std::to_string(getpid()) + "-" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
