@@ -17,6 +17,8 @@ endif()
 
 option(HANDFLOW_BUILD_TESTS "Build the tests" ON)
 option(HANDFLOW_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# A missing XNNPACK skips the MediaPipe plugin and its tests, except with this (or CI=true).
+option(HANDFLOW_REQUIRE_MEDIAPIPE "Fail the configure step when the MediaPipe plugin cannot be built" OFF)
 set(HANDFLOW_SANITIZE "" CACHE STRING "Sanitizers: '', 'thread' or 'address,undefined'")
 
 add_compile_options(-Wall -Wextra)

@@ -32,14 +32,16 @@ class Grid {
     std::vector<int> fill(start_.begin(), start_.end() - 1);
     for (size_t i = 0; i < pts.size(); ++i) order_[fill[cell_of_[i]]++] = static_cast<int>(i);
   }
-  // Algorithm 3: every point within eps of point i (i itself included).
-  void query(int i, std::vector<int>& out) const {
+  // Algorithm 3: every point within eps of point i (i itself included). Adds the number of
+  // distances it computed to `checks` when given.
+  void query(int i, std::vector<int>& out, uint64_t* checks) const {
     out.clear();
     const cv::Point c = cell(pts_[i]);
     const float e2 = static_cast<float>(eps_ * eps_);
     for (int cy = std::max(0, c.y - 1); cy <= std::min(rows_ - 1, c.y + 1); ++cy)
       for (int cx = std::max(0, c.x - 1); cx <= std::min(cols_ - 1, c.x + 1); ++cx) {
         const int k = cy * cols_ + cx;
+        if (checks) *checks += start_[k + 1] - start_[k];
         for (int n = start_[k]; n < start_[k + 1]; ++n) {
           const int j = order_[n];
           const cv::Point2f d = pts_[j] - pts_[i];
@@ -64,7 +66,8 @@ class Grid {
 
 }  // namespace
 
-std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min_pts) {
+std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min_pts,
+                        uint64_t* distance_checks) {
   const int n = static_cast<int>(pts.size());
   std::vector<int> label(n, kNoise);
   if (n == 0 || eps <= 0) return label;
@@ -75,7 +78,7 @@ std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min
   for (int p = 0; p < n; ++p) {  // Algorithm 1
     if (visited[p]) continue;
     visited[p] = 1;
-    grid.query(p, nb);
+    grid.query(p, nb, distance_checks);
     if (static_cast<int>(nb.size()) < min_pts) continue;  // noise (may become a border point)
     const int c = cluster++;
     label[p] = c;
@@ -85,7 +88,7 @@ std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min
       const int q = seeds[k];
       if (!visited[q]) {
         visited[q] = 1;
-        grid.query(q, nb2);
+        grid.query(q, nb2, distance_checks);
         if (static_cast<int>(nb2.size()) >= min_pts)
           seeds.insert(seeds.end(), nb2.begin(), nb2.end());
       }

@@ -3,6 +3,7 @@
 // n points costs O(n * density) instead of the thesis' O(n^2) scan.
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -11,8 +12,10 @@ namespace hf::lack {
 inline constexpr int kNoise = -1;
 
 // Cluster labels per point: 0, 1, ... in order of discovery, or kNoise. A point is a core point
-// when at least `min_pts` points (itself included) lie within distance `eps`.
-std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min_pts);
+// when at least `min_pts` points (itself included) lie within distance `eps`. When given,
+// `distance_checks` receives the number of point distances computed (what the grid saves).
+std::vector<int> dbscan(const std::vector<cv::Point2f>& pts, double eps, int min_pts,
+                        uint64_t* distance_checks = nullptr);
 
 // The same clustering for distinct points of a lattice with `spacing` (every coordinate differs
 // from the first point's by a multiple of it), e.g. a mask's pixels: the region query reads the

@@ -195,7 +195,13 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
   const auto dir = data_dir() / "hands" / "ti1k";
   std::ifstream in(dir / "labels.txt");
   if (!in) {
-    if (log) *log << "egocentric: no TI1K data at " << dir << ", skipped\n";
+    // Reported as metrics without a value (NaN misses every target), not left out: a run
+    // without the data must not look like a run that met the targets.
+    const std::string missing = "no TI1K data: " + (dir / "labels.txt").string() + " not found";
+    if (log) *log << "egocentric: " << missing << '\n';
+    for (const char* k : {"ti1k_median", "ti1k_within_20px", "ti1k_median_even", "ti1k_median_odd"})
+      m[std::string("fingertip_error_px.") + k] = {
+          std::nan(""), std::string(k) == "ti1k_median" ? "<= 12" : "", missing};
     return;
   }
   std::map<std::string, cv::Point2d> labels;  // normalised index tip, by file name
@@ -260,13 +266,18 @@ EvalOptions video_options(const EvalOptions& opts) {
 
 void evaluate_egogestar(const EvalOptions& opts, Metrics& m, std::ostream* log) {
   const auto dir = data_dir() / "hands" / "egogestar";
-  if (!std::filesystem::exists(dir)) {
-    if (log) *log << "egocentric: no EgoGestAR data at " << dir << ", skipped\n";
+  std::vector<std::filesystem::path> videos;
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".mp4") videos.push_back(e.path());
+  if (videos.empty()) {
+    // As for TI1K: metrics without a value, so the missing data shows as MISSED.
+    const std::string missing = "no EgoGestAR data: no .mp4 in " + dir.string();
+    if (log) *log << "egocentric: " << missing << '\n';
+    m["swipe_accuracy.egogestar"] = {std::nan(""), ">= 0.9", missing};
+    m["swipe_false_alarm_rate.egogestar"] = {std::nan(""), "<= 0.15", missing};
     return;
   }
-  std::vector<std::filesystem::path> videos;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".mp4") videos.push_back(e.path());
   std::sort(videos.begin(), videos.end());
   const EvalOptions r = video_options(opts);
   if (log) *log << "egocentric: EgoGestAR with " << r.graph.graph << '\n';

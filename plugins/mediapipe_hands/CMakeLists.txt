@@ -2,7 +2,8 @@
 # `mp_hands` (model file checks by sha256, palm/landmark geometry) and the plugin
 # `mediapipe_hands.so` (nodes mp_palm_detector, mp_hand_landmarks, mp_index_fingertip).
 # Needs Debian's libxnnpack-dev and libpthreadpool-dev; without them the plugin is skipped so
-# the rest of the project still builds.
+# the rest of the project still builds, except in CI (CI=true) or with
+# -DHANDFLOW_REQUIRE_MEDIAPIPE=ON, where that is a configure error.
 
 find_path(HANDFLOW_XNNPACK_INCLUDE_DIR xnnpack.h)
 find_path(HANDFLOW_PTHREADPOOL_INCLUDE_DIR pthreadpool.h)
@@ -11,6 +12,12 @@ find_library(HANDFLOW_PTHREADPOOL_LIBRARY NAMES pthreadpool)
 
 if(NOT HANDFLOW_XNNPACK_INCLUDE_DIR OR NOT HANDFLOW_PTHREADPOOL_INCLUDE_DIR OR
    NOT HANDFLOW_XNNPACK_LIBRARY OR NOT HANDFLOW_PTHREADPOOL_LIBRARY)
+  # In CI (CI=true, as .ci/run sets it) the plugin and its 40-odd tests must be there: a missing
+  # XNNPACK is an error, not tests that are silently never registered.
+  if("$ENV{CI}" STREQUAL "true" OR HANDFLOW_REQUIRE_MEDIAPIPE)
+    message(FATAL_ERROR "mediapipe_hands: XNNPACK not found (apt-get install libxnnpack-dev "
+                        "libpthreadpool-dev); required when CI=true or HANDFLOW_REQUIRE_MEDIAPIPE=ON")
+  endif()
   message(STATUS "mediapipe_hands: XNNPACK not found (apt-get install libxnnpack-dev "
                  "libpthreadpool-dev); skipping the MediaPipe hands plugin")
   return()

@@ -230,7 +230,7 @@ scheduler: { threads: 2, max_in_flight: 1 }
 nodes:
   - { id: cam, type: test_source, params: { frames: 400, width: 8, height: 8, fps: 2000, live: true },
       queue_capacity: 2 }
-  - { id: sink, type: test_recorder, inputs: { in: cam.image }, params: { work_us: 2000 } }
+  - { id: sink, type: test_recorder, inputs: { in: cam.image }, params: { work_us: 20000 } }
 )");
   Scheduler s(g, {});
   const RunReport r = with_timeout([&] { return s.run(); });
@@ -238,6 +238,8 @@ nodes:
   ASSERT_EQ(r.sources.size(), 1u);
   const SourceReport& src = r.sources[0];
   EXPECT_EQ(src.overflow, "drop_oldest");
+  // The sink's 20 ms a frame is 40 camera periods: drops stay certain even when a loaded machine
+  // slows the camera thread tenfold.
   EXPECT_GT(src.dropped, 0u);
   // Every captured frame was either admitted or dropped; the ring may end with up to
   // queue_capacity frames that the stream never took because the camera stopped first.
@@ -268,7 +270,7 @@ scheduler: { threads: 2, max_in_flight: 8 }
 nodes:
   - { id: src, type: test_source, params: { frames: 300, width: 8, height: 8 } }
   - { id: fast, type: test_recorder, inputs: { in: src.image } }
-  - { id: slow, type: test_recorder, params: { work_us: 1000 },
+  - { id: slow, type: test_recorder, params: { work_us: 3000 },
       inputs: { in: { from: src.image, overflow: drop_oldest, capacity: 1 } } }
 )");
   Scheduler s(g, {});
@@ -277,6 +279,8 @@ nodes:
   EXPECT_EQ(node_as<Recorder>(s, "fast").frames.size(), 300u);
   const auto& slow = node_as<Recorder>(s, "slow").frames;
   const uint64_t drops = drops_of(r, "slow");
+  // While the slow node works 3 ms on a frame, the source admits up to 7 more (8 in flight) in
+  // microseconds each: drops are certain unless the source is stalled for the whole run.
   EXPECT_GT(drops, 0u);
   EXPECT_EQ(slow.size() + drops, 300u);
   for (size_t i = 1; i < slow.size(); ++i) EXPECT_LT(slow[i - 1], slow[i]);
@@ -383,7 +387,7 @@ TEST(Scheduler, FusedParallelChainCountsEachNodeAndNamesTheFailingOne) {
 graph: fused
 scheduler: { threads: 2, max_in_flight: 4 }
 nodes:
-  - { id: src, type: test_source, params: { frames: 200, width: 8, height: 8 } }
+  - { id: src, type: test_source, params: { frames: 2000, width: 8, height: 8 } }
   - { id: a, type: identity, inputs: { in: src.image } }
   - { id: bad, type: test_fail_on, inputs: { in: a.out }, params: { fail_at: FAIL } }
   - { id: b, type: identity, inputs: { in: bad.out }, params: { work_us: 5 } }
@@ -398,18 +402,22 @@ nodes:
     Scheduler s(with_fail(1000000), {});
     const RunReport r = with_timeout([&] { return s.run(); }, 30);
     ASSERT_TRUE(r.error.empty()) << r.error;
-    for (const auto& n : r.nodes) EXPECT_EQ(n.calls, 200u) << n.id;
+    for (const auto& n : r.nodes) EXPECT_EQ(n.calls, 2000u) << n.id;
     const auto& frames = node_as<Recorder>(s, "sink").frames;
-    ASSERT_EQ(frames.size(), 200u);
-    for (int64_t i = 0; i < 200; ++i) EXPECT_EQ(frames[i], i);
+    ASSERT_EQ(frames.size(), 2000u);
+    for (int64_t i = 0; i < 2000; ++i) EXPECT_EQ(frames[i], i);
     for (const auto& n : r.nodes) {
-      // Sub-2-us nodes are timed on a sample of calls; one with 5 us of work on every call.
+      // Sub-2-us nodes are timed on a sample of calls; one with 5 us of work on every call (a
+      // busy wait: never under 2 us, however loaded the machine).
       if (n.id == "b") {
-        EXPECT_EQ(n.timed_calls, 200u);
+        EXPECT_EQ(n.timed_calls, 2000u);
       }
+      // The pass-through is timed on its first 16 calls, then 1 in 8; a call the OS preempts
+      // (>= 2 us) returns it to timing every call for 16 more, so the count is bounded, not
+      // fixed: only a call preempted in every window of 16 would time all 2000.
       if (n.id == "a") {
-        EXPECT_GT(n.timed_calls, 16u);
-        EXPECT_LT(n.timed_calls, 200u);
+        EXPECT_GE(n.timed_calls, 16u);
+        EXPECT_LT(n.timed_calls, 2000u);
       }
     }
   }

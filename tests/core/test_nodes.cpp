@@ -156,12 +156,26 @@ std::atomic<int> ConcurrencyProbe::active_serial{0};
 std::atomic<int> ConcurrencyProbe::peak_serial{0};
 
 namespace {
-void probe(std::atomic<int>& active, std::atomic<int>& peak) {
-  const int n = ++active;
+void raise_peak(int n, std::atomic<int>& peak) {
   int p = peak.load();
   while (n > p && !peak.compare_exchange_weak(p, n)) {
   }
+}
+// A serial node must never overlap itself: 2 ms of work leaves room for a wrong overlap.
+void probe(std::atomic<int>& active, std::atomic<int>& peak) {
+  raise_peak(++active, peak);
   nodes::busy_wait_us(2000);
+  --active;
+}
+// A parallel node's call waits (up to 20 s) until another call runs beside it, so two calls
+// overlap however the machine is loaded if the scheduler runs them concurrently at all: the peak
+// is an ordering, not a race between the OS and a fixed busy time. Once two have met, no call
+// waits.
+void rendezvous_probe(std::atomic<int>& active, std::atomic<int>& peak) {
+  raise_peak(++active, peak);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (peak.load() < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::yield();
   --active;
 }
 template <class N>
@@ -181,7 +195,7 @@ NodeSpec ParallelProbe::spec() {
   return s;
 }
 void ParallelProbe::process(ProcessContext& ctx) {
-  probe(ConcurrencyProbe::active_parallel, ConcurrencyProbe::peak_parallel);
+  rendezvous_probe(ConcurrencyProbe::active_parallel, ConcurrencyProbe::peak_parallel);
   ctx.emit("out", ctx.input(0));
 }
 NodeSpec SerialProbe::spec() {

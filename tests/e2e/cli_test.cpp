@@ -2,6 +2,7 @@
 // Ctrl-C, the catalogue and DOT.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -137,8 +138,12 @@ TEST_F(Cli, InterruptDrainsClosesAndLeavesAPlayableVideo) {
   std::string text = kGraph;
   text.replace(text.find("frames: 40"), 10, "frames: 100000000");
   const std::string g = write("long.yaml", text);
+  const std::string log = (dir_ / "run.log").string();
   const pid_t pid = fork();
   if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
     execl(kBin.c_str(), kBin.c_str(), "run", g.c_str(), "--out", (dir_ / "o").c_str(),
           static_cast<char*>(nullptr));
     _exit(99);
@@ -146,17 +151,26 @@ TEST_F(Cli, InterruptDrainsClosesAndLeavesAPlayableVideo) {
   // Interrupt once frames are being written (start-up time varies with machine load).
   for (int i = 0; i < 3000 && !std::filesystem::exists(dir_ / "o/demo.partial.avi"); ++i)
     usleep(10 * 1000);
-  usleep(200 * 1000);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
+  // Counted, not timed: every frame the run reports admitting is in the video, however few the
+  // machine's load let through before the signal.
+  std::ifstream in(log);
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = out.find("graph 'cli_demo': ");
+  ASSERT_NE(at, std::string::npos) << out;
+  const long reported = std::atol(out.c_str() + at + 18);
+  EXPECT_NE(out.find("interrupted by SIGINT; every node was drained and closed"), std::string::npos)
+      << out;
   cv::VideoCapture cap((dir_ / "o/demo.avi").string());
   ASSERT_TRUE(cap.isOpened());
   cv::Mat f;
   EXPECT_TRUE(cap.read(f));
-  EXPECT_GT(cap.get(cv::CAP_PROP_FRAME_COUNT), 10);
+  EXPECT_GE(reported, 1) << out;
+  EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_COUNT), reported) << out;
 }
 
 TEST_F(Cli, ShowWithoutDisplayExitsTwo) {

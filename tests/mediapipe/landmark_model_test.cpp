@@ -225,6 +225,8 @@ TEST(PalmModel, FindsTheHandInTi1kImages) {
   HANDFLOW_REQUIRE_MODEL(path, "palm_detection_lite.tflite");
   const Ti1kSet set = ti1k();
   HANDFLOW_REQUIRE_DATA(set.dir);
+  // The data README lists 120 labelled images (an empty labels.txt would run the loop 0 times).
+  ASSERT_EQ(set.labels.size(), 120u) << "labels.txt of " << set.dir;
   auto model = XnnModel::from_file(path, 1);
   const auto anchors = palm_anchors();
   ASSERT_EQ(anchors.size(), 2016u);

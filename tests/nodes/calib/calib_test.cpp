@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -44,6 +45,8 @@ struct Chain {
       corners.step();
       calib.set("corners", corners.output("corners"));
       calib.step();
+      if (const auto* c = corners.get<ChessboardCorners>("corners"))
+        if (c->usable()) seen.push_back(*c);
       ++n;
     }
     calib.close();
@@ -52,7 +55,56 @@ struct Chain {
   const nodes::CalibrateCamera& node() {
     return dynamic_cast<const nodes::CalibrateCamera&>(calib.node());
   }
+  std::vector<ChessboardCorners> seen;  // the usable views calibrate_camera was given
 };
+
+// OpenCV's own calibration on the corners calibrate_camera was given: calibrateCamera per camera
+// (flags 0), then for a pair stereoCalibrate from those intrinsics, as OpenCV's stereo_calib
+// sample does, with the 9x6 board of 25 mm squares.
+struct Direct {
+  cv::Mat M1, D1, M2, D2, R, T;
+  double rms_left = 0, rms_right = 0, rms = 0;
+};
+Direct direct_opencv(const std::vector<ChessboardCorners>& views) {
+  std::vector<cv::Point3f> board;
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 9; ++c) board.emplace_back(c * 25.f, r * 25.f, 0.f);
+  std::vector<std::vector<cv::Point3f>> obj(views.size(), board);
+  std::vector<std::vector<cv::Point2f>> l, r;
+  for (const auto& v : views) l.push_back(v.left), r.push_back(v.right);
+  const cv::Size size = views.at(0).image_size;
+  const cv::TermCriteria crit(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-6);
+  Direct d;
+  std::vector<cv::Mat> rv, tv;
+  d.rms_left = cv::calibrateCamera(obj, l, size, d.M1, d.D1, rv, tv, 0, crit);
+  d.rms = d.rms_left;
+  if (!views[0].stereo) return d;
+  d.rms_right = cv::calibrateCamera(obj, r, size, d.M2, d.D2, rv, tv, 0, crit);
+  cv::Mat E, F;
+  d.rms = cv::stereoCalibrate(obj, l, r, d.M1, d.D1, d.M2, d.D2, size, d.R, d.T, E, F,
+                              cv::CALIB_USE_INTRINSIC_GUESS, crit);
+  return d;
+}
+
+// Element-wise |a - b| <= tol * max(1, |b|).
+void expect_mat_near(const cv::Mat& a, const cv::Mat& b, double tol, const std::string& what) {
+  ASSERT_EQ(a.total(), b.total()) << what;
+  cv::Mat x, y;
+  a.reshape(1, 1).convertTo(x, CV_64F);
+  b.reshape(1, 1).convertTo(y, CV_64F);
+  for (int i = 0; i < x.cols; ++i)
+    EXPECT_NEAR(x.at<double>(i), y.at<double>(i), tol * std::max(1.0, std::abs(y.at<double>(i))))
+        << what << "[" << i << "]";
+}
+
+std::string what_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
 
 TEST(CalibrateStereo, OpenCvSamplesAllPairsFoundAndRmsBelowHalfPixel) {
   HF_REQUIRE_DATA(dir, "opencv-samples");
@@ -71,6 +123,12 @@ TEST(CalibrateStereo, OpenCvSamplesAllPairsFoundAndRmsBelowHalfPixel) {
   EXPECT_EQ(static_cast<int>(r.per_view.size()), listed);
   EXPECT_LE(r.rms, 0.5);
   EXPECT_GT(r.rms, 0.05);  // a real calibration has residuals; 0 would mean nothing was fitted
+  // The same corners through OpenCV directly: the same intrinsics, rig and errors.
+  ASSERT_EQ(static_cast<int>(c.seen.size()), listed);
+  const Direct d = direct_opencv(c.seen);
+  EXPECT_NEAR(r.rms, d.rms, 1e-6);
+  EXPECT_NEAR(r.rms_left, d.rms_left, 1e-6);
+  EXPECT_NEAR(r.rms_right, d.rms_right, 1e-6);
 
   // The file is what the runtime reads: rig + rectification, image size, RMS, per-pair errors.
   const synth::StereoRig rig = synth::read_stereo_rig((out / "calib.yml").string());
@@ -78,8 +136,18 @@ TEST(CalibrateStereo, OpenCvSamplesAllPairsFoundAndRmsBelowHalfPixel) {
   ASSERT_FALSE(rig.Q.empty());
   ASSERT_FALSE(rig.P2.empty());
   cv::FileStorage f((out / "calib.yml").string(), cv::FileStorage::READ);
-  EXPECT_NEAR(static_cast<double>(f["rms"]), r.rms, 1e-9);
+  EXPECT_NEAR(static_cast<double>(f["rms"]), d.rms, 1e-6);
   EXPECT_EQ(static_cast<int>(f["per_pair"].size()), listed);
+  {
+    cv::Mat M1, D1, M2, D2, R, T;
+    f["M1"] >> M1, f["D1"] >> D1, f["M2"] >> M2, f["D2"] >> D2, f["R"] >> R, f["T"] >> T;
+    expect_mat_near(M1, d.M1, 1e-6, "M1");
+    expect_mat_near(D1, d.D1, 1e-6, "D1");
+    expect_mat_near(M2, d.M2, 1e-6, "M2");
+    expect_mat_near(D2, d.D2, 1e-6, "D2");
+    expect_mat_near(R, d.R, 1e-6, "R");
+    expect_mat_near(T, d.T, 1e-6, "T");
+  }
   EXPECT_FALSE(fs::exists(out / "calib.yml.tmp"));
   // What each camera's views leave uncertain: 1-sigma [fx, fy, cx, cy] and one sigma per
   // distortion coefficient, each pair's tilt in both cameras, the warnings (a list).
@@ -119,13 +187,27 @@ TEST(CalibrateStereo, MonoVariantCalibratesTheLeftCamera) {
   const auto& r = c.node().result();
   EXPECT_FALSE(r.stereo);
   EXPECT_EQ(r.used, 13);
-  EXPECT_LE(r.rms, 0.5);  // OpenCV's own result for this camera: 0.39 px
+  ASSERT_EQ(c.seen.size(), 13u);
+  const Direct d = direct_opencv(c.seen);
+  EXPECT_NEAR(r.rms, d.rms, 1e-6);
   cv::FileStorage f((out / "calib.yml").string(), cv::FileStorage::READ);
-  cv::Mat M;
+  cv::Mat M, D;
   f["camera_matrix"] >> M;
+  f["distortion_coefficients"] >> D;
   ASSERT_EQ(M.size(), cv::Size(3, 3));
-  EXPECT_GT(M.at<double>(0, 0), 400);
-  EXPECT_LT(M.at<double>(0, 0), 700);
+  expect_mat_near(M, d.M1, 1e-6, "camera_matrix");
+  expect_mat_near(D, d.D1, 1e-6, "distortion_coefficients");
+  // OpenCV's published calibration of this camera (left_intrinsics.yml, made by its calibration
+  // sample with a fixed aspect ratio, RMS 0.39 px): the same focal length and centre within 1 %.
+  cv::FileStorage ref((dir / "left_intrinsics.yml").string(), cv::FileStorage::READ);
+  ASSERT_TRUE(ref.isOpened()) << dir / "left_intrinsics.yml";
+  cv::Mat K;
+  ref["camera_matrix"] >> K;
+  ASSERT_EQ(K.size(), cv::Size(3, 3));
+  EXPECT_NEAR(static_cast<double>(ref["avg_reprojection_error"]), r.rms, 0.05);
+  for (auto [i, j] : {std::pair{0, 0}, {1, 1}, {0, 2}, {1, 2}})
+    EXPECT_NEAR(M.at<double>(i, j), K.at<double>(i, j), 0.01 * K.at<double>(i, j))
+        << "K(" << i << "," << j << ")";
 }
 
 TEST(ChessboardCorners, MatchesDirectOpenCvAndRejectsBlankViews) {
@@ -158,7 +240,8 @@ TEST(ChessboardCorners, WrongImageTypeAndEmptyInput) {
   r.step();
   EXPECT_TRUE(r.output("corners").empty());
   r.set("left", cv::Mat(48, 64, CV_16UC1, cv::Scalar(0)));
-  EXPECT_THROW(r.step(), RuntimeError);
+  EXPECT_NE(what_of([&] { r.step(); }).find("input 'left': expected an 8UC3 or 8UC1 image"),
+            std::string::npos);
 }
 
 TEST(CalibrateCamera, TooFewUsableViewsIsAnError) {
@@ -170,7 +253,8 @@ TEST(CalibrateCamera, TooFewUsableViewsIsAnError) {
   blank.reason = "no chessboard";
   calib.set("corners", blank);
   calib.step();
-  EXPECT_THROW(calib.close(), RuntimeError);
+  EXPECT_EQ(what_of([&] { calib.close(); }),
+            "calibrate_camera: 0 usable views, need at least 3");
   EXPECT_FALSE(fs::exists(out / "c.yml"));
 }
 
@@ -178,7 +262,9 @@ TEST(ChessboardSource, GlobCountsMustAgree) {
   HF_REQUIRE_DATA(dir, "opencv-samples");
   NodeRunner r("type: chessboard_source\nparams: { left_glob: \"" + (dir / "left*.jpg").string() +
                "\", right_glob: \"" + (dir / "right0*.jpg").string() + "\" }");
-  EXPECT_THROW(r.step(), RuntimeError);
+  // 13 left views (left01..14 without 10), 9 right ones matching right0*.
+  const std::string what = what_of([&] { r.step(); });
+  EXPECT_NE(what.find("left_glob matches 13 files but right_glob 9"), std::string::npos) << what;
 }
 
 }  // namespace

@@ -23,7 +23,9 @@ TEST(VideoSource, ReadsEveryFrameOfARealVideo) {
     ++n;
   }
   EXPECT_FALSE(ref.read(expect));
-  EXPECT_GT(n, 10);
+  // Not only equal to what OpenCV decodes (both would be 0 frames on a damaged file): the 68
+  // frames OpenCV 4.6 (Debian 12's FFmpeg) decodes from the sample. Its header claims 444.
+  HF_REQUIRE_COUNT(n, 68, "frames of tree.avi");
 }
 
 TEST(VideoSource, ReadsAnImageSequenceGlobInOrder) {
@@ -33,7 +35,7 @@ TEST(VideoSource, ReadsAnImageSequenceGlobInOrder) {
   std::vector<cv::String> files;
   cv::glob((dir / "left0*.jpg").string(), files);
   std::sort(files.begin(), files.end());
-  ASSERT_FALSE(files.empty());
+  HF_REQUIRE_COUNT(files.size(), 9, "left0*.jpg chessboard views");  // left01..09
   for (const auto& f : files) {
     ASSERT_TRUE(r.step());
     EXPECT_EQ(cv::norm(r.output("image").get<cv::Mat>(), cv::imread(f), cv::NORM_INF), 0) << f;

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <opencv2/core.hpp>
@@ -129,12 +128,14 @@ TEST(Dbscan, GridIndexIsNotQuadratic) {
   std::vector<cv::Point2f> pts;
   for (int y = 0; y < 200; ++y)
     for (int x = 0; x < 200; ++x) pts.emplace_back(static_cast<float>(x), static_cast<float>(y));
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<int> l = dbscan(pts, 1.5, 4);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  // Counted, not timed: each query reads the 3x3 cells of 1.5 px around its point, about
+  // 9 x 2.25 = 20 points, so at most a few dozen distances per point (the scan: 40000 each).
+  uint64_t checks = 0;
+  const std::vector<int> l = dbscan(pts, 1.5, 4, &checks);
   EXPECT_EQ(std::set<int>(l.begin(), l.end()).size(), 1u);
-  EXPECT_LT(ms, 500.0);
+  EXPECT_GE(checks, 9 * pts.size()) << "every point's own neighbourhood is read";
+  EXPECT_LE(checks, 40 * pts.size());
+  EXPECT_EQ(dbscan(pts, 1.5, 4), l) << "counting changes nothing";
 }
 
 TEST(LackFingerClusters, OneClusterPerFingerWithItsTip) {

@@ -71,7 +71,9 @@ std::map<std::string, int> annotated_labels(const std::filesystem::path& root) {
 TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
   HF_REQUIRE_DATA(root, "hands/depth-sr305");
   const auto labels = annotated_labels(root);
-  int sequences = 0;
+  // The data README: 19 depth PNGs in two sequences, the open spread palm among them.
+  int sequences = 0, frames = 0;
+  bool open_palm_ran = false;
   for (const auto& e : std::filesystem::directory_iterator(root)) {
     if (!e.is_directory()) continue;
     const std::string name = e.path().filename().string();
@@ -82,6 +84,7 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
     const eval::Collected c = eval::run_collect(opts, {"camera.dir=" + e.path().string()},
                                                 {"camera.depth", "palm.palm", "tips.tips"});
     ASSERT_EQ(c.size(), files.size()) << name;
+    frames += static_cast<int>(c.size());
     int five = 0, on_hand = 0;
     for (const auto& f : c) {
       const cv::Mat& depth = f.at("camera.depth").get<cv::Mat>();
@@ -94,7 +97,9 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
               << "): " << c.size() << " frames, palm on the hand in " << on_hand
               << ", five fingertips in " << five << "\n";
     if (name == "20210326-230536") {
-      ASSERT_EQ(labels.at(name), 1) << "the annotation calls it the open spread palm";
+      open_palm_ran = true;
+      ASSERT_EQ(labels.count(name) ? labels.at(name) : -1, 1)
+          << "the annotation (annotations.txt) calls it the open spread palm";
       EXPECT_EQ(c.size(), 8u);
       // The target: at least 7 of 8. Frames 6 and 7 point the fingers down with the
       // forearm raised towards the camera, wider in the image than the palm; the graph's
@@ -104,7 +109,9 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
     }
     EXPECT_GE(on_hand, static_cast<int>(c.size()) - 2) << name;
   }
-  EXPECT_GE(sequences, 1);
+  HF_REQUIRE_COUNT(sequences, 2, "SR305 sequences");
+  HF_REQUIRE_COUNT(frames, 19, "SR305 depth frames");
+  EXPECT_TRUE(open_palm_ran) << "the open-palm sequence 20210326-230536 is missing from " << root;
 }
 
 }  // namespace

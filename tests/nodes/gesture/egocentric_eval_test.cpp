@@ -3,10 +3,12 @@
 // the last decimal.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <sstream>
 
 #include "nodes/eval/egocentric_eval.hpp"
 #include "nodes/eval/evaluator.hpp"
+#include "tests/common/test_data.hpp"
 
 namespace {
 
@@ -27,15 +29,21 @@ TEST(EgocentricEval, QuickRunMeetsConservativeThresholds) {
   EXPECT_LE(m.at("screen_corner_error_px.median").value, 5.0);
   EXPECT_LE(m.at("fingertip_error_px.median").value, 8.0);
   EXPECT_GE(m.at("fingertip_detection_rate").value, 0.6);
-  // Real TI1K images (when ../shared/data is there): the adaptive skin mask and the pad centre.
-  if (m.count("fingertip_error_px.ti1k_median")) {
-    EXPECT_LE(m.at("fingertip_error_px.ti1k_median").value, 20.0);
-    EXPECT_GE(m.at("fingertip_error_px.ti1k_within_20px").value, 0.6);
-    // The held-out half does not fall apart against the half the parameters were chosen on.
-    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_odd"));
-    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_even"));
-    EXPECT_LE(m.at("fingertip_error_px.ti1k_median_odd").value, 20.0);
-  }
+  // Real TI1K images: the adaptive skin mask and the pad centre. The metrics are there with or
+  // without the data (without it their value is NaN and the note says why); the note counts
+  // the images judged, which must be the data README's 120.
+  ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median")) << log.str();
+  const std::string note = m.at("fingertip_error_px.ti1k_median").note;
+  int judged = 0, labelled = 0;
+  std::sscanf(note.c_str(), "%d of %d labelled images", &judged, &labelled);
+  HF_REQUIRE_COUNT(judged, 120, "TI1K images judged (" + note + ")");
+  EXPECT_EQ(labelled, 120) << note;
+  EXPECT_LE(m.at("fingertip_error_px.ti1k_median").value, 20.0);
+  EXPECT_GE(m.at("fingertip_error_px.ti1k_within_20px").value, 0.6);
+  // The held-out half does not fall apart against the half the parameters were chosen on.
+  ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_odd"));
+  ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_even"));
+  EXPECT_LE(m.at("fingertip_error_px.ti1k_median_odd").value, 20.0);
 }
 
 TEST(EgocentricEval, RealGraphSitsNextToTheGraph) {

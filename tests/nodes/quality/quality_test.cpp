@@ -117,6 +117,7 @@ TEST(CalibrateMono, RealEsp32ViewsUseAtLeast45WithRmsAtMost03) {
   std::vector<cv::String> files;
   cv::glob(glob, files);
   EXPECT_EQ(views, static_cast<int>(files.size()));
+  HF_REQUIRE_COUNT(views, 50, "ESP32 calibration views");  // the data README: calib_00..49
   const auto& res = dynamic_cast<hf::nodes::CalibrateCamera&>(calib.node()).result();
   EXPECT_GE(res.used, 45);
   EXPECT_LE(res.rms, 0.3);

@@ -12,14 +12,15 @@
 #include "nodes/synth/hand_model_render.hpp"
 #include "nodes/synth/realism.hpp"
 #include "nodes/synth/render_dataset.hpp"
+#include "tests/common/test_data.hpp"
 
 namespace hf::synth {
 namespace {
 
-std::string data_dir() {
-  if (const char* env = std::getenv("HANDFLOW_DATA")) return env;
-  return std::string(HANDFLOW_SOURCE_DIR) + "/../shared/data";
-}
+std::string data_dir() { return ::hf::data_dir().string(); }
+
+// The data README: hands/skin-masks has 30 images with their masks.
+constexpr int kSkinMaskImages = 30;
 
 TEST(Realism, ReportPrintsRealAndSyntheticFigures) {
   std::ostringstream out;
@@ -27,6 +28,12 @@ TEST(Realism, ReportPrintsRealAndSyntheticFigures) {
   const std::string s = out.str();
   EXPECT_NE(s.find("synthetic_rgbd"), std::string::npos) << s;
   EXPECT_NE(s.find("synthetic_egocentric"), std::string::npos) << s;
+  // The real row counts the images it read ("(no images found)" when there were none).
+  const auto real = s.find("real: hands/skin-masks");
+  ASSERT_NE(real, std::string::npos) << s;
+  const int images = std::atoi(s.c_str() + s.find_first_not_of(' ', s.find("masks", real) + 5));
+  HF_REQUIRE_COUNT(images, kSkinMaskImages, "skin-mask images");
+  EXPECT_EQ(s.find("(no images found)"), std::string::npos) << s;
   std::ostringstream bad;
   EXPECT_EQ(realism_report({"--bogus", "1"}, bad), 2);
 }
@@ -40,7 +47,7 @@ TEST(Realism, SyntheticIsAtLeastAsHardAsReal) {
   o.max_real_images = 30;
   const auto rows = measure_realism(o);
   ASSERT_EQ(rows.size(), 4u);
-  if (rows[0].images == 0) GTEST_SKIP() << "no real images in " << o.data_dir;
+  HF_REQUIRE_COUNT(rows[0].images, o.max_real_images, "skin-mask images");
   EXPECT_NEAR(rows[0].median.hand, 0.98, 0.01);
   EXPECT_NEAR(rows[0].median.background, 0.25, 0.01);
   for (size_t i = 1; i < rows.size(); ++i) {
