@@ -34,7 +34,8 @@ nodes:
   - id: skin_right
     type: skin_mask
     inputs: { image: rect_right.image, track: contour_right.contour@prev }
-    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5 }
+    params: { cb_min: 108, cb_max: 127, cr_min: 133, cr_max: 173, open_px: 11, close_px: 5,
+              adapt: true }
   - id: contour_left
     type: hand_contour
     inputs: { mask: mask_left.image, track: contour_left.contour@prev }
@@ -46,17 +47,17 @@ nodes:
   - id: features_left
     type: hand_features
     inputs: { contour: contour_left.contour }
-    params: { defect_depth_px: 20, notch_fill_px: 20 }
+    params: { defect_depth_px: 20, notch_fill_px: 20, plateau_px: 12, distal_ratio: 0.9 }
   - id: features_right
     type: hand_features
     inputs: { contour: contour_right.contour }
-    params: { defect_depth_px: 20, notch_fill_px: 20 }
+    params: { defect_depth_px: 20, notch_fill_px: 20, plateau_px: 12, distal_ratio: 0.9 }
   - id: points
     type: stereo_triangulate
     inputs: { left: features_left.features, right: features_right.features,
               left_image: rect_left.image, right_image: rect_right.image }
     params: { calibration: stereo_rig.yml, refine_px: 6, palm_channel: cr,
-              image_point: mean }
+              image_point: left }
   # One-Euro filters of the three 3D points (not in the paper; --set smooth.bypass=true for its
   # per-frame pose). min_cutoff/beta chosen on palm_pose seed 4 (cube 5.8 -> 5.0 px), then
   # checked on the evaluated seed 1 (3.73 -> 3.63 px).

@@ -23,6 +23,10 @@ handflow_test_binary(core_tests ${CMAKE_CURRENT_SOURCE_DIR}/core)
 handflow_test_binary(e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
 if(TARGET e2e_tests)
   add_dependencies(e2e_tests handflow fail_plugin)
+  # graph_files_test runs the MediaPipe graphs through the binary when the plugin is built.
+  if(TARGET mediapipe_hands)
+    add_dependencies(e2e_tests mediapipe_hands)
+  endif()
 endif()
 # Hostile inputs (issue 25) replayed through the CLI binary; it truncates the example plugin.
 handflow_test_binary(hostile_tests ${CMAKE_CURRENT_SOURCE_DIR}/hostile)

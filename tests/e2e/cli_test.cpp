@@ -14,30 +14,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/e2e/cli_support.hpp"
+
 namespace {
 
-const std::string kBin = std::string(HANDFLOW_BINARY_DIR) + "/handflow";
+using hf::e2e::kBin;
+using hf::e2e::Result;
+using hf::e2e::run;
+using hf::e2e::sh;
 const std::string kFailPlugin = std::string(HANDFLOW_BINARY_DIR) + "/test_plugins/fail_plugin.so";
-
-struct Result {
-  int code;
-  std::string out;
-};
-
-// Runs a shell command; stdout and stderr together.
-Result sh(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-// Runs the CLI with `args` (a shell fragment), in `dir` when given.
-Result run(const std::string& args, const std::string& dir = "") {
-  return sh((dir.empty() ? "" : "cd '" + dir + "' && ") + kBin + " " + args);
-}
 
 class Cli : public ::testing::Test {
  protected:

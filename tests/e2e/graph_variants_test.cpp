@@ -11,16 +11,21 @@ namespace {
 
 const std::string kGraphs = std::string(HANDFLOW_SOURCE_DIR) + "/graphs/";
 
-// id -> the node's YAML, as text (type, inputs, params), without the ids in `skip`.
+// id -> the node's YAML, as text (type, inputs, params), without the ids in `skip` and without
+// the parameters named in `unset` (e.g. a file path the variant reads from elsewhere).
 std::map<std::string, std::string> nodes_of(const std::string& file,
-                                            const std::set<std::string>& skip) {
+                                            const std::set<std::string>& skip,
+                                            const std::set<std::string>& unset = {}) {
   const YAML::Node g = YAML::LoadFile(kGraphs + file);
   std::map<std::string, std::string> out;
   for (const auto& n : g["nodes"]) {
     const std::string id = n["id"].as<std::string>();
     if (skip.count(id)) continue;
+    YAML::Node copy = YAML::Clone(n);
+    if (copy["params"])
+      for (const auto& k : unset) copy["params"].remove(k);
     YAML::Emitter e;
-    e << n;
+    e << copy;
     out[id] = e.c_str();
   }
   return out;
@@ -28,8 +33,9 @@ std::map<std::string, std::string> nodes_of(const std::string& file,
 
 void expect_same_apart_from(const std::string& base, const std::string& variant,
                             const std::set<std::string>& base_only,
-                            const std::set<std::string>& variant_only) {
-  const auto a = nodes_of(base, base_only), b = nodes_of(variant, variant_only);
+                            const std::set<std::string>& variant_only,
+                            const std::set<std::string>& unset = {}) {
+  const auto a = nodes_of(base, base_only, unset), b = nodes_of(variant, variant_only, unset);
   EXPECT_EQ(a.size(), b.size()) << base << " vs " << variant;
   for (const auto& [id, text] : a) {
     auto it = b.find(id);
@@ -56,6 +62,59 @@ TEST(GraphVariants, SeedChainDiffersOnlyInTheScreenChainAndTheTipTrack) {
                          {"grey", "segments", "refined", "tracked", "tip", "swipe"},
                          {"edges", "hough", "oriented", "extended", "crossings", "corners",
                           "refined", "tip", "swipe"});
+}
+
+// The headless graph is the main graph without its render and writers (same evaluator: same
+// graph name), so what `handflow eval` measures on it is what the main graph computes.
+TEST(GraphVariants, HeadlessIsTheLackGraphWithoutRenderAndWriters) {
+  expect_same_apart_from("lack2014_hand_pose.yaml", "lack2014_hand_pose.headless.yaml",
+                         {"simulation", "overlay", "video", "frames", "log"}, {});
+  EXPECT_EQ(YAML::LoadFile(kGraphs + "lack2014_hand_pose.yaml")["graph"].as<std::string>(),
+            YAML::LoadFile(kGraphs + "lack2014_hand_pose.headless.yaml")["graph"].as<std::string>());
+}
+
+// "The processing nodes and their parameters are those of graphs/ng2014_stereo_ar.yaml": only the
+// camera, the calibration file (the recording's own rig) and the writers differ.
+TEST(GraphVariants, StereoDatasetIsTheStereoGraphOnRecordedPairs) {
+  expect_same_apart_from("ng2014_stereo_ar.yaml", "ng2014_stereo_ar.dataset.yaml",
+                         {"camera", "video", "pose_log"}, {"camera"}, {"calibration"});
+}
+
+// "Everything else is that graph's": only the left view's segmentation differs (the true
+// silhouette instead of the skin mask, and the contour reading it).
+TEST(GraphVariants, TrueSilhouetteIsTheStereoGraphWithTheTrueLeftMask) {
+  expect_same_apart_from("ng2014_stereo_ar.yaml", "ng2014_stereo_ar.true_silhouette.yaml",
+                         {"skin_left", "contour_left"}, {"mask_left", "contour_left"});
+  const auto a = nodes_of("ng2014_stereo_ar.yaml", {}), b =
+                     nodes_of("ng2014_stereo_ar.true_silhouette.yaml", {});
+  std::string base = a.at("contour_left"), variant = b.at("contour_left");
+  base.replace(base.find("skin_left.mask"), 14, "mask_left.image");
+  EXPECT_EQ(base, variant) << "contour_left differs in more than its mask";
+}
+
+// The seed-chain screen frames graph: the real-frame graph with the seed's screen chain.
+TEST(GraphVariants, ScreenFramesSeedChainDiffersOnlyInTheScreenChain) {
+  expect_same_apart_from("egocentric_swipe_screen_frames.yaml",
+                         "egocentric_swipe_screen_frames.seed_chain.yaml",
+                         {"grey", "segments", "screen"},
+                         {"edges", "hough", "oriented", "extended", "crossings", "corners",
+                          "screen"});
+}
+
+// The MediaPipe graphs replace the classical fingertip chain and keep the rest. The synthetic one
+// was made from the graph when it still had the seed's screen chain, and kept it (it is not the
+// current egocentric_swipe.yaml); its camera also lacks the base's `wallpaper: bright`. Both are
+// left as they are (changing them changes its evaluation); this pins everything else.
+TEST(GraphVariants, MediapipeGraphsDifferOnlyInTheFingertipChain) {
+  expect_same_apart_from("egocentric_swipe.seed_chain.yaml", "egocentric_swipe.mediapipe.yaml",
+                         {"camera", "skin", "inroi", "hand", "tip_raw"},
+                         {"camera", "palm", "hand", "tip_raw"});
+  // swipe.max_step is the skin chain's guard against the tip jumping between skin blobs.
+  expect_same_apart_from("egocentric_swipe_real.yaml", "egocentric_swipe.mediapipe_real.yaml",
+                         {"skin", "hand", "tip_raw", "swipe"}, {"palm", "hand", "tip_raw", "swipe"});
+  const auto a = nodes_of("egocentric_swipe.seed_chain.yaml", {}, {"wallpaper"}),
+             b = nodes_of("egocentric_swipe.mediapipe.yaml", {});
+  EXPECT_EQ(a.at("camera"), b.at("camera")) << "the cameras differ in more than the wallpaper";
 }
 
 }  // namespace

@@ -1,0 +1,163 @@
+// Every file in graphs/ (globbed, not listed), through the binary: `handflow validate` accepts
+// it, and `handflow run` runs it for a few frames with each writer's output checked. Graphs on
+// synthetic input always run; graphs reading the real data folder run when it is there (skip
+// without it, failure under CI=true); graphs loading the MediaPipe plugin need it built (a
+// failure under CI=true, where a missing XNNPACK is already a configure error).
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <opencv2/videoio.hpp>
+#include <regex>
+#include <set>
+
+#include "core/data.hpp"
+#include "tests/e2e/cli_support.hpp"
+
+namespace hf::e2e {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kGraphDir = fs::path(HANDFLOW_SOURCE_DIR) / "graphs";
+
+std::vector<std::string> graph_files() {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(kGraphDir))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The parts of the data folder a graph names, as `${HANDFLOW_DATA:-../shared/data}/<sub>`.
+std::vector<std::string> data_paths(const std::string& text) {
+  static const std::regex ref(R"(\$\{HANDFLOW_DATA:-[^}]*\}/([^"' ,}]+))");
+  std::vector<std::string> out;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), ref); it != std::sregex_iterator();
+       ++it)
+    out.push_back((*it)[1]);
+  return out;
+}
+
+// True when the data folder holds `sub` (for a glob: a file matching it in its folder).
+bool data_present(const std::string& sub) {
+  const fs::path p = fs::absolute(hf::data_dir()) / sub;
+  if (sub.find('*') == std::string::npos) return fs::exists(p);
+  if (!fs::is_directory(p.parent_path())) return false;
+  const std::string ext = p.extension().string();
+  for (const auto& e : fs::directory_iterator(p.parent_path()))
+    if (e.path().extension() == ext) return true;
+  return false;
+}
+
+// Frames each graph runs for: 3, except where the graph's own logic needs more (the mono
+// calibration gates out some views and needs 3 usable ones).
+int frames_for(const std::string& file) { return file == "calibrate_mono.yaml" ? 8 : 3; }
+
+class GraphFile : public ::testing::TestWithParam<std::string> {};
+
+TEST(GraphFiles, TheFolderHoldsTheDocumentedSystems) {
+  const auto files = graph_files();
+  // The three systems of the README and their calibration graphs at least: the glob is not empty.
+  for (const char* f : {"lack2014_hand_pose.yaml", "ng2014_stereo_ar.yaml", "egocentric_swipe.yaml",
+                        "calibrate_mono.yaml", "calibrate_stereo.yaml"})
+    EXPECT_NE(std::find(files.begin(), files.end(), f), files.end()) << f;
+  EXPECT_GE(files.size(), 19u);
+}
+
+TEST_P(GraphFile, ValidatesAndRunsAFewFrames) {
+  const std::string file = GetParam();
+  const fs::path graph = kGraphDir / file;
+  const std::string text = read_text(graph);
+  const YAML::Node yaml = YAML::Load(text);
+  const std::string name = yaml["graph"].as<std::string>();
+  const fs::path dir = fresh_test_dir("handflow-graph");
+  const std::string env = "HANDFLOW_BUILD_DIR='" + std::string(HANDFLOW_BINARY_DIR) +
+                          "' HANDFLOW_DATA='" + fs::absolute(hf::data_dir()).string() + "' ";
+
+  // Validation needs neither data nor frames: every graph file must pass it.
+  Result r = sh("cd '" + std::string(HANDFLOW_SOURCE_DIR) + "' && " + env + kBin + " validate '" +
+                graph.string() + "'");
+  if (text.find("mediapipe_hands.so") != std::string::npos &&
+      !fs::exists(fs::path(HANDFLOW_PLUGIN_DIR) / "mediapipe_hands.so")) {
+    if (hf::in_ci()) FAIL() << file << " needs the MediaPipe plugin, which is not built";
+    GTEST_SKIP() << file << ": the MediaPipe plugin is not built (no XNNPACK)";
+  }
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("graph '" + name + "' is valid"), std::string::npos) << r.out;
+
+  for (const auto& sub : data_paths(text))
+    if (!data_present(sub)) {
+      if (hf::in_ci()) FAIL() << file << " reads " << sub << ", missing from " << hf::data_dir();
+      GTEST_SKIP() << file << " reads " << sub << ", not in " << hf::data_dir();
+    }
+
+  // Run from a folder of its own, so a relative input path (the dataset graph's
+  // out/ng2014_palm_pose) is prepared there rather than in the project.
+  std::string cwd = HANDFLOW_SOURCE_DIR;
+  for (const auto& n : yaml["nodes"])
+    if (n["type"].as<std::string>() == "dataset_source") {
+      const std::string in = n["params"]["dir"].as<std::string>();
+      ASSERT_TRUE(fs::path(in).is_relative()) << file << ": " << in;
+      ASSERT_NE(in.find("ng2014"), std::string::npos) << "which sensor renders " << in << "?";
+      cwd = (dir / "cwd").string();
+      fs::create_directories(cwd);
+      const Result rd = run("render-dataset stereo palm_pose '" + in + "' --frames 4", cwd);
+      ASSERT_EQ(rd.code, 0) << rd.out;
+    }
+  const int frames = frames_for(file);
+  const fs::path out = dir / "out";
+  r = sh("cd '" + cwd + "' && " + env + kBin + " run '" + graph.string() + "' --frames " +
+         std::to_string(frames) + " --out '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  // A graph whose swipe detector asks for a flush frame reports it beside the N frames.
+  const std::string said = "graph '" + name + "': ";
+  const auto at = r.out.find(said);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const int reported = std::atoi(r.out.c_str() + at + said.size());
+  EXPECT_GE(reported, frames) << r.out;
+  EXPECT_LE(reported, frames + 1) << r.out;
+
+  // Each writer wrote what it names: a video of every frame, one JSON line per frame (writers
+  // that skip empty packets may write none), image files, the calibration file.
+  int outputs = 0;
+  for (const auto& n : yaml["nodes"]) {
+    const std::string type = n["type"].as<std::string>(), id = n["id"].as<std::string>();
+    const YAML::Node p = n["params"];
+    if (!p || !p["path"]) continue;
+    const fs::path path = out / p["path"].as<std::string>();
+    if (type == "video_writer") {
+      ++outputs;
+      cv::VideoCapture cap(path.string());
+      ASSERT_TRUE(cap.isOpened()) << file << ": " << id << " wrote no " << path;
+      EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_COUNT), frames) << file << ": " << id;
+    } else if (type == "jsonl_writer") {
+      if (p["skip_empty"] && p["skip_empty"].as<bool>()) continue;
+      ++outputs;
+      ASSERT_TRUE(fs::exists(path)) << file << ": " << id << " wrote no " << path;
+      EXPECT_EQ(count_lines(path), frames) << file << ": " << id;
+    } else if (type == "image_writer") {
+      ++outputs;
+      const fs::path folder = path.parent_path();
+      ASSERT_TRUE(fs::is_directory(folder)) << file << ": " << id << " wrote no " << folder;
+      EXPECT_FALSE(fs::is_empty(folder)) << file << ": " << id;
+    } else if (type == "calibrate_camera") {
+      ++outputs;
+      EXPECT_TRUE(fs::exists(path)) << file << ": " << id << " wrote no " << path;
+    }
+  }
+  RecordProperty("outputs_checked", outputs);
+  fs::remove_all(dir);
+}
+
+std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string s = info.param.substr(0, info.param.size() - 5);  // without ".yaml"
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
+
+INSTANTIATE_TEST_SUITE_P(Graphs, GraphFile, ::testing::ValuesIn(graph_files()), test_name);
+
+}  // namespace
+}  // namespace hf::e2e
