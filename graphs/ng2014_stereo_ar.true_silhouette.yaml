@@ -3,13 +3,18 @@
 # mask; everything else is that graph's. It answers "how good is the rest of the chain when the
 # left view is segmented perfectly" (not a system: real cameras have no true mask). The right view
 # keeps its skin mask (camera.mask_right would replace it the same way).
-# `handflow eval` scores it like the real graph (same graph name). 2026-12-20, palm_pose cube error
-# px, seeds 1 / 3 / 4 (the default scene first):
-#   as is (image_point: mean)                                                3.73 / 3.39 / 2.98
+# `handflow eval` scores it like the real graph (same graph name); a test (graph_variants_test)
+# keeps every node but the left mask the same as in graphs/ng2014_stereo_ar.yaml. Palm_pose cube
+# error px, seeds 1 / 3 / 4 (the default scene first):
+#   as is (2026-12-22, the stereo graph's parameters: skin_right adapt, plateau_px 12,
+#          distal_ratio 0.9, image_point left)                               3.44 / 3.15 / 2.94
+# and before the file was brought back in line with that graph (2026-12-20, without adapt,
+# plateau_px and distal_ratio):
+#   image_point: mean                                                        3.73 / 3.39 / 2.98
 #   --set points.image_point=left                                            3.04 / 2.28 / 2.63
 #   --set points.image_point=left --set features_left.distal_ratio=0.9
 #         --set features_right.distal_ratio=0.9                              2.33 / 2.20 / 2.30
-# (the real graph: 3.91 / 6.82 / 2.98). Why image_point left wins here: the true palm centre lies
+# (the real graph, 2026-12-20: 3.91 / 6.82 / 2.98). Why image_point left wins here: the true palm centre lies
 # on the left camera's line of sight (see nodes/eval/ng2014_eval.cpp), and the right view's
 # silhouette centre is the hand's mid-thickness centre seen 60 mm to the side (parallax: +3.4 px
 # in x in the right view even with its true silhouette), which `mean` averages in.

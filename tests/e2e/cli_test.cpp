@@ -72,6 +72,21 @@ TEST_F(Cli, SetSwapFramesAndOutOverrideTheFile) {
   cv::VideoCapture cap((dir_ / "o/demo.avi").string());
   EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_COUNT), 10);
   EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_WIDTH), 32);
+  // The swap took effect: the run's report names the swapped-in type for 'work' (serial), the
+  // file's graph the parallel identity.
+  auto work_type = [&](const std::string& extra) {
+    const std::string json = (dir_ / ("b" + std::to_string(extra.size()) + ".json")).string();
+    const Result b = run("bench " + g + " --frames 5 --warmup 1 " + extra + " --json " + json +
+                         " --out " + (dir_ / "b").string());
+    EXPECT_EQ(b.code, 0) << b.out;
+    std::ifstream in(json);
+    const auto report = nlohmann::json::parse(in);
+    for (const auto& n : report["nodes"])
+      if (n["id"] == "work") return n["type"].get<std::string>();
+    return std::string("(no node 'work')");
+  };
+  EXPECT_EQ(work_type("--swap work=serial_identity"), "serial_identity");
+  EXPECT_EQ(work_type(""), "identity");
 }
 
 TEST_F(Cli, InvalidGraphExitsTwoWithLocation) {
