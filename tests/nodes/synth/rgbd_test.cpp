@@ -163,5 +163,150 @@ TEST(GroundTruth, JsonRoundTrip) {
   EXPECT_EQ(nlohmann::json(g), nlohmann::json(h));
 }
 
+// The JSON a truth line holds, field by field, against literal text: a field dropped or renamed
+// by to_json (or read back wrongly by from_json) fails here, which a round trip cannot see.
+GroundTruth hand_made_truth() {
+  GroundTruth g;
+  g.frame = 7;
+  g.time_s = 0.25;
+  g.sensor = "stereo";
+  g.sequence = "palm_pose";
+  g.repetition = 2;
+  g.hand_present = true;
+  g.stereo = true;
+  g.palm_center3d = {1, 2, 300};
+  g.palm_center_model = {1, 2, 310};
+  g.palm_center2d = {320, 240};
+  g.palm_center2d_right = {300, 240};
+  for (int f = 0; f < kFingers; ++f) {
+    FingerTruth& t = g.fingers[f];
+    t.visible = f != 2;
+    t.visible_pixels = 100 * f;
+    for (int k = 0; k < 4; ++k) {
+      t.joints3d[k] = cv::Point3d(f, k, 400);
+      t.joints2d[k] = cv::Point2d(10 * f, k);
+      t.joints2d_right[k] = cv::Point2d(10 * f - 5, k);
+    }
+    g.angles.finger[f] = {static_cast<double>(f), 10.0 + f, 20.0 + f, 30.0 + f};
+  }
+  g.scripted_visible = 0x1b;  // all but the middle finger
+  g.pose.t = {5, 6, 700};
+  g.hand_scale = 1.5;
+  g.holding = true;
+  g.hand_pixels = 4321;
+  return g;
+}
+
+TEST(GroundTruth, JsonFieldsAreTheDocumentedOnes) {
+  const std::string want =
+      R"({"angles":{"index":{"abduction":1.0,"base":11.0,"middle":21.0,"top":31.0},)"
+      R"("little":{"abduction":4.0,"base":14.0,"middle":24.0,"top":34.0},)"
+      R"("middle":{"abduction":2.0,"base":12.0,"middle":22.0,"top":32.0},)"
+      R"("ring":{"abduction":3.0,"base":13.0,"middle":23.0,"top":33.0},)"
+      R"("thumb":{"abduction":0.0,"base":10.0,"middle":20.0,"top":30.0}},)"
+      R"("fingers":{"index":{"joints2d":{"base":[10.0,0.0],"middle":[10.0,1.0],"tip":[10.0,3.0],)"
+      R"("top":[10.0,2.0]},"joints2d_right":{"base":[5.0,0.0],"middle":[5.0,1.0],"tip":[5.0,3.0],)"
+      R"("top":[5.0,2.0]},"joints3d":{"base":[1.0,0.0,400.0],"middle":[1.0,1.0,400.0],)"
+      R"("tip":[1.0,3.0,400.0],"top":[1.0,2.0,400.0]},"scripted_visible":true,"visible":true,)"
+      R"("visible_pixels":100},)"
+      R"("little":{"joints2d":{"base":[40.0,0.0],"middle":[40.0,1.0],"tip":[40.0,3.0],)"
+      R"("top":[40.0,2.0]},"joints2d_right":{"base":[35.0,0.0],"middle":[35.0,1.0],)"
+      R"("tip":[35.0,3.0],"top":[35.0,2.0]},"joints3d":{"base":[4.0,0.0,400.0],)"
+      R"("middle":[4.0,1.0,400.0],"tip":[4.0,3.0,400.0],"top":[4.0,2.0,400.0]},)"
+      R"("scripted_visible":true,"visible":true,"visible_pixels":400},)"
+      R"("middle":{"joints2d":{"base":[20.0,0.0],"middle":[20.0,1.0],"tip":[20.0,3.0],)"
+      R"("top":[20.0,2.0]},"joints2d_right":{"base":[15.0,0.0],"middle":[15.0,1.0],)"
+      R"("tip":[15.0,3.0],"top":[15.0,2.0]},"joints3d":{"base":[2.0,0.0,400.0],)"
+      R"("middle":[2.0,1.0,400.0],"tip":[2.0,3.0,400.0],"top":[2.0,2.0,400.0]},)"
+      R"("scripted_visible":false,"visible":false,"visible_pixels":200},)"
+      R"("ring":{"joints2d":{"base":[30.0,0.0],"middle":[30.0,1.0],"tip":[30.0,3.0],)"
+      R"("top":[30.0,2.0]},"joints2d_right":{"base":[25.0,0.0],"middle":[25.0,1.0],)"
+      R"("tip":[25.0,3.0],"top":[25.0,2.0]},"joints3d":{"base":[3.0,0.0,400.0],)"
+      R"("middle":[3.0,1.0,400.0],"tip":[3.0,3.0,400.0],"top":[3.0,2.0,400.0]},)"
+      R"("scripted_visible":true,"visible":true,"visible_pixels":300},)"
+      R"("thumb":{"joints2d":{"base":[0.0,0.0],"middle":[0.0,1.0],"tip":[0.0,3.0]},)"
+      R"("joints2d_right":{"base":[-5.0,0.0],"middle":[-5.0,1.0],"tip":[-5.0,3.0]},)"
+      R"("joints3d":{"base":[0.0,0.0,400.0],"middle":[0.0,1.0,400.0],"tip":[0.0,3.0,400.0]},)"
+      R"("scripted_visible":true,"visible":true,"visible_pixels":0}},)"
+      R"("frame":7,"hand_pixels":4321,"hand_present":true,"hand_scale":1.5,"holding":true,)"
+      R"("palm_center2d":[320.0,240.0],"palm_center2d_right":[300.0,240.0],)"
+      R"("palm_center3d":[1.0,2.0,300.0],"palm_center_model":[1.0,2.0,310.0],)"
+      R"("pose":{"R":[[1.0,0.0,0.0],[0.0,1.0,0.0],[0.0,0.0,1.0]],"t":[5.0,6.0,700.0]},)"
+      R"("repetition":2,"sensor":"stereo","sequence":"palm_pose","time_s":0.25})";
+  const GroundTruth g = hand_made_truth();
+  EXPECT_EQ(nlohmann::json(g).dump(), want);
+  // Read back from the literal text: every field lands where it came from.
+  const GroundTruth h = nlohmann::json::parse(want).get<GroundTruth>();
+  EXPECT_EQ(h.frame, 7);
+  EXPECT_EQ(h.time_s, 0.25);
+  EXPECT_EQ(h.sensor, "stereo");
+  EXPECT_EQ(h.sequence, "palm_pose");
+  EXPECT_EQ(h.repetition, 2);
+  EXPECT_TRUE(h.hand_present);
+  EXPECT_TRUE(h.stereo);
+  EXPECT_FALSE(h.egocentric);
+  EXPECT_EQ(h.palm_center3d, cv::Point3d(1, 2, 300));
+  EXPECT_EQ(h.palm_center_model, cv::Point3d(1, 2, 310));
+  EXPECT_EQ(h.palm_center2d, cv::Point2d(320, 240));
+  EXPECT_EQ(h.palm_center2d_right, cv::Point2d(300, 240));
+  EXPECT_EQ(h.scripted_visible, 0x1bu);
+  for (int f = 0; f < kFingers; ++f) {
+    EXPECT_EQ(h.fingers[f].visible, f != 2) << f;
+    EXPECT_EQ(h.fingers[f].visible_pixels, 100 * f) << f;
+    for (int k = 0; k < 4; ++k) {
+      // The thumb has no top joint: reading back repeats its middle (IP) joint there.
+      const int src = f == 0 && k == 2 ? 1 : k;
+      EXPECT_EQ(h.fingers[f].joints3d[k], cv::Point3d(f, src, 400)) << f << " " << k;
+      EXPECT_EQ(h.fingers[f].joints2d[k], cv::Point2d(10 * f, src)) << f << " " << k;
+      EXPECT_EQ(h.fingers[f].joints2d_right[k], cv::Point2d(10 * f - 5, src)) << f << " " << k;
+    }
+    EXPECT_EQ(h.angles.finger[f].abduction, f);
+    EXPECT_EQ(h.angles.finger[f].top, 30.0 + f);
+  }
+  EXPECT_EQ(h.pose.t, cv::Vec3d(5, 6, 700));
+  EXPECT_EQ(h.hand_scale, 1.5);
+  EXPECT_TRUE(h.holding);
+  EXPECT_EQ(h.hand_pixels, 4321);
+}
+
+// Egocentric frames add the screen and the gesture; a frame without a hand stops after them.
+TEST(GroundTruth, EgocentricJsonWithoutAHand) {
+  GroundTruth g;
+  g.frame = 3;
+  g.sensor = "egocentric";
+  g.sequence = "hover";
+  g.egocentric = true;
+  for (int i = 0; i < 4; ++i) {
+    g.screen_corners[i] = {100.0 + i, 50.0};
+    g.bezel_corners[i] = {90.0 + i, 40.0};
+  }
+  g.screen_visible = false;
+  g.display = "tv";
+  g.gesture = "swipe_left";
+  g.gesture_index = 4;
+  const std::string want =
+      R"({"bezel_corners":[[90.0,40.0],[91.0,40.0],[92.0,40.0],[93.0,40.0]],"display":"tv",)"
+      R"("frame":3,"gesture":"swipe_left","gesture_index":4,"hand_present":false,"repetition":0,)"
+      R"("screen_corners":[[100.0,50.0],[101.0,50.0],[102.0,50.0],[103.0,50.0]],)"
+      R"("screen_visible":false,"sensor":"egocentric","sequence":"hover","time_s":0.0})";
+  EXPECT_EQ(nlohmann::json(g).dump(), want);
+  const GroundTruth h = nlohmann::json::parse(want).get<GroundTruth>();
+  EXPECT_TRUE(h.egocentric);
+  EXPECT_FALSE(h.hand_present);
+  EXPECT_FALSE(h.screen_visible);
+  EXPECT_EQ(h.display, "tv");
+  EXPECT_EQ(h.gesture, "swipe_left");
+  EXPECT_EQ(h.gesture_index, 4);
+  EXPECT_EQ(h.screen_corners[3], cv::Point2d(103, 50));
+  EXPECT_EQ(h.bezel_corners[0], cv::Point2d(90, 40));
+  // Lines rendered before display styles: no screen_visible/display, read as a lit laptop.
+  const GroundTruth old = nlohmann::json::parse(
+      R"({"frame":1,"screen_corners":[[0,0],[1,0],[1,1],[0,1]],)"
+      R"("bezel_corners":[[0,0],[1,0],[1,1],[0,1]]})").get<GroundTruth>();
+  EXPECT_TRUE(old.screen_visible);
+  EXPECT_EQ(old.display, "laptop");
+  EXPECT_EQ(old.gesture, "none");
+}
+
 }  // namespace
 }  // namespace hf::synth
