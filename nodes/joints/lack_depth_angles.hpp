@@ -4,7 +4,9 @@
 // Algorithms 8-9 measure the flexion from the 2D joint -> tip vector and the tip's depth; when the
 // palm faces the camera and the fingers bend towards it, that chord sees the bend poorly. Here the
 // finger model of nodes/synth/hand_model.hpp (phalanx lengths and radii, base joint on the palm
-// mid-plane) is fitted to each finger's depth pixels, back-projected with the intrinsics:
+// mid-plane; the node's `phalanx_mm`, `phalanx_radius_mm`, `base_joint_mm` and `rest_splay_deg`,
+// nodes/joints/finger_model.hpp, by default the synthetic hand's table) is fitted to each
+// finger's depth pixels, back-projected with the intrinsics:
 //  - palm plane: trimmed least squares through the palm disc's depth pixels (inner 80 %; fingers
 //    curled in front of the palm are trimmed away; while >= 15 % of the pixels lie more than
 //    `palm_behind_mm` behind that plane, as when folded fingers cover most of the disc, it
@@ -55,7 +57,10 @@
 // Parameters: depth_fit, focal_px, cx, cy, thumb_offset_deg, middle_factor, top_factor, fit_middle,
 //   palm_facing_camera, palm_half_thickness_mm, offset_search_mm, min_points, max_points,
 //   match_px, hidden_from_depth, corridor_mm, raised_mm, free_space_weight, fit_top, max_rms_mm,
-//   median_window, coupling_weight, dense_search, palm_behind_mm, remember_extension
+//   median_window, coupling_weight, dense_search, palm_behind_mm, remember_extension,
+//   phalanx_mm, phalanx_radius_mm, base_joint_mm, rest_splay_deg (the finger model)
+// Files: this node (lack_depth_angles.cpp), the finger fit (finger_flexion_fit.cpp), the palm
+// plane (palm_plane_fit.cpp), their shared pinhole geometry (depth_geometry.hpp).
 //
 //   - id: angles
 //     type: lack_depth_angles
@@ -69,6 +74,7 @@
 
 #include "core/mat.hpp"
 #include "nodes/hand/lack_types.hpp"
+#include "nodes/joints/finger_model.hpp"
 #include "nodes/joints/lack_joint_angles.hpp"
 
 namespace hf::lack {
@@ -99,7 +105,17 @@ struct DepthAnglesParams {
   double remember_extension = 0.7;  // hidden lines from chords >= this x the finger length
   double palm_behind_mm = 10;       // palm plane: the surface behind folded fingers (0 = off)
   bool dense_search = false;        // the dense grids (the fast search's reference, 5-8x slower)
+  // The finger model fitted (nodes/joints/finger_model.hpp): by default the synthetic hand's.
+  std::vector<double> phalanx_mm = default_finger_model().phalanx_mm;
+  std::vector<double> phalanx_radius_mm = default_finger_model().phalanx_radius_mm;
+  std::vector<double> base_joint_mm = default_finger_model().base_joint_mm;
+  std::vector<double> rest_splay_deg = default_finger_model().rest_splay_deg;
 };
+
+// The finger model lists of `p`.
+inline FingerModelLists finger_lists(const DepthAnglesParams& p) {
+  return {p.phalanx_mm, p.phalanx_radius_mm, p.base_joint_mm, p.rest_splay_deg};
+}
 
 // A robust plane through 3D points: unit normal towards the camera (-z side) and a point on it.
 struct Plane3 {
@@ -125,7 +141,8 @@ class DepthAngles final : public Node {
  public:
   using Params = DepthAnglesParams;
   static NodeSpec spec();
-  explicit DepthAngles(const Params& p) : p_(p) {}
+  // Throws ConfigError when a finger model list has the wrong length.
+  explicit DepthAngles(const Params& p) : p_(p), dims_(finger_model(finger_lists(p))) {}
   void process(ProcessContext& ctx) override;
   void reset() override {
     history_.clear();
@@ -145,6 +162,7 @@ class DepthAngles final : public Node {
   void corridor(const cv::Mat& depth, const PalmCircle& palm, const Plane3& seen, const Plane3& mid,
                 int f, std::vector<cv::Vec3d>& out) const;
   Params p_;
+  hf::synth::HandDimensions dims_;  // the finger model of p_
   std::array<Seen, kFingers> seen_;
   std::deque<hf::synth::HandAngles> history_;
   hf::synth::HandAngles held_ = hf::synth::open_hand();

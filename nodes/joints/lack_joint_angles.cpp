@@ -18,8 +18,7 @@ cv::Point3f back_project(cv::Point2f p, double z, const JointAnglesParams& k) {
 }
 
 // Chord direction of the model finger flexed by `base` (degrees from the palm plane).
-double chord_of(int finger, double base, double m, double t) {
-  const auto& len = hf::synth::default_dimensions().length[finger];
+double chord_of(const std::array<double, 3>& len, double base, double m, double t) {
   const double a[3] = {base, base * m, base * m * t};
   double y = 0, z = 0, cum = 0;
   for (int k = 0; k < 3; ++k) {
@@ -38,18 +37,25 @@ double median(std::vector<double> v) {
 }  // namespace
 
 double invert_chord(int finger, double chord_deg, double m, double t) {
+  return invert_chord(finger, chord_deg, m, t,
+                      phalanx_lengths(default_finger_model().phalanx_mm, finger));
+}
+
+double invert_chord(int finger, double chord_deg, double m, double t,
+                    const std::array<double, 3>& lengths) {
   // The chord angle grows with the flexion until the finger curls back on itself; that monotone
-  // range is tabulated at 0.25 degree steps (once per finger and factors) and searched.
+  // range is tabulated at 0.25 degree steps (once per finger, factors and lengths) and searched.
   struct Table {
     double m = -1, t = -1;
+    std::array<double, 3> lengths{};
     std::vector<double> chord;
   };
   thread_local std::array<Table, kFingers> tables;
   Table& tab = tables[finger];
-  if (tab.m != m || tab.t != t) {
-    tab = {m, t, {}};
+  if (tab.m != m || tab.t != t || tab.lengths != lengths) {
+    tab = {m, t, lengths, {}};
     for (double b = -30; b <= 110; b += 0.25) {
-      const double c = chord_of(finger, b, m, t);
+      const double c = chord_of(lengths, b, m, t);
       if (!tab.chord.empty() && c < tab.chord.back()) break;
       tab.chord.push_back(c);
     }
@@ -83,6 +89,10 @@ NodeSpec JointAngles::spec() {
              "theta2 from the finger model's chord (false: the chord angle itself, as the thesis)")
       .param(&Params::median_window, "median_window", "median over this many frames (1 = off)", 1,
              99)
+      .param(&Params::phalanx_mm, "phalanx_mm",
+             "the finger model's phalanx lengths (mm), proximal/middle/distal for thumb, index, "
+             "middle, ring, little (thumb's third 0); default: the synthetic hand's",
+             0, 300)
       .example("- id: angles\n  type: lack_joint_angles\n  inputs: { fingers: kalman.fingers }")
       .build();
 }
@@ -124,7 +134,9 @@ HandPoseEstimate estimate_pose(const NumberedFingers& nf, const JointAnglesParam
     if (f == 0) theta1 += p.thumb_offset_deg;
     a.abduction = theta1;
     const double chord = std::atan2(std::abs(d.z), along) / kDeg;
-    a.base = p.chord_inversion ? invert_chord(f, chord, p.middle_factor, p.top_factor) : chord;
+    a.base = p.chord_inversion ? invert_chord(f, chord, p.middle_factor, p.top_factor,
+                                              phalanx_lengths(p.phalanx_mm, f))
+                               : chord;
     a.middle = a.base * p.middle_factor;
     a.top = f == 0 ? 0 : a.middle * p.top_factor;
   }

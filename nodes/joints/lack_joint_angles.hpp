@@ -10,8 +10,8 @@
 //    thesis' passive top joint).
 // The thesis takes the joint -> tip direction itself as theta2, but that chord tilts more than the
 // first phalanx of a curled finger; with `chord_inversion` theta2 is the flexion for which the
-// finger model (phalanx lengths of nodes/synth/hand_model.hpp, middle 0.9 and top top_factor x
-// middle) has that chord direction. Finally a median over the last `median_window` frames
+// finger model (the phalanx lengths `phalanx_mm`, nodes/joints/finger_model.hpp: by default the
+// synthetic hand's; middle 0.9 and top top_factor x middle) has that chord direction. Finally a median over the last `median_window` frames
 // (Sec. 3.5.2, reset when the hand is lost). Serial (the median keeps state).
 //
 // Inputs: fingers (NumberedFingers)
@@ -19,7 +19,7 @@
 //   last estimate, at first the open hand, as the simulation holds its pose), estimate
 //   (HandPoseEstimate, for JSONL; empty without a hand)
 // Parameters: focal_px, cx, cy, thumb_offset_deg, middle_factor, top_factor, chord_inversion,
-//   median_window
+//   median_window, phalanx_mm
 //
 //   - id: angles
 //     type: lack_joint_angles
@@ -30,6 +30,7 @@
 
 #include "core/mat.hpp"
 #include "nodes/hand/lack_types.hpp"
+#include "nodes/joints/finger_model.hpp"
 
 namespace hf::lack {
 
@@ -42,13 +43,14 @@ struct JointAnglesParams {
   double top_factor = 1.0;
   bool chord_inversion = true;
   int median_window = 5;
+  std::vector<double> phalanx_mm = default_finger_model().phalanx_mm;  // 3 per finger
 };
 
 class JointAngles final : public Node {
  public:
   using Params = JointAnglesParams;
   static NodeSpec spec();
-  explicit JointAngles(const Params& p) : p_(p) {}
+  explicit JointAngles(const Params& p) : p_(p) { phalanx_lengths(p_.phalanx_mm, 0); }
   void process(ProcessContext& ctx) override;
   void reset() override {
     history_.clear();
@@ -68,8 +70,11 @@ void median_filter(std::deque<hf::synth::HandAngles>& history, int window,
 
 // Algorithms 8-10 for one frame, before the median (for tests).
 HandPoseEstimate estimate_pose(const NumberedFingers& f, const JointAnglesParams& p);
-// The base flexion whose model finger (middle = m x base, top = t x middle) has its joint -> tip
-// chord at `chord_deg` from the palm plane.
+// The base flexion whose model finger (phalanges `lengths`, middle = m x base, top = t x middle)
+// has its joint -> tip chord at `chord_deg` from the palm plane; without `lengths`, the default
+// finger model's.
+double invert_chord(int finger, double chord_deg, double middle_factor, double top_factor,
+                    const std::array<double, 3>& lengths);
 double invert_chord(int finger, double chord_deg, double middle_factor, double top_factor);
 
 }  // namespace hf::lack

@@ -351,5 +351,49 @@ nodes:
   }
 }
 
+// The joint-angle nodes' finger model lists must have one entry per phalanx (or finger): a list
+// of the wrong length stops the run before any frame, naming the node, the list and the count.
+TEST_F(CliCommands, FingerModelListOfTheWrongLengthNamesTheNodeAndTheList) {
+  Result r = run("run graphs/lack2014_hand_pose.headless.yaml --frames 2 --set "
+                 "'angles.phalanx_mm=[30, 20]' --out " + path("o"),
+                 kSource);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("node 'angles' (lack_depth_angles) cannot open: phalanx_mm: expected 15 "
+                       "values (three per finger: thumb, index, middle, ring, little), got 2"),
+            std::string::npos)
+      << r.out;
+  r = run("run graphs/lack2014_hand_pose.headless.yaml --frames 2 --set "
+          "'angles.rest_splay_deg=[0, 5, 0, -5]' --out " + path("o"),
+          kSource);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("rest_splay_deg: expected 5 values (one per finger"), std::string::npos)
+      << r.out;
+  r = run("run graphs/lack2014_hand_pose.sr305.yaml --frames 1 --set 'angles.phalanx_mm=[30]' "
+          "--out " + path("o"),
+          kSource);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("node 'angles' (lack_joint_angles) cannot open: phalanx_mm: expected 15"),
+            std::string::npos)
+      << r.out;
+  // A value out of range is a validation error (exit 2) like any other parameter's.
+  EXPECT_EQ(run("validate graphs/lack2014_hand_pose.yaml --set "
+                "'angles.phalanx_radius_mm=[1, -2, 3]'",
+                kSource)
+                .code,
+            2);
+  // The defaults are the synthetic hand's: setting them explicitly changes nothing.
+  r = run("run graphs/lack2014_hand_pose.yaml --frames 30 --set camera.sequence=lateral_bend "
+          "--out " + path("default"),
+          kSource);
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("run graphs/lack2014_hand_pose.yaml --frames 30 --set camera.sequence=lateral_bend "
+          "--set 'angles.phalanx_mm=[32, 28, 0, 34, 21, 17, 37, 23, 17, 35, 22, 17, 28, 17, 15]' "
+          "--out " + path("explicit"),
+          kSource);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(read_text(path("default") + "/pose.jsonl"), read_text(path("explicit") + "/pose.jsonl"));
+  EXPECT_FALSE(read_text(path("default") + "/pose.jsonl").empty());
+}
+
 }  // namespace
 }  // namespace hf::e2e
