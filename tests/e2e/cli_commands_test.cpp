@@ -368,8 +368,15 @@ TEST_F(CliCommands, FingerModelListOfTheWrongLengthNamesTheNodeAndTheList) {
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("rest_splay_deg: expected 5 values (one per finger"), std::string::npos)
       << r.out;
-  r = run("run graphs/lack2014_hand_pose.sr305.yaml --frames 1 --set 'angles.phalanx_mm=[30]' "
-          "--out " + path("o"),
+  // lack_joint_angles in the same synthetic chain (fingers only: its one input).
+  std::string text = read_text(fs::path(kSource) / "graphs/lack2014_hand_pose.headless.yaml");
+  const auto at = text.find("    type: lack_depth_angles");
+  ASSERT_NE(at, std::string::npos);
+  text = text.substr(0, at) +
+         "    type: lack_joint_angles\n    inputs: { fingers: kalman.fingers }\n";
+  const std::string joint = write("joint_angles.yaml", text);
+  ASSERT_EQ(run("validate " + joint, kSource).code, 0);
+  r = run("run " + joint + " --frames 1 --set 'angles.phalanx_mm=[30]' --out " + path("o"),
           kSource);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("node 'angles' (lack_joint_angles) cannot open: phalanx_mm: expected 15"),

@@ -7,11 +7,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <iterator>
+#include <map>
 #include <opencv2/videoio.hpp>
 #include <regex>
 #include <set>
 
 #include "core/data.hpp"
+#include "tests/common/test_data.hpp"
 #include "tests/e2e/cli_support.hpp"
 
 namespace hf::e2e {
@@ -39,15 +42,40 @@ std::vector<std::string> data_paths(const std::string& text) {
   return out;
 }
 
-// True when the data folder holds `sub` (for a glob: a file matching it in its folder).
-bool data_present(const std::string& sub) {
+// How many files each data path a graph names must give (the data README's counts): a glob its
+// matches, a folder its files, a file 1, OpenCV's stereo list the 26 images it names. A graph
+// naming a path not listed here fails until its count is added.
+const std::map<std::string, int> kDataCounts = {
+    {"esp32-cam/calibration/*.jpg", 50},
+    {"esp32-cam/screen-frames/*.jpg", 8},
+    {"hands/depth-sr305/20210326-230536", 8},
+    {"hands/egogestar/testvideo_left_1.mp4", 1},
+    {"opencv-samples/stereo_calib.xml", 26},
+};
+
+// The files the data folder holds for `sub`.
+int data_files(const std::string& sub) {
   const fs::path p = fs::absolute(hf::data_dir()) / sub;
-  if (sub.find('*') == std::string::npos) return fs::exists(p);
-  if (!fs::is_directory(p.parent_path())) return false;
-  const std::string ext = p.extension().string();
-  for (const auto& e : fs::directory_iterator(p.parent_path()))
-    if (e.path().extension() == ext) return true;
-  return false;
+  if (sub.find('*') != std::string::npos) {
+    if (!fs::is_directory(p.parent_path())) return 0;
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(p.parent_path()))
+      n += e.path().extension() == p.extension();
+    return n;
+  }
+  if (fs::is_directory(p))
+    return static_cast<int>(std::distance(fs::directory_iterator(p), fs::directory_iterator()));
+  if (!fs::exists(p)) return 0;
+  if (p.extension() == ".xml") {  // an image list: the images it names
+    const std::string text = read_text(p);
+    static const std::regex name(R"(([\w.-]+\.(jpg|png)))");
+    int n = 0;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), name);
+         it != std::sregex_iterator(); ++it)
+      n += fs::exists(p.parent_path() / (*it)[1].str());
+    return n;
+  }
+  return 1;
 }
 
 // Frames each graph runs for: 3, except where the graph's own logic needs more (the mono
@@ -86,11 +114,11 @@ TEST_P(GraphFile, ValidatesAndRunsAFewFrames) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("graph '" + name + "' is valid"), std::string::npos) << r.out;
 
-  for (const auto& sub : data_paths(text))
-    if (!data_present(sub)) {
-      if (hf::in_ci()) FAIL() << file << " reads " << sub << ", missing from " << hf::data_dir();
-      GTEST_SKIP() << file << " reads " << sub << ", not in " << hf::data_dir();
-    }
+  for (const auto& sub : data_paths(text)) {
+    const auto want = kDataCounts.find(sub);
+    ASSERT_NE(want, kDataCounts.end()) << file << " reads " << sub << ": add its count";
+    HF_REQUIRE_COUNT(data_files(sub), want->second, file + " input files of " + sub);
+  }
 
   // Run from a folder of its own, so a relative input path (the dataset graph's
   // out/ng2014_palm_pose) is prepared there rather than in the project.
