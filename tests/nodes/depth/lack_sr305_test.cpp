@@ -76,7 +76,9 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
   HF_REQUIRE_DATA(root, "hands/depth-sr305");
   const auto labels = annotated_labels(root);
   const auto tips_labelled = eval::read_fingertip_labels("tests/data/sr305_fingertip_labels.json");
-  int sequences = 0;
+  // The data README: 19 depth PNGs in two sequences, the open spread palm among them.
+  int sequences = 0, frames = 0;
+  bool open_palm_ran = false;
   for (const auto& e : std::filesystem::directory_iterator(root)) {
     if (!e.is_directory()) continue;
     const std::string name = e.path().filename().string();
@@ -87,6 +89,7 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
     const eval::Collected c = eval::run_collect(opts, {"camera.dir=" + e.path().string()},
                                                 {"camera.depth", "palm.palm", "tips.tips"});
     ASSERT_EQ(c.size(), files.size()) << name;
+    frames += static_cast<int>(c.size());
     int five = 0, on_hand = 0;
     for (size_t i = 0; i < c.size(); ++i) {
       const auto& f = c[i];
@@ -102,7 +105,9 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
               << "): " << c.size() << " frames, palm on the hand in " << on_hand
               << ", five fingertips in " << five << "\n";
     if (name == "20210326-230536") {
-      ASSERT_EQ(labels.at(name), 1) << "the annotation calls it the open spread palm";
+      open_palm_ran = true;
+      ASSERT_EQ(labels.count(name) ? labels.at(name) : -1, 1)
+          << "the annotation (annotations.txt) calls it the open spread palm";
       EXPECT_EQ(c.size(), 8u);
       // The issue's target is 7 of 8 and is not met: against the labels the chain finds all five
       // in 3 frames (2 before issue 24, when the forearm's end counted as a tip in 4 of the 8);
@@ -112,7 +117,9 @@ TEST(LackSr305, OpenPalmFiveFingertipsAndEverySequenceRuns) {
     }
     EXPECT_GE(on_hand, static_cast<int>(c.size()) - 2) << name;
   }
-  EXPECT_GE(sequences, 1);
+  HF_REQUIRE_COUNT(sequences, 2, "SR305 sequences");
+  HF_REQUIRE_COUNT(frames, 19, "SR305 depth frames");
+  EXPECT_TRUE(open_palm_ran) << "the open-palm sequence 20210326-230536 is missing from " << root;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -31,15 +32,24 @@ TEST(EgocentricEval, QuickRunMeetsConservativeThresholds) {
   EXPECT_LE(m.at("screen_corner_error_px.median").value, 5.0);
   EXPECT_LE(m.at("fingertip_error_px.median").value, 8.0);
   EXPECT_GE(m.at("fingertip_detection_rate").value, 0.6);
-  // Real TI1K images (when ../shared/data is there): the adaptive skin mask and the pad centre.
-  if (m.count("fingertip_error_px.ti1k_median")) {
-    EXPECT_LE(m.at("fingertip_error_px.ti1k_median").value, 20.0);
-    EXPECT_GE(m.at("fingertip_error_px.ti1k_within_20px").value, 0.6);
-    // The held-out half does not fall apart against the half the parameters were chosen on.
-    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_heldout"));
-    ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_tuning"));
-    EXPECT_LE(m.at("fingertip_error_px.ti1k_median_heldout").value, 20.0);
-  }
+  // Real TI1K images: the adaptive skin mask and the pad centre. The metrics are there with or
+  // without the data (without it their value is NaN and the note says why); the notes count
+  // the images and clip frames judged, which must be the data README's 120 and 3 x 50.
+  ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median")) << log.str();
+  const std::string note = m.at("fingertip_error_px.ti1k_median").note;
+  int judged = 0, clip_frames = 0;
+  std::sscanf(note.c_str(), "%d labelled images", &judged);
+  HF_REQUIRE_COUNT(judged, 120, "TI1K images judged (" + note + ")");
+  ASSERT_TRUE(m.count("fingertip_error_px.ti1k_clips_median"));
+  const std::string clips_note = m.at("fingertip_error_px.ti1k_clips_median").note;
+  std::sscanf(clips_note.c_str(), "%d labelled clip frames", &clip_frames);
+  HF_REQUIRE_COUNT(clip_frames, 150, "TI1K clip frames judged (" + clips_note + ")");
+  EXPECT_LE(m.at("fingertip_error_px.ti1k_median").value, 20.0);
+  EXPECT_GE(m.at("fingertip_error_px.ti1k_within_20px").value, 0.6);
+  // The held-out part does not fall apart against the part the parameters were chosen on.
+  ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_heldout"));
+  ASSERT_TRUE(m.count("fingertip_error_px.ti1k_median_tuning"));
+  EXPECT_LE(m.at("fingertip_error_px.ti1k_median_heldout").value, 20.0);
 }
 
 TEST(EgocentricEval, RealGraphSitsNextToTheGraph) {
