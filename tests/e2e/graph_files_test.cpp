@@ -9,11 +9,13 @@
 #include <algorithm>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <opencv2/videoio.hpp>
 #include <regex>
 #include <set>
 
 #include "core/data.hpp"
+#include "tests/common/mjpeg_server.hpp"
 #include "tests/common/test_data.hpp"
 #include "tests/e2e/cli_support.hpp"
 
@@ -133,10 +135,20 @@ TEST_P(GraphFile, ValidatesAndRunsAFewFrames) {
       const Result rd = run("render-dataset stereo palm_pose '" + in + "' --frames 4", cwd);
       ASSERT_EQ(rd.code, 0) << rd.out;
     }
+  // A live camera graph (its URL from HANDFLOW_CAMERA_URL) runs on a local MJPEG stream of a
+  // real clip, served as the ESP32 camera serves it.
+  std::unique_ptr<hf::test::MjpegServer> camera;
+  std::string live;
+  if (text.find("HANDFLOW_CAMERA_URL") != std::string::npos) {
+    HF_REQUIRE_DATA(clip, "hands/egogestar/testvideo_left_1.mp4");
+    camera = std::make_unique<hf::test::MjpegServer>(
+        hf::test::MjpegServer::jpegs_of(clip.string(), 30), 30);
+    live = " --set camera.uri=" + camera->url();
+  }
   const int frames = frames_for(file);
   const fs::path out = dir / "out";
   r = sh("cd '" + cwd + "' && " + env + kBin + " run '" + graph.string() + "' --frames " +
-         std::to_string(frames) + " --out '" + out.string() + "'");
+         std::to_string(frames) + " --out '" + out.string() + "'" + live);
   ASSERT_EQ(r.code, 0) << r.out;
   // A graph whose swipe detector asks for a flush frame reports it beside the N frames.
   const std::string said = "graph '" + name + "': ";
