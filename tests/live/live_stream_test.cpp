@@ -3,43 +3,21 @@
 // through the `handflow` binary: the swipe comes out while the stream runs, and when the graph
 // is slower than the stream frames are dropped at the source, not queued.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "tests/common/mjpeg_server.hpp"
 #include "tests/common/test_data.hpp"
+#include "tests/e2e/cli_support.hpp"
 
 namespace {
 
-const std::string kBin = std::string(HANDFLOW_BINARY_DIR) + "/handflow";
+using hf::e2e::kBin;
+using hf::e2e::Result;
+using hf::e2e::sh;
 const std::string kGraph = std::string(HANDFLOW_SOURCE_DIR) + "/graphs/egocentric_swipe.live.yaml";
-
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result sh(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() /
-                 ("handflow-live-" + std::to_string(getpid()) + "-" + name);
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 std::vector<nlohmann::json> jsonl(const std::filesystem::path& p) {
   std::vector<nlohmann::json> out;
@@ -66,7 +44,7 @@ nlohmann::json run_live(const hf::test::MjpegServer& server, const std::filesyst
 TEST(LiveStream, SwipeFromTheCameraStream) {
   HF_REQUIRE_DATA(video, "hands/egogestar/testvideo_left_1.mp4");
   hf::test::MjpegServer server(hf::test::MjpegServer::jpegs_of(video.string()), 30);
-  const auto dir = fresh_dir("swipe");
+  const auto dir = hf::e2e::fresh_test_dir("handflow-live");
   const nlohmann::json report = run_live(server, dir);
   server.wait();
   ASSERT_GT(server.sent(), 80);  // the clip is 93 frames
@@ -92,7 +70,7 @@ TEST(LiveStream, DropsFramesWhenTheGraphIsSlowerThanTheStream) {
   // cannot keep up, so the source must drop, and the ring between capture and graph never holds
   // more than queue_capacity frames.
   hf::test::MjpegServer server(hf::test::MjpegServer::jpegs_of(video.string()), 0);
-  const auto dir = fresh_dir("drops");
+  const auto dir = hf::e2e::fresh_test_dir("handflow-live");
   const nlohmann::json report = run_live(server, dir, "--threads 1");
   server.wait();
   ASSERT_TRUE(report.contains("sources")) << report.dump();
@@ -106,7 +84,7 @@ TEST(LiveStream, DropsFramesWhenTheGraphIsSlowerThanTheStream) {
 
 TEST(LiveStream, UnreachableCameraIsAClearError) {
   // A port nothing listens on: the error names the node and the URL, exit 1, nothing written.
-  const auto dir = fresh_dir("unreachable");
+  const auto dir = hf::e2e::fresh_test_dir("handflow-live");
   const Result r = sh(kBin + " run " + kGraph + " --set camera.uri=http://127.0.0.1:9/stream" +
                       " --out " + (dir / "out").string());
   EXPECT_EQ(r.code, 1) << r.out;
