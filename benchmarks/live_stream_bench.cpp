@@ -104,20 +104,8 @@ int main(int argc, char** argv) {
     hf::GraphConfig g =
         hf::load_graph_file(std::string(HANDFLOW_SOURCE_DIR) + "/graphs/egocentric_swipe.live.yaml");
     hf::apply_set(g, "camera.uri=" + server.url());
-    g.allow_outside_out = true;  // the events file in the temp folder
-    hf::apply_set(g, "events.path=" +
-                         (std::filesystem::temp_directory_path() / "live_bench_swipes.jsonl").string());
-    hf::NodeConfig c;
-    c.id = "clock";
-    c.type = "bench_event_clock";
-    c.location = c.type_location = "live_stream_bench";
-    hf::InputConfig in;
-    in.port = "event";
-    in.location = "live_stream_bench";
-    in.from_node = "swipe";
-    in.from_port = "event";
-    c.inputs.push_back(in);
-    g.nodes.push_back(c);
+    g.nodes.push_back(
+        hf::added_node("clock", "bench_event_clock", "event", "swipe.event", "live_stream_bench"));
     hf::RunOptions ro;
     ro.threads = threads;
     ro.out_dir = std::filesystem::temp_directory_path();

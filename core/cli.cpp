@@ -117,19 +117,12 @@ void add_displays(GraphConfig& g) {
     if (!s || s->stage != "render") continue;
     for (const auto& o : s->outputs) {
       if (o.type != "Mat") continue;
-      NodeConfig c;
-      c.id = "show_" + n.id + "_" + o.name;
-      c.type = "display";
-      c.location = c.type_location = "--show";
+      NodeConfig c =
+          added_node("show_" + n.id + "_" + o.name, "display", "image", n.id + "." + o.name,
+                     "--show");
       c.params.push_back({"title", {n.id + "." + o.name, "--show"}});
-      InputConfig in;
-      in.port = "image";
-      in.from_node = n.id;
-      in.from_port = o.name;
-      in.overflow = "drop_oldest";
-      in.capacity = 1;
-      in.location = "--show";
-      c.inputs.push_back(in);
+      c.inputs[0].overflow = "drop_oldest";
+      c.inputs[0].capacity = 1;
       extra.push_back(std::move(c));
     }
   }

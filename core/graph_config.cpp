@@ -13,9 +13,17 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 namespace hf {
 namespace {
+
+// Non-empty, and only letters, digits and the characters of `also`.
+bool made_of(const std::string& s, std::string_view also) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [&](unsigned char ch) {
+           return std::isalnum(ch) || also.find(static_cast<char>(ch)) != std::string_view::npos;
+         });
+}
 
 std::string loc(const std::string& file, const YAML::Mark& m) {
   if (m.line < 0) return file;
@@ -132,19 +140,12 @@ NodeConfig parse_node(const YAML::Node& n, const std::string& file) {
   c.id = scalar(n["id"], file, "'id'");
   c.location = loc(file, n["id"].Mark());
   // Ids are read back in "id.port" and "--set id.param=v": letters, digits, '_' and '-'.
-  const bool plain_id = !c.id.empty() && !std::isdigit(static_cast<unsigned char>(c.id[0])) &&
-                        std::all_of(c.id.begin(), c.id.end(), [](unsigned char ch) {
-                          return std::isalnum(ch) || ch == '_' || ch == '-';
-                        });
-  if (!plain_id)
+  if (!made_of(c.id, "_-") || std::isdigit(static_cast<unsigned char>(c.id[0])))
     throw ConfigError(c.location, "node id '" + c.id +
                                       "' must be letters, digits, '_' and '-', not starting "
                                       "with a digit (ids are read back in 'id.port')");
   c.type = scalar(n["type"], file, "'type'");
   c.type_location = loc(file, n["type"].Mark());
-  if (c.id.empty() || c.id.find_first_of(".@ ") != std::string::npos)
-    throw ConfigError(c.location,
-                      "node id '" + c.id + "' must be non-empty, without '.', '@' or spaces");
   if (const YAML::Node p = n["params"]) {
     if (!p.IsMap()) throw ConfigError(loc(file, p.Mark()), "'params' must be a map of name: value");
     for (auto it = p.begin(); it != p.end(); ++it) {
@@ -215,10 +216,7 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
   if (!root["graph"]) throw ConfigError(file + ":1:1", "missing 'graph: <name>'");
   g.name = scalar(root["graph"], file, "'graph'");
   // The name is a folder name too (the default output folder out/<graph>/).
-  const bool plain = !g.name.empty() && std::isalnum(static_cast<unsigned char>(g.name[0])) &&
-                     std::all_of(g.name.begin(), g.name.end(), [](unsigned char ch) {
-                       return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '.';
-                     });
+  const bool plain = made_of(g.name, "_-.") && std::isalnum(static_cast<unsigned char>(g.name[0]));
   if (!plain)
     throw ConfigError(loc(file, root["graph"].Mark()),
                       "graph name '" + g.name +
@@ -429,6 +427,23 @@ std::vector<ParamValue> check_params(const NodeSpec& s, const NodeConfig& c) {
     }
   }
   return values;
+}
+
+NodeConfig added_node(const std::string& id, const std::string& type, const std::string& port,
+                      const std::string& from, const std::string& tool) {
+  const auto dot = from.rfind('.');
+  if (dot == std::string::npos) throw ConfigError(tool + ": port '" + from + "' must be node.port");
+  NodeConfig c;
+  c.id = id;
+  c.type = type;
+  c.location = c.type_location = tool;
+  InputConfig in;
+  in.port = port;
+  in.location = tool + ": " + from;
+  in.from_node = from.substr(0, dot);
+  in.from_port = from.substr(dot + 1);
+  c.inputs.push_back(in);
+  return c;
 }
 
 NodeConfig parse_node_snippet(const std::string& text, const std::string& file) {

@@ -96,6 +96,11 @@ struct ValidGraph {
 // Checks one node's parameters against its spec: defaults filled in, spec order.
 std::vector<ParamValue> check_params(const NodeSpec& spec, const NodeConfig& node);
 // One node entry ("type: x\nparams: {...}"; id optional) as a NodeRunner reads it.
+// A node a tool adds to a graph (an evaluation's collector, --show's windows): `type` with its
+// input `port` reading `from` ("node.port"); `tool` stands where a file location would be.
+NodeConfig added_node(const std::string& id, const std::string& type, const std::string& port,
+                      const std::string& from, const std::string& tool);
+
 NodeConfig parse_node_snippet(const std::string& yaml, const std::string& where);
 
 // Checks `g` against `reg`; throws ConfigError naming the first problem and its location.

@@ -151,20 +151,35 @@ std::map<std::string, cv::Point2d> read_ti1k_labels(const std::filesystem::path&
 struct TipErrors {
   std::vector<double> err;
   int judged = 0, found = 0;
+  void add(double e, bool hit) {
+    err.push_back(e);
+    ++judged;
+    found += hit;
+  }
+  void add(const TipErrors& o) {
+    err.insert(err.end(), o.err.begin(), o.err.end());
+    judged += o.judged, found += o.found;
+  }
 };
-void add_tip_errors(const Collected& c, const std::map<std::string, cv::Point2d>& labels,
-                    const std::function<std::string(size_t)>& key, TipErrors& out) {
+// Calls each(i, error, found) for every frame i of `c` whose label `key(i)` names; a missed tip
+// counts as wrong by the image diagonal, so misses cannot improve a median.
+void tip_errors(const Collected& c, const std::map<std::string, cv::Point2d>& labels,
+                const std::function<std::string(size_t)>& key,
+                const std::function<void(size_t, double, bool)>& each) {
   for (size_t i = 0; i < c.size(); ++i) {
     auto it = labels.find(key(i));
     const auto* img = get<cv::Mat>(c[i], "camera.image");
     if (it == labels.end() || !img) continue;
-    ++out.judged;
     const cv::Point2d truth(it->second.x * img->cols, it->second.y * img->rows);
     const auto* tip = get<Fingertip>(c[i], "tip_raw.tip");
-    out.found += tip != nullptr;
-    out.err.push_back(tip ? cv::norm(cv::Point2d(tip->point) - truth)
-                          : std::hypot(img->cols, img->rows));
+    each(i, tip ? cv::norm(cv::Point2d(tip->point) - truth) : std::hypot(img->cols, img->rows),
+         tip != nullptr);
   }
+}
+
+// The MediaPipe graphs carry issue 22's stricter targets.
+bool learned_graph(const EvalOptions& r) {
+  return r.graph.graph.find("mediapipe") != std::string::npos;
 }
 
 void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
@@ -193,12 +208,11 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
   auto name_of = [&](size_t i) {
     return i < files.size() ? std::filesystem::path(files[i]).filename().string() : "";
   };
-  add_tip_errors(c, labels, name_of, images);
-  for (int k = 0; k < 2; ++k)
-    add_tip_errors(
-        c, labels,
-        [&](size_t i) { return ti1k_tuning(name_of(i)) == (k == 0) ? name_of(i) : ""; }, part[k]);
-  const bool learned = r.graph.graph.find("mediapipe") != std::string::npos;
+  tip_errors(c, labels, name_of, [&](size_t i, double e, bool hit) {
+    images.add(e, hit);
+    part[ti1k_tuning(name_of(i)) ? 0 : 1].add(e, hit);
+  });
+  const bool learned = learned_graph(r);
   auto note = [](const TipErrors& t, const std::string& what) {
     return std::to_string(t.judged) + " " + what + ", " + std::to_string(t.found) +
            " with a tip; misses = diagonal";
@@ -211,25 +225,24 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
       if (e.path().extension() == ".mp4") clip_files.push_back(e.path());
   std::sort(clip_files.begin(), clip_files.end());
   for (const auto& clip : clip_files) {
-    auto clip_labels = read_ti1k_labels(std::filesystem::path(clip).replace_extension(".txt"));
+    const auto clip_labels =
+        read_ti1k_labels(std::filesystem::path(clip).replace_extension(".txt"));
     const Collected cc =
         run_collect(r, {"camera.uri=" + clip.string()}, {"camera.image", "tip_raw.tip"});
-    auto frame_key = [](size_t i) { return "Frame_" + std::to_string(i + 1); };
     TipErrors one;
-    add_tip_errors(cc, clip_labels, frame_key, one);
+    tip_errors(
+        cc, clip_labels, [](size_t i) { return "Frame_" + std::to_string(i + 1); },
+        [&](size_t, double e, bool hit) { one.add(e, hit); });
+    const bool tuning = ti1k_tuning(clip.filename().string());
+    const std::string what =
+        std::string("labelled frames (") + (tuning ? "tuning" : "held out") + ")";
     if (log)
-      *log << "egocentric: TI1K clip " << clip.filename().string()
-           << (ti1k_tuning(clip.filename().string()) ? " (tuning)" : " (held out)") << ": "
-           << one.judged << " labelled frames, " << one.found << " with a tip, median "
-           << upper_median(one.err) << " px\n";
-    m["fingertip_error_px.ti1k_clip." + clip.stem().string()] = {
-        upper_median(one.err), "",
-        note(one, std::string("labelled frames (") +
-                      (ti1k_tuning(clip.filename().string()) ? "tuning" : "held out") + ")")};
-    for (TipErrors* t : {&clips, &part[ti1k_tuning(clip.filename().string()) ? 0 : 1]}) {
-      t->err.insert(t->err.end(), one.err.begin(), one.err.end());
-      t->judged += one.judged, t->found += one.found;
-    }
+      *log << "egocentric: TI1K clip " << clip.filename().string() << ": " << note(one, what)
+           << ", median " << upper_median(one.err) << " px\n";
+    m["fingertip_error_px.ti1k_clip." + clip.stem().string()] = {upper_median(one.err), "",
+                                                                 note(one, what)};
+    clips.add(one);
+    part[tuning ? 0 : 1].add(one);
   }
   const auto& err = images.err;
   const double within =
@@ -307,7 +320,7 @@ void evaluate_egogestar(const EvalOptions& opts, Metrics& m, std::ostream* log) 
   const char* what[3] = {"", " (tuning split)", " (held out)"};
   // Issue 22's targets hold on data nobody tuned on: the held-out part carries them too, the
   // MediaPipe graphs' stricter ones.
-  const bool learned = r.graph.graph.find("mediapipe") != std::string::npos;
+  const bool learned = learned_graph(r);
   const std::string acc_target = learned ? ">= 0.95" : ">= 0.9";
   const std::string alarm_target = learned ? "<= 0.1" : "<= 0.15";
   for (int k = 0; k < 3; ++k) {

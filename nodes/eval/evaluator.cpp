@@ -143,19 +143,9 @@ Collected run_collect(const EvalOptions& opts, const std::vector<std::string>& s
   for (const auto& s : sets) apply_set(g, s);
   const std::string prefix = "run" + std::to_string(run_id++) + ":";
   for (const auto& port : ports) {
-    NodeConfig c;
-    c.id = "eval_collect_" + std::to_string(&port - ports.data());
-    c.type = "eval_collect";
-    c.location = c.type_location = "eval";
+    NodeConfig c = added_node("eval_collect_" + std::to_string(&port - ports.data()),
+                              "eval_collect", "in", port, "eval");
     c.params.push_back({"key", {prefix + port, "eval"}});
-    InputConfig in;
-    in.port = "in";
-    in.location = "eval: " + port;
-    const auto dot = port.rfind('.');
-    if (dot == std::string::npos) throw ConfigError("eval: port '" + port + "' must be node.port");
-    in.from_node = port.substr(0, dot);
-    in.from_port = port.substr(dot + 1);
-    c.inputs.push_back(in);
     g.nodes.push_back(std::move(c));
   }
   const ValidGraph vg = validate(g, Registry::global());

@@ -38,8 +38,9 @@ void JsonlWriter::process(ProcessContext& ctx) {
     const int fd = file_.create();
     out_ = ::fdopen(fd, "w");
     if (!out_) {
+      const int err = errno;  // before close() can change it
       ::close(fd);
-      throw RuntimeError(file_.failure(std::strerror(errno)));
+      throw RuntimeError(file_.failure(std::strerror(err)));
     }
   }
   const std::string line = p.to_json().dump() + '\n';
@@ -51,14 +52,13 @@ void JsonlWriter::process(ProcessContext& ctx) {
 
 void JsonlWriter::close() {
   if (!out_) return;
-  // fclose flushes: a full disk shows here for the last buffered lines.
-  const bool flushed = std::fflush(out_) == 0 && ::fsync(::fileno(out_)) == 0;
-  const int err = errno;
-  const bool closed = std::fclose(out_) == 0;
+  // Flushed and synced before the rename: a full disk shows here for the last buffered lines.
+  int err = 0;
+  if (std::fflush(out_) != 0 || ::fsync(::fileno(out_)) != 0) err = errno;
+  if (std::fclose(out_) != 0 && err == 0) err = errno;
   out_ = nullptr;
-  if (failed_ || !flushed || !closed)
-    throw RuntimeError(file_.failure(failed_ ? "a line could not be written"
-                                             : std::strerror(flushed ? errno : err)));
+  if (failed_) throw RuntimeError(file_.failure("a line could not be written"));
+  if (err != 0) throw RuntimeError(file_.failure(std::strerror(err)));
   file_.commit();
 }
 

@@ -7,9 +7,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
+#include "tests/e2e/cli_support.hpp"
 #include "tests/hostile/hostile_support.hpp"
 
 namespace {
@@ -17,6 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 using hf::test::contains;
 using hf::test::Hostile;
+using hf::e2e::read_text;
 using hf::test::Result;
 
 // Synthetic first-person frames; their truth as JSON lines. The `path` value is at line 9, col 21.
@@ -36,13 +37,6 @@ std::string truth_graph(const std::string& path, int frames = 6,
          path + "\" }\n" + second_writer;
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST_F(Hostile, ALinkPlantedAtThePartialFileIsNotFollowed) {
   // Before: log.partial.jsonl was opened through the link and the victim overwritten.
   write("victim.txt", "keep me\n");
@@ -51,15 +45,15 @@ TEST_F(Hostile, ALinkPlantedAtThePartialFileIsNotFollowed) {
   fs::create_symlink(dir_ / "victim.txt", dir_ / "out" / "log.partial.jsonl");
   const Result r = run("run g.yaml --out out");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(read(dir_ / "victim.txt"), "keep me\n");
+  EXPECT_EQ(read_text(dir_ / "victim.txt"), "keep me\n");
   EXPECT_FALSE(fs::is_symlink(dir_ / "out" / "log.jsonl"));
   EXPECT_FALSE(fs::exists(dir_ / "out" / "log.partial.jsonl"));
-  EXPECT_NE(read(dir_ / "out" / "log.jsonl").find("\"frame\":5"), std::string::npos);
+  EXPECT_NE(read_text(dir_ / "out" / "log.jsonl").find("\"frame\":5"), std::string::npos);
   // A link at the final name is replaced by the finished file, not written through.
   fs::remove(dir_ / "out" / "log.jsonl");
   fs::create_symlink(dir_ / "victim.txt", dir_ / "out" / "log.jsonl");
   ASSERT_EQ(run("run g.yaml --out out").code, 0);
-  EXPECT_EQ(read(dir_ / "victim.txt"), "keep me\n");
+  EXPECT_EQ(read_text(dir_ / "victim.txt"), "keep me\n");
   EXPECT_FALSE(fs::is_symlink(dir_ / "out" / "log.jsonl"));
 }
 
