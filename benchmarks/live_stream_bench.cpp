@@ -70,9 +70,12 @@ int main(int argc, char** argv) {
   double fps = 30;
   std::string only;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--fps")) fps = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--only")) only = argv[i + 1];
+    if (!std::strcmp(argv[i], "--threads"))
+      threads = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--fps"))
+      fps = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--only"))
+      only = argv[i + 1];
     else {
       std::fprintf(stderr, "usage: live_stream_bench [--threads N] [--fps F] [--only NAME]\n");
       return 2;
@@ -93,16 +96,16 @@ int main(int argc, char** argv) {
         videos.push_back(f.path());
   }
   std::sort(videos.begin(), videos.end());
-  std::printf("live_stream_bench: %zu swipe videos served at %.0f fps, threads %d\n",
-              videos.size(), fps, threads);
+  std::printf("live_stream_bench: %zu swipe videos served at %.0f fps, threads %d\n", videos.size(),
+              fps, threads);
 
   std::vector<double> event_ms, wait_ms, frame_p50_ms, frame_p99_ms;
   uint64_t admitted = 0, dropped = 0;
   int right = 0;
   for (const auto& v : videos) {
     hf::test::MjpegServer server(hf::test::MjpegServer::jpegs_of(v), fps);
-    hf::GraphConfig g =
-        hf::load_graph_file(std::string(HANDFLOW_SOURCE_DIR) + "/graphs/egocentric_swipe.live.yaml");
+    hf::GraphConfig g = hf::load_graph_file(std::string(HANDFLOW_SOURCE_DIR) +
+                                            "/graphs/egocentric_swipe.live.yaml");
     hf::apply_set(g, "camera.uri=" + server.url());
     g.nodes.push_back(
         hf::added_node("clock", "bench_event_clock", "event", "swipe.event", "live_stream_bench"));

@@ -117,9 +117,8 @@ void add_displays(GraphConfig& g) {
     if (!s || s->stage != "render") continue;
     for (const auto& o : s->outputs) {
       if (o.type != "Mat") continue;
-      NodeConfig c =
-          added_node("show_" + n.id + "_" + o.name, "display", "image", n.id + "." + o.name,
-                     "--show");
+      NodeConfig c = added_node("show_" + n.id + "_" + o.name, "display", "image",
+                                n.id + "." + o.name, "--show");
       c.params.push_back({"title", {n.id + "." + o.name, "--show"}});
       c.inputs[0].overflow = "drop_oldest";
       c.inputs[0].capacity = 1;
@@ -315,8 +314,7 @@ GraphArgs parse_graph_args(const std::vector<std::string>& args,
     else if (flag == "--out") {
       if (value.empty()) throw ConfigError("--out needs a folder (got an empty value)");
       a.out = value;
-    }
-    else if (flag == "--profile")
+    } else if (flag == "--profile")
       a.profile = value;
     else if (flag == "--json")
       a.json = value;

@@ -21,8 +21,8 @@ namespace {
 // Non-empty, and only letters, digits and the characters of `also`.
 bool made_of(const std::string& s, std::string_view also) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [&](unsigned char ch) {
-           return std::isalnum(ch) || also.find(static_cast<char>(ch)) != std::string_view::npos;
-         });
+    return std::isalnum(ch) || also.find(static_cast<char>(ch)) != std::string_view::npos;
+  });
 }
 
 std::string loc(const std::string& file, const YAML::Mark& m) {
@@ -480,8 +480,8 @@ void check_output_paths(const GraphConfig& g, const NodeConfig& c, const NodeSpe
     const auto [it, fresh] = outputs.emplace(p.string(), where);
     if (!fresh)
       throw ConfigError(where, "output '" + s.params[i].name + "' of node '" + c.id + "' is '" +
-                                   *text + "', which another writer already writes (" +
-                                   it->second + "): each output needs its own path");
+                                   *text + "', which another writer already writes (" + it->second +
+                                   "): each output needs its own path");
   }
 }
 
@@ -701,16 +701,15 @@ std::string to_dot(const ValidGraph& g) {
   o << "digraph " << q(g.name)
     << " {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
   for (const auto& n : g.nodes)
-    o << "  " << q(n.id) << " [label=\"" << dot_escape(n.id) << "\\n("
-      << dot_escape(n.spec->name) << ")\""
-      << (n.spec->is_source() ? ", style=filled, fillcolor=\"#e0f0ff\"" : "") << "];\n";
+    o << "  " << q(n.id) << " [label=\"" << dot_escape(n.id) << "\\n(" << dot_escape(n.spec->name)
+      << ")\"" << (n.spec->is_source() ? ", style=filled, fillcolor=\"#e0f0ff\"" : "") << "];\n";
   for (const auto& n : g.nodes)
     for (size_t p = 0; p < n.inputs.size(); ++p) {
       const ValidInput& in = n.inputs[p];
       if (in.from_node < 0) continue;
       const ValidNode& f = g.nodes[in.from_node];
-      o << "  " << q(f.id) << " -> " << q(n.id) << " [label="
-        << q(f.spec->outputs[in.from_output].name + " -> " + n.spec->inputs[p].name)
+      o << "  " << q(f.id) << " -> " << q(n.id)
+        << " [label=" << q(f.spec->outputs[in.from_output].name + " -> " + n.spec->inputs[p].name)
         << (in.prev ? ", style=dashed, constraint=false" : "") << "];\n";
     }
   o << "}\n";

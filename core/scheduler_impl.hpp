@@ -30,7 +30,6 @@
 #include <set>
 #include <thread>
 
-
 namespace hf {
 namespace flow = tbb::flow;
 
@@ -95,7 +94,6 @@ class FrameRef {
  private:
   FrameState* s_ = nullptr;
 };
-
 
 using Msg = FrameRef;
 

@@ -37,8 +37,7 @@ bool ti1k_tuning(const std::string& name) {
   const std::string stem = std::filesystem::path(name).stem().string();
   if (stem.rfind("TI1K_IMAGE_", 0) == 0) {
     const std::string digits = stem.substr(11);
-    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
-      return false;
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) return false;
     return std::stoi(digits) <= 60;
   }
   return stem.rfind("translation_", 0) == 0;
@@ -245,11 +244,11 @@ void evaluate_ti1k(const EvalOptions& opts, Metrics& m, std::ostream* log) {
     part[tuning ? 0 : 1].add(one);
   }
   const auto& err = images.err;
-  const double within =
-      err.empty() ? 0.0
-                  : static_cast<double>(std::count_if(err.begin(), err.end(),
-                                                      [](double e) { return e <= 20; })) /
-                        err.size();
+  const double within = err.empty()
+                            ? 0.0
+                            : static_cast<double>(std::count_if(err.begin(), err.end(),
+                                                                [](double e) { return e <= 20; })) /
+                                  err.size();
   m["fingertip_error_px.ti1k_median"] = {upper_median(err), learned ? "<= 6" : "<= 12",
                                          note(images, "labelled images")};
   m["fingertip_error_px.ti1k_within_20px"] = {within, "", "fraction of the images"};

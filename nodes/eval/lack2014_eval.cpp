@@ -40,8 +40,8 @@
 namespace hf::eval {
 namespace {
 
-using lack2014::frames_of;
 using lack2014::Frame;
+using lack2014::frames_of;
 using lack2014::judge_occlusion;
 using lack2014::OcclusionStats;
 

@@ -62,10 +62,10 @@ void VideoWriter::close() {
   cv::VideoCapture check(file_.staging().string());
   const double frames = check.isOpened() ? check.get(cv::CAP_PROP_FRAME_COUNT) : -1;
   if (static_cast<int64_t>(frames) != written_)
-    throw RuntimeError(file_.failure(std::to_string(written_) + " frames written, " +
-                                     (frames < 0 ? std::string("the file does not open")
-                                                 : std::to_string(static_cast<int64_t>(frames)) +
-                                                       " in the file: disk full?")));
+    throw RuntimeError(file_.failure(
+        std::to_string(written_) + " frames written, " +
+        (frames < 0 ? std::string("the file does not open")
+                    : std::to_string(static_cast<int64_t>(frames)) + " in the file: disk full?")));
   file_.commit();
 }
 

@@ -31,5 +31,4 @@ inline cv::Vec3d plane_direction(cv::Point2f px, cv::Point2f dir, const Plane3& 
   return n > 1e-9 ? d / n : cv::Vec3d(0, 0, 0);
 }
 
-
 }  // namespace hf::lack

@@ -288,8 +288,8 @@ void dense_search(const hf::synth::HandDimensions& dims, int f, const DepthAngle
 // each grid's best cell refined by compass search on all points, within the dense search's
 // bounds.
 template <class Total>
-void fast_search(const hf::synth::HandDimensions& dims, int f, const DepthAnglesParams& p,
-                 double R, const Total& total, double& bb, double& bm, double& bt, double& bo) {
+void fast_search(const hf::synth::HandDimensions& dims, int f, const DepthAnglesParams& p, double R,
+                 const Total& total, double& bb, double& bm, double& bt, double& bo) {
   const double mf = p.middle_factor, tf = p.top_factor;
   constexpr double kMinScale = 1.0 / 16;  // the compass steps end at 1/16 of their start
   const double so = std::max(R / 4, 1.0);
@@ -463,7 +463,8 @@ std::optional<hf::synth::FingerAngles> fit_finger_flexion(int f, const std::vect
     dense_search(dims, f, p, R, total, bb, bm, bt, bo);
   else
     fast_search(dims, f, p, R, total, bb, bm, bt, bo);
-  const double rms = std::sqrt(cost(s, chain2(dims, f, bb, bm, bt), bo) / static_cast<double>(s.size()));
+  const double rms =
+      std::sqrt(cost(s, chain2(dims, f, bb, bm, bt), bo) / static_cast<double>(s.size()));
   // A poor fit, or one at the middle joint's limit (a curled finger's knuckles fitted by a finger
   // folded back on itself), is no measurement: the caller falls back to Algorithms 8-10.
   if (rms > p.max_rms_mm || bm >= kMaxMiddle - 1) return std::nullopt;

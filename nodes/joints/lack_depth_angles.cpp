@@ -238,4 +238,3 @@ void DepthAngles::process(ProcessContext& ctx) {
 HF_REGISTER_NODE(DepthAngles)
 
 }  // namespace hf::lack
-

@@ -11,8 +11,9 @@
 // The thesis takes the joint -> tip direction itself as theta2, but that chord tilts more than the
 // first phalanx of a curled finger; with `chord_inversion` theta2 is the flexion for which the
 // finger model (the phalanx lengths `phalanx_mm`, nodes/joints/finger_model.hpp: by default the
-// synthetic hand's; middle 0.9 and top top_factor x middle) has that chord direction. Finally a median over the last `median_window` frames
-// (Sec. 3.5.2, reset when the hand is lost). Serial (the median keeps state).
+// synthetic hand's; middle 0.9 and top top_factor x middle) has that chord direction. Finally a
+// median over the last `median_window` frames (Sec. 3.5.2, reset when the hand is lost). Serial
+// (the median keeps state).
 //
 // Inputs: fingers (NumberedFingers)
 // Outputs: angles (HandAngles, for hand_model_render; every frame: while there is no hand the

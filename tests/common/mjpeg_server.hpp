@@ -95,19 +95,20 @@ class MjpegServer {
     if (c < 0) return;
     char req[4096];
     (void)::recv(c, req, sizeof req, 0);  // the GET line and headers; any path is the stream
-    const std::string head = std::string("HTTP/1.1 200 OK\r\nContent-Type: multipart/x-mixed-replace;"
-                                         "boundary=") +
+    const std::string head = std::string(
+                                 "HTTP/1.1 200 OK\r\nContent-Type: multipart/x-mixed-replace;"
+                                 "boundary=") +
                              kBoundary + "\r\nAccess-Control-Allow-Origin: *\r\n\r\n";
     bool ok = send_all(c, head.data(), head.size());
     const auto t0 = std::chrono::steady_clock::now();
     for (size_t i = 0; ok && i < jpegs_.size() && !stop_; ++i) {
       std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::nanoseconds>(
                                              period_ * static_cast<double>(i)));
-      const std::string part = std::string("\r\n--") + kBoundary +
-                               "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                               std::to_string(jpegs_[i].size()) + "\r\n\r\n";
-      ok = send_all(c, part.data(), part.size()) &&
-           send_all(c, jpegs_[i].data(), jpegs_[i].size());
+      const std::string part =
+          std::string("\r\n--") + kBoundary +
+          "\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(jpegs_[i].size()) +
+          "\r\n\r\n";
+      ok = send_all(c, part.data(), part.size()) && send_all(c, jpegs_[i].data(), jpegs_[i].size());
       if (ok) ++sent_;
     }
     ::shutdown(c, SHUT_RDWR);

@@ -19,14 +19,14 @@
 // The test read `got` items (images, labels, sequences...) where the data README lists
 // `expected`: fewer is a failure in CI and wherever some were read (a partial folder); none read
 // outside CI skips, as a missing folder does.
-#define HF_REQUIRE_COUNT(got, expected, what)                                                  \
-  do {                                                                                         \
-    const auto hf_got_ = static_cast<long long>(got);                                          \
-    const auto hf_expected_ = static_cast<long long>(expected);                                \
-    if (hf_got_ < hf_expected_) {                                                              \
-      if (::hf::in_ci() || hf_got_ > 0)                                                        \
-        FAIL() << "read " << hf_got_ << " " << (what) << ", the data folder ("                 \
-               << ::hf::data_dir() << ") must give " << hf_expected_;                         \
-      GTEST_SKIP() << "no " << (what) << " in " << ::hf::data_dir() << " (set HANDFLOW_DATA)"; \
-    }                                                                                          \
+#define HF_REQUIRE_COUNT(got, expected, what)                                                      \
+  do {                                                                                             \
+    const auto hf_got_ = static_cast<long long>(got);                                              \
+    const auto hf_expected_ = static_cast<long long>(expected);                                    \
+    if (hf_got_ < hf_expected_) {                                                                  \
+      if (::hf::in_ci() || hf_got_ > 0)                                                            \
+        FAIL() << "read " << hf_got_ << " " << (what) << ", the data folder (" << ::hf::data_dir() \
+               << ") must give " << hf_expected_;                                                  \
+      GTEST_SKIP() << "no " << (what) << " in " << ::hf::data_dir() << " (set HANDFLOW_DATA)";     \
+    }                                                                                              \
   } while (0)

@@ -174,8 +174,7 @@ void probe(std::atomic<int>& active, std::atomic<int>& peak) {
 void rendezvous_probe(std::atomic<int>& active, std::atomic<int>& peak) {
   raise_peak(++active, peak);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (peak.load() < 2 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::yield();
+  while (peak.load() < 2 && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
   --active;
 }
 template <class N>

@@ -82,8 +82,8 @@ bool meets_target(double v, const std::string& target) {
 // A short synthetic run (--quick: 150 stereo frames, 30 each of no_hand and distractors): every
 // metric is in the table and in the JSON with the same value, and ok/MISSED follows the target.
 TEST_F(CliCommands, EvalQuickPrintsTableAndJsonThatAgree) {
-  const Result r = run("eval graphs/ng2014_stereo_ar.yaml --quick --json " + path("m.json"),
-                       kSource);
+  const Result r =
+      run("eval graphs/ng2014_stereo_ar.yaml --quick --json " + path("m.json"), kSource);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto rows = eval_table(r.out);
   const auto j = nlohmann::json::parse(read_text(path("m.json")));
@@ -111,9 +111,11 @@ TEST_F(CliCommands, EvalQuickPrintsTableAndJsonThatAgree) {
 // A skin box that holds no skin (Cr 172-173, no adaptation): no pose on any frame, so the pose
 // metrics are MISSED and have no value (null in the JSON); the evaluation itself succeeds.
 TEST_F(CliCommands, EvalMarksMissedTargetsAndWritesNullForNoValue) {
-  const Result r = run("eval graphs/ng2014_stereo_ar.yaml --quick --set skin_left.cr_min=172 "
-                       "--set skin_left.adapt=false --json " + path("m.json"),
-                       kSource);
+  const Result r =
+      run("eval graphs/ng2014_stereo_ar.yaml --quick --set skin_left.cr_min=172 "
+          "--set skin_left.adapt=false --json " +
+              path("m.json"),
+          kSource);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto rows = eval_table(r.out);
   ASSERT_TRUE(rows.count("cube_reprojection_error_px.median")) << r.out;
@@ -354,16 +356,20 @@ nodes:
 // The joint-angle nodes' finger model lists must have one entry per phalanx (or finger): a list
 // of the wrong length stops the run before any frame, naming the node, the list and the count.
 TEST_F(CliCommands, FingerModelListOfTheWrongLengthNamesTheNodeAndTheList) {
-  Result r = run("run graphs/lack2014_hand_pose.headless.yaml --frames 2 --set "
-                 "'angles.phalanx_mm=[30, 20]' --out " + path("o"),
-                 kSource);
+  Result r =
+      run("run graphs/lack2014_hand_pose.headless.yaml --frames 2 --set "
+          "'angles.phalanx_mm=[30, 20]' --out " +
+              path("o"),
+          kSource);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("node 'angles' (lack_depth_angles) cannot open: phalanx_mm: expected 15 "
                        "values (three per finger: thumb, index, middle, ring, little), got 2"),
             std::string::npos)
       << r.out;
-  r = run("run graphs/lack2014_hand_pose.headless.yaml --frames 2 --set "
-          "'angles.rest_splay_deg=[0, 5, 0, -5]' --out " + path("o"),
+  r =
+      run("run graphs/lack2014_hand_pose.headless.yaml --frames 2 --set "
+          "'angles.rest_splay_deg=[0, 5, 0, -5]' --out " +
+              path("o"),
           kSource);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("rest_splay_deg: expected 5 values (one per finger"), std::string::npos)
@@ -372,8 +378,8 @@ TEST_F(CliCommands, FingerModelListOfTheWrongLengthNamesTheNodeAndTheList) {
   std::string text = read_text(fs::path(kSource) / "graphs/lack2014_hand_pose.headless.yaml");
   const auto at = text.find("    type: lack_depth_angles");
   ASSERT_NE(at, std::string::npos);
-  text = text.substr(0, at) +
-         "    type: lack_joint_angles\n    inputs: { fingers: kalman.fingers }\n";
+  text =
+      text.substr(0, at) + "    type: lack_joint_angles\n    inputs: { fingers: kalman.fingers }\n";
   const std::string joint = write("joint_angles.yaml", text);
   ASSERT_EQ(run("validate " + joint, kSource).code, 0);
   r = run("run " + joint + " --frames 1 --set 'angles.phalanx_mm=[30]' --out " + path("o"),
@@ -389,16 +395,21 @@ TEST_F(CliCommands, FingerModelListOfTheWrongLengthNamesTheNodeAndTheList) {
                 .code,
             2);
   // The defaults are the synthetic hand's: setting them explicitly changes nothing.
-  r = run("run graphs/lack2014_hand_pose.yaml --frames 30 --set camera.sequence=lateral_bend "
-          "--out " + path("default"),
+  r =
+      run("run graphs/lack2014_hand_pose.yaml --frames 30 --set camera.sequence=lateral_bend "
+          "--out " +
+              path("default"),
           kSource);
   ASSERT_EQ(r.code, 0) << r.out;
-  r = run("run graphs/lack2014_hand_pose.yaml --frames 30 --set camera.sequence=lateral_bend "
+  r =
+      run("run graphs/lack2014_hand_pose.yaml --frames 30 --set camera.sequence=lateral_bend "
           "--set 'angles.phalanx_mm=[32, 28, 0, 34, 21, 17, 37, 23, 17, 35, 22, 17, 28, 17, 15]' "
-          "--out " + path("explicit"),
+          "--out " +
+              path("explicit"),
           kSource);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(read_text(path("default") + "/pose.jsonl"), read_text(path("explicit") + "/pose.jsonl"));
+  EXPECT_EQ(read_text(path("default") + "/pose.jsonl"),
+            read_text(path("explicit") + "/pose.jsonl"));
   EXPECT_FALSE(read_text(path("default") + "/pose.jsonl").empty());
 }
 

@@ -48,10 +48,8 @@ std::vector<std::string> data_paths(const std::string& text) {
 // matches, a folder its files, a file 1, OpenCV's stereo list the 26 images it names. A graph
 // naming a path not listed here fails until its count is added.
 const std::map<std::string, int> kDataCounts = {
-    {"esp32-cam/calibration/*.jpg", 50},
-    {"esp32-cam/screen-frames/*.jpg", 8},
-    {"hands/depth-sr305/20210326-230536", 8},
-    {"hands/egogestar/testvideo_left_1.mp4", 1},
+    {"esp32-cam/calibration/*.jpg", 50},      {"esp32-cam/screen-frames/*.jpg", 8},
+    {"hands/depth-sr305/20210326-230536", 8}, {"hands/egogestar/testvideo_left_1.mp4", 1},
     {"opencv-samples/stereo_calib.xml", 26},
 };
 
@@ -82,7 +80,9 @@ int data_files(const std::string& sub) {
 
 // Frames each graph runs for: 3, except where the graph's own logic needs more (the mono
 // calibration gates out some views and needs 3 usable ones).
-int frames_for(const std::string& file) { return file == "calibrate_mono.yaml" ? 8 : 3; }
+int frames_for(const std::string& file) {
+  return file == "calibrate_mono.yaml" ? 8 : 3;
+}
 
 class GraphFile : public ::testing::TestWithParam<std::string> {};
 

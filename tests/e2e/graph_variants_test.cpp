@@ -74,8 +74,9 @@ TEST(GraphVariants, LiveIsTheRealVideoGraphOnTheCameraStream) {
 TEST(GraphVariants, HeadlessIsTheLackGraphWithoutRenderAndWriters) {
   expect_same_apart_from("lack2014_hand_pose.yaml", "lack2014_hand_pose.headless.yaml",
                          {"simulation", "overlay", "video", "frames", "log"}, {});
-  EXPECT_EQ(YAML::LoadFile(kGraphs + "lack2014_hand_pose.yaml")["graph"].as<std::string>(),
-            YAML::LoadFile(kGraphs + "lack2014_hand_pose.headless.yaml")["graph"].as<std::string>());
+  EXPECT_EQ(
+      YAML::LoadFile(kGraphs + "lack2014_hand_pose.yaml")["graph"].as<std::string>(),
+      YAML::LoadFile(kGraphs + "lack2014_hand_pose.headless.yaml")["graph"].as<std::string>());
 }
 
 // "The processing nodes and their parameters are those of graphs/ng2014_stereo_ar.yaml": only the
@@ -90,8 +91,8 @@ TEST(GraphVariants, StereoDatasetIsTheStereoGraphOnRecordedPairs) {
 TEST(GraphVariants, TrueSilhouetteIsTheStereoGraphWithTheTrueLeftMask) {
   expect_same_apart_from("ng2014_stereo_ar.yaml", "ng2014_stereo_ar.true_silhouette.yaml",
                          {"skin_left", "contour_left"}, {"mask_left", "contour_left"});
-  const auto a = nodes_of("ng2014_stereo_ar.yaml", {}), b =
-                     nodes_of("ng2014_stereo_ar.true_silhouette.yaml", {});
+  const auto a = nodes_of("ng2014_stereo_ar.yaml", {}),
+             b = nodes_of("ng2014_stereo_ar.true_silhouette.yaml", {});
   std::string base = a.at("contour_left"), variant = b.at("contour_left");
   base.replace(base.find("skin_left.mask"), 14, "mask_left.image");
   EXPECT_EQ(base, variant) << "contour_left differs in more than its mask";
@@ -99,11 +100,10 @@ TEST(GraphVariants, TrueSilhouetteIsTheStereoGraphWithTheTrueLeftMask) {
 
 // The seed-chain screen frames graph: the real-frame graph with the seed's screen chain.
 TEST(GraphVariants, ScreenFramesSeedChainDiffersOnlyInTheScreenChain) {
-  expect_same_apart_from("egocentric_swipe_screen_frames.yaml",
-                         "egocentric_swipe_screen_frames.seed_chain.yaml",
-                         {"grey", "segments", "screen"},
-                         {"edges", "hough", "oriented", "extended", "crossings", "corners",
-                          "screen"});
+  expect_same_apart_from(
+      "egocentric_swipe_screen_frames.yaml", "egocentric_swipe_screen_frames.seed_chain.yaml",
+      {"grey", "segments", "screen"},
+      {"edges", "hough", "oriented", "extended", "crossings", "corners", "screen"});
 }
 
 // The MediaPipe graphs replace the classical fingertip chain and keep the rest. The synthetic one
@@ -116,7 +116,8 @@ TEST(GraphVariants, MediapipeGraphsDifferOnlyInTheFingertipChain) {
                          {"camera", "palm", "hand", "tip_raw"});
   // swipe.max_step is the skin chain's guard against the tip jumping between skin blobs.
   expect_same_apart_from("egocentric_swipe_real.yaml", "egocentric_swipe.mediapipe_real.yaml",
-                         {"skin", "hand", "tip_raw", "swipe"}, {"palm", "hand", "tip_raw", "swipe"});
+                         {"skin", "hand", "tip_raw", "swipe"},
+                         {"palm", "hand", "tip_raw", "swipe"});
   const auto a = nodes_of("egocentric_swipe.seed_chain.yaml", {}, {"wallpaper"}),
              b = nodes_of("egocentric_swipe.mediapipe.yaml", {});
   EXPECT_EQ(a.at("camera"), b.at("camera")) << "the cameras differ in more than the wallpaper";

@@ -257,19 +257,23 @@ TEST_F(Hostile, TermAndHupDrainCloseAndRenameOutputs) {
 // Before: `validate` called a graph of only sources valid and `run` refused it; an id with a
 // quote broke `handflow dot`'s output; "expects int" did not say which node.
 TEST_F(Hostile, ValidateAgreesWithRunAndNamesTheNode) {
-  const std::string src = "graph: g\nnodes:\n  - id: src\n    type: test_source\n    params: { frames: 2";
+  const std::string src =
+      "graph: g\nnodes:\n  - id: src\n    type: test_source\n    params: { frames: 2";
   write("only.yaml", src + " }\n");
   for (const std::string cmd : {"validate", "run", "dot"}) {
     const Result r = run(cmd + " only.yaml");
     EXPECT_EQ(r.code, 2) << cmd << ": " << r.out;
     EXPECT_TRUE(contains(r.out, "has only sources")) << r.out;
   }
-  write("typed.yaml", src + ", width: nope }\n  - id: log\n    type: jsonl_writer\n"
-                            "    inputs: { in: src.image }\n");
+  write("typed.yaml", src +
+                          ", width: nope }\n  - id: log\n    type: jsonl_writer\n"
+                          "    inputs: { in: src.image }\n");
   const Result typed = run("validate typed.yaml");
   EXPECT_EQ(typed.code, 2);
-  EXPECT_TRUE(contains(typed.out, "typed.yaml:5:33: parameter 'width' of node 'src' (test_source) "
-                                  "expects int")) << typed.out;
+  EXPECT_TRUE(contains(typed.out,
+                       "typed.yaml:5:33: parameter 'width' of node 'src' (test_source) "
+                       "expects int"))
+      << typed.out;
   write("quoted.yaml", "graph: g\nnodes:\n  - id: \"a\\\"b\"\n    type: test_source\n");
   const Result quoted = run("dot quoted.yaml");
   EXPECT_EQ(quoted.code, 2) << quoted.out;
@@ -281,9 +285,10 @@ TEST_F(Hostile, AFifoOrFolderIsNoVideo) {
   ASSERT_EQ(mkfifo((dir_ / "pipe").c_str(), 0600), 0);
   fs::create_directories(dir_ / "folder");
   for (const std::string what : {"pipe", "folder"}) {
-    write("g.yaml", "graph: fifo\nnodes:\n  - id: cam\n    type: video_source\n    params: { uri: " +
-                        (dir_ / what).string() +
-                        " }\n  - id: log\n    type: jsonl_writer\n    inputs: { in: cam.image }\n");
+    write("g.yaml",
+          "graph: fifo\nnodes:\n  - id: cam\n    type: video_source\n    params: { uri: " +
+              (dir_ / what).string() +
+              " }\n  - id: log\n    type: jsonl_writer\n    inputs: { in: cam.image }\n");
     const Result r = run("run g.yaml --out out");
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_TRUE(contains(r.out, "cam")) << r.out;
@@ -327,7 +332,8 @@ nodes:
     waitpid(pid, &status, 0);
     FAIL() << "still running 10 s after SIGINT: the stop waited for the next frame";
   }
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_LT(waited, 10.0);  // an ordering: before frame 1 (20 s), not a speed target

@@ -15,9 +15,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using hf::e2e::read_text;
 using hf::test::contains;
 using hf::test::Hostile;
-using hf::e2e::read_text;
 using hf::test::Result;
 
 // Synthetic first-person frames; their truth as JSON lines. The `path` value is at line 9, col 21.
@@ -61,8 +61,8 @@ TEST_F(Hostile, OutputPathsOutsideOutAreValidationErrors) {
   // Before: ../ and absolute writer paths wrote wherever they pointed.
   write("g.yaml", truth_graph("log.jsonl"));
   const std::string absolute = (dir_ / "abs.jsonl").string();
-  for (const std::string& bad : {std::string("../escape.jsonl"),
-                                 std::string("a/../../escape.jsonl"), absolute}) {
+  for (const std::string& bad :
+       {std::string("../escape.jsonl"), std::string("a/../../escape.jsonl"), absolute}) {
     const Result r = run("run g.yaml --out out --set log.path=" + bad);
     EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
     EXPECT_TRUE(contains(r.out, "--set log.path=" + bad)) << r.out;
