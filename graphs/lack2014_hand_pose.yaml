@@ -47,8 +47,10 @@ nodes:
     type: lack_kalman
     inputs: { fingers: numbering.fingers }
   # Angles: the finger model fitted to each finger's depth pixels (lateral_bend angle error
-  # base/middle/top 4.2/6.8/6.0 deg against Algorithms 8-10's 20.5/24.7/21.3; ~0.5 ms a frame);
-  # `--set angles.depth_fit=false` gives the thesis' Algorithms 8-10 alone (= lack_joint_angles).
+  # base/middle/top 4.4/4.6/4.4 deg on the tuning seeds 1-5, 4.7/4.0/5.2 on the held-out seeds
+  # 6-10, against Algorithms 8-10's 20.5/24.7/21.3; ~0.5 ms a frame); abduction from the
+  # fingers' fan in the hand's frame (4.5 deg, occlusion_1..4); `--set angles.depth_fit=false`
+  # gives Algorithms 8-10 alone (= lack_joint_angles).
   - id: angles
     type: lack_depth_angles
     inputs: { fingers: kalman.fingers, clusters: clusters.clusters, depth: camera.depth }

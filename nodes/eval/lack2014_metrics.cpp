@@ -80,6 +80,10 @@ bool judge_state(const std::vector<Frame>& fr, size_t b, size_t e, OcclusionStat
       }
       ++right[k];
       ++s.tips_found;
+      if (const lack::HandPoseEstimate* est = fr[i].estimate;
+          est && est->finger[k].visible && nearest_true_finger(t, est->finger[k].tip) == k)
+        s.abduction_err[k].push_back(
+            std::abs(est->angles.finger[k].abduction - t.angles.finger[k].abduction));
       s.tip_err.push_back(cv::norm(cv::Point2d(nf->finger[k].tip) - t.fingers[k].joints2d[3]));
     }
   }
@@ -176,6 +180,13 @@ AngleErrors angle_errors(const std::vector<Frame>& fr) {
     }
   }
   return a;
+}
+
+std::vector<int> lateral_bend_seeds(bool held_out, bool quick) {
+  const int first = held_out ? 6 : 1;
+  std::vector<int> s;
+  for (int k = 0; k < (quick ? 1 : 5); ++k) s.push_back(first + k);
+  return s;
 }
 
 }  // namespace hf::eval::lack2014

@@ -36,12 +36,15 @@ struct OcclusionStats {
   int repetitions = 0, successes = 0, strict_successes = 0;
   std::vector<double> tip_err, palm_err;
   int tips_true = 0, tips_found = 0;
+  // |estimated - true| abduction of each true visible finger (0 = thumb) whose estimate carries
+  // its number, in judged frames with an estimate (angles.estimate collected).
+  std::array<std::vector<double>, synth::kFingers> abduction_err;
 };
 
 // One held state [b, e) of one repetition: true when every judged frame (the second half) is
 // right: no reported finger's tip nearest another true finger, and every finger the script shows
-// reported with its number in at least half of them. Adds tip and palm errors to `s`; why it
-// failed goes to `out`.
+// reported with its number in at least half of them. Adds tip, palm and abduction errors to `s`;
+// why it failed goes to `out`.
 bool judge_state(const std::vector<Frame>& fr, size_t b, size_t e, OcclusionStats& s,
                  std::ostream* out);
 
@@ -60,5 +63,9 @@ struct AngleErrors {
   int frames = 0, estimated = 0;
 };
 AngleErrors angle_errors(const std::vector<Frame>& fr);
+
+// The lateral_bend scene seeds: tuning 1-5 (parameters are chosen on these), held out 6-10 (only
+// reported); quick: the first of each.
+std::vector<int> lateral_bend_seeds(bool held_out, bool quick);
 
 }  // namespace hf::eval::lack2014

@@ -22,11 +22,13 @@
 //   cube_reprojection_error_px.median  mean distance of the 8 drawn cube corners to the true cube's
 //                                      projection with P1
 //   palm_to_model_origin_mm.median     |t - palm_center3d| (reported only)
-//   detection_rate.palm_pose           frames with a pose / frames with a hand (reported only)
+//   detection_rate.palm_pose           frames with a pose / frames with a hand (the accuracy
+//                                      figures above are over the detected frames only)
 //   false_hand_rate.no_hand / .distractors  frames with a pose / frames (no hand in the scene)
-//   *_seed3, *_seed4                   translation, rotation, cube and detection on palm_pose
-//                                      in two other scenes (camera.seed; reported only, not in
-//                                      --quick)
+//   detection_rate.seed_N, cube_reprojection_error_px.seed_N (N = 1..6), and .pooled: palm_pose
+//                                      in every scene (camera.seed: skin tones, rooms, lighting,
+//                                      skin-coloured furniture), the same parameters (quick: 60
+//                                      frames each); pose_translation_error_mm.seed_N reported
 // Diagnostics: with the environment variable HF_NG2014_DUMP=FILE the palm_pose frames with a pose
 // are written to FILE as CSV: the pose errors (translation components dx dy dz in mm), the 2D
 // errors of the palm centre, middle tip and thumb tip in both rectified views (px, against the
@@ -186,6 +188,8 @@ namespace {
 
 using Frame = Collected::value_type;
 
+constexpr int kSceneSeeds = 6;  // synthetic_stereo's scene seeds the evaluation covers
+
 // The per-frame errors of the palm_pose frames with a hand and a pose.
 struct PoseErrors {
   std::vector<double> t, r, d, c, o;  // translation, rotation, palm-middle, cube, model origin
@@ -300,27 +304,38 @@ Metrics ng2014_evaluate(const EvalOptions& opts) {
   m["palm_middle_distance_error_mm.median"] = {median(pe.d), "<= 5", "paper: 10 cm checked by eye"};
   m["cube_reprojection_error_px.median"] = {median(pe.c), "<= 3", n};
   m["palm_to_model_origin_mm.median"] = {median(pe.o), "", "|t - palm_center3d|, reported only"};
-  m["detection_rate.palm_pose"] = {pe.detection_rate(), "",
+  m["detection_rate.palm_pose"] = {pe.detection_rate(), ">= 0.9",
                                    std::to_string(pe.present) + " frames with a hand"};
-  // Other scenes (reported only): the graph's skin thresholds are set on the default scene
-  // (camera.seed 1); seeds 3 and 4 (other skin tones, rooms and lighting) show what a change does
-  // beyond it. Seeds 2, 5 and 6 defeat the thresholds altogether (README).
-  if (!opts.quick)
-    for (const int seed : {3, 4}) {
-      const std::string tag = "_seed" + std::to_string(seed);
-      if (log) *log << "ng2014: palm_pose, camera.seed=" << seed << " (reported only)\n";
+  // Every scene: seeds 1-6 (skin tones, rooms, lighting, skin-coloured furniture), one parameter
+  // set. The detection rate carries its target beside the accuracy over the detected frames.
+  {
+    PoseErrors pooled;
+    for (int seed = 1; seed <= kSceneSeeds; ++seed) {
+      const std::string tag = ".seed_" + std::to_string(seed);
+      if (log) *log << "ng2014: palm_pose, camera.seed=" << seed << "\n";
       const Collected c =
           run_collect(opts, {"camera.sequence=palm_pose", "camera.seed=" + std::to_string(seed)},
-                      {"camera.truth", "pose.pose"}, pose_frames);
+                      {"camera.truth", "pose.pose"}, opts.quick ? 60 : pose_frames);
       PoseErrors ps;
       collect_pose_errors(c, R1, P1, ps, nullptr);
-      const std::string ns = std::to_string(ps.t.size()) + " frames with a pose, reported only";
-      m["pose_translation_error_mm.median" + tag] = {median(ps.t), "", ns};
-      m["pose_rotation_error_deg.median" + tag] = {median(ps.r), "", ns};
-      m["cube_reprojection_error_px.median" + tag] = {median(ps.c), "", ns};
-      m["detection_rate.palm_pose" + tag] = {ps.detection_rate(), "",
-                                             std::to_string(ps.present) + " frames with a hand"};
+      m["detection_rate" + tag] = {
+          ps.detection_rate(), ">= 0.9",
+          std::to_string(ps.found) + "/" + std::to_string(ps.present) + " frames with a hand"};
+      m["cube_reprojection_error_px" + tag] = {
+          median(ps.c), "<= 3", std::to_string(ps.c.size()) + " frames with a pose (median)"};
+      m["pose_translation_error_mm" + tag] = {median(ps.t), "", "median, reported only"};
+      for (std::vector<double> PoseErrors::*v :
+           {&PoseErrors::t, &PoseErrors::r, &PoseErrors::d, &PoseErrors::c, &PoseErrors::o})
+        (pooled.*v).insert((pooled.*v).end(), (ps.*v).begin(), (ps.*v).end());
+      pooled.present += ps.present;
+      pooled.found += ps.found;
     }
+    m["detection_rate.pooled"] = {
+        pooled.detection_rate(), ">= 0.9",
+        std::to_string(pooled.found) + "/" + std::to_string(pooled.present) + " frames, seeds 1-6"};
+    m["cube_reprojection_error_px.pooled"] = {
+        median(pooled.c), "<= 3", std::to_string(pooled.c.size()) + " frames with a pose"};
+  }
   for (const std::string seq : {"no_hand", "distractors"}) {
     if (log) *log << "ng2014: " << seq << "\n";
     const Collected c = run_collect(opts, {"camera.sequence=" + seq}, {"pose.pose"}, empty_frames);

@@ -28,8 +28,10 @@ NodeSpec DepthAngles::spec() {
       .param(&Params::focal_px, "focal_px", "focal length (px)", 1, 10000)
       .param(&Params::cx, "cx", "principal point x (px)", -10000, 10000)
       .param(&Params::cy, "cy", "principal point y (px)", -10000, 10000)
-      .param(&Params::thumb_offset_deg, "thumb_offset_deg", "added to the thumb's theta1", -180,
-             180)
+      .param(&Params::thumb_rest_deg, "thumb_rest_deg",
+             "the thumb's rest direction in the palm plane, degrees from the hand's distal axis "
+             "towards the thumb (the synthetic hand's: 39.2)",
+             -180, 180)
       .param(&Params::middle_factor, "middle_factor",
              "coupled search: theta3 = this x theta2 (thesis: 0.9)", 0, 2)
       .param(&Params::top_factor, "top_factor", "theta4 = this x theta3", 0, 2)
@@ -145,11 +147,13 @@ void DepthAngles::process(ProcessContext& ctx) {
   jp.focal_px = p_.focal_px;
   jp.cx = p_.cx;
   jp.cy = p_.cy;
-  jp.thumb_offset_deg = p_.thumb_offset_deg;
+  jp.thumb_rest_deg = p_.thumb_rest_deg;
   jp.middle_factor = p_.middle_factor;
   jp.top_factor = p_.top_factor;
   jp.phalanx_mm = p_.phalanx_mm;
-  HandPoseEstimate e = estimate_pose(*nf, jp);
+  jp.base_joint_mm = p_.base_joint_mm;
+  jp.rest_splay_deg = p_.rest_splay_deg;
+  HandPoseEstimate e = estimate_pose(*nf, jp, frame_);
 
   const cv::Mat* depth = ctx.get<cv::Mat>("depth");
   const FingerClusters* cl = ctx.get<FingerClusters>("clusters");

@@ -54,7 +54,7 @@
 //   optional: without it Algorithms 8-10 for every finger)
 // Outputs: angles (HandAngles: every frame, the last estimate while there is no hand),
 //   estimate (HandPoseEstimate, for JSONL; empty without a hand)
-// Parameters: depth_fit, focal_px, cx, cy, thumb_offset_deg, middle_factor, top_factor, fit_middle,
+// Parameters: depth_fit, focal_px, cx, cy, thumb_rest_deg, middle_factor, top_factor, fit_middle,
 //   palm_facing_camera, palm_half_thickness_mm, offset_search_mm, min_points, max_points,
 //   match_px, hidden_from_depth, corridor_mm, raised_mm, free_space_weight, fit_top, max_rms_mm,
 //   median_window, coupling_weight, dense_search, palm_behind_mm, remember_extension,
@@ -84,7 +84,7 @@ struct DepthAnglesParams {
   double focal_px = 525;
   double cx = 319.5;
   double cy = 239.5;
-  double thumb_offset_deg = 35;
+  double thumb_rest_deg = 39.2;  // Algorithm 8's theta1 (lack_joint_angles.hpp)
   double middle_factor = 0.9;
   double top_factor = 1.0;
   bool fit_middle = true;
@@ -148,6 +148,7 @@ class DepthAngles final : public Node {
     history_.clear();
     held_ = hf::synth::open_hand();
     seen_ = {};
+    frame_ = {};
   }
 
  private:
@@ -164,6 +165,7 @@ class DepthAngles final : public Node {
   Params p_;
   hf::synth::HandDimensions dims_;  // the finger model of p_
   std::array<Seen, kFingers> seen_;
+  ImageHandFrame frame_;  // the last frame's hand frame (lack_joint_angles.hpp)
   std::deque<hf::synth::HandAngles> history_;
   hf::synth::HandAngles held_ = hf::synth::open_hand();
 };

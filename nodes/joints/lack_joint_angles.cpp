@@ -67,6 +67,11 @@ double invert_chord(int finger, double chord_deg, double m, double t,
   return -30 + 0.25 * static_cast<double>(k);
 }
 
+JointAngles::JointAngles(const Params& p) : p_(p) {
+  finger_model({p_.phalanx_mm, default_finger_model().phalanx_radius_mm, p_.base_joint_mm,
+                p_.rest_splay_deg});  // throws ConfigError naming a list of the wrong length
+}
+
 NodeSpec JointAngles::spec() {
   return SpecBuilder<JointAngles>("lack_joint_angles", "joints")
       .summary(
@@ -81,8 +86,10 @@ NodeSpec JointAngles::spec() {
       .param(&Params::focal_px, "focal_px", "focal length (px)", 1, 10000)
       .param(&Params::cx, "cx", "principal point x (px)", -10000, 10000)
       .param(&Params::cy, "cy", "principal point y (px)", -10000, 10000)
-      .param(&Params::thumb_offset_deg, "thumb_offset_deg", "added to the thumb's theta1", -180,
-             180)
+      .param(&Params::thumb_rest_deg, "thumb_rest_deg",
+             "the thumb's rest direction in the palm plane, degrees from the hand's distal axis "
+             "towards the thumb (the synthetic hand's: 39.2)",
+             -180, 180)
       .param(&Params::middle_factor, "middle_factor", "theta3 = this x theta2 (thesis: 0.9)", 0, 2)
       .param(&Params::top_factor, "top_factor", "theta4 = this x theta3", 0, 2)
       .param(&Params::chord_inversion, "chord_inversion",
@@ -93,23 +100,78 @@ NodeSpec JointAngles::spec() {
              "the finger model's phalanx lengths (mm), proximal/middle/distal for thumb, index, "
              "middle, ring, little (thumb's third 0); default: the synthetic hand's",
              0, 300)
+      .param(&Params::base_joint_mm, "base_joint_mm",
+             "the finger model's base joints (x, y, z in mm per finger; the hand frame of "
+             "nodes/synth/hand_model.hpp): the image's hand axis for theta1",
+             -300, 300)
+      .param(&Params::rest_splay_deg, "rest_splay_deg",
+             "each finger's rest direction in the palm plane (degrees towards the thumb; the "
+             "thumb's entry unused, see thumb_rest_deg): theta1 = 0 there",
+             -90, 90)
       .example("- id: angles\n  type: lack_joint_angles\n  inputs: { fingers: kalman.fingers }")
       .build();
 }
 
+ImageHandFrame image_hand_frame(const NumberedFingers& nf, const JointAnglesParams& p,
+                                const ImageHandFrame& before) {
+  ImageHandFrame h;
+  std::array<cv::Point2d, kFingers> r, b;
+  std::array<bool, kFingers> seen{};
+  for (int f = 0; f < kFingers; ++f) {
+    seen[f] = nf.finger[f].visible;
+    r[f] = cv::Point2d(nf.finger[f].joint - nf.palm.center);
+    b[f] = {p.base_joint_mm[3 * f], p.base_joint_mm[3 * f + 1]};
+  }
+  // Mirror: the base joints' order around the palm centre turns the same way in the image as in
+  // the model or the other way.
+  double turn = 0;
+  int fingers = 0;
+  for (int f = 0; f < kFingers; ++f) {
+    fingers += seen[f] && f > 0;
+    for (int g = f + 1; g < kFingers; ++g)
+      if (seen[f] && seen[g]) turn += r[f].cross(r[g]) * (b[f].cross(b[g]) >= 0 ? 1 : -1);
+  }
+  if (turn == 0 || fingers < 2) return before;  // one finger shows neither: the last frame's
+  h.mirrored = turn < 0;
+  // Rotation: each visible finger's joint -> tip direction against its rest direction, averaged
+  // (circular mean) over the fingers: the hand's axis is where they fan about. (The base joints'
+  // angles about the palm centre against the model's were 10-15 degrees off: the joints the
+  // detector finds lie on the palm circle, farther out along the fingers than the knuckles.)
+  cv::Point2d sum(0, 0);
+  for (int f = 1; f < kFingers; ++f) {
+    if (!seen[f]) continue;
+    const cv::Point2f w = nf.finger[f].tip - nf.finger[f].joint;
+    const double rest = p.rest_splay_deg[f] * kDeg;
+    const cv::Point2d m(h.mirrored ? -std::sin(rest) : std::sin(rest), std::cos(rest));
+    const double a = std::atan2(w.y, w.x) - std::atan2(m.y, m.x);
+    sum += cv::Point2d(std::cos(a), std::sin(a));
+  }
+  h.rotation = std::atan2(sum.y, sum.x);
+  h.valid = true;
+  return h;
+}
+
+cv::Point2d ImageHandFrame::to_model(cv::Point2f v) const {
+  const double c = std::cos(-rotation), s = std::sin(-rotation);
+  cv::Point2d m(c * v.x - s * v.y, s * v.x + c * v.y);
+  if (mirrored) m.x = -m.x;
+  return m;
+}
+
 HandPoseEstimate estimate_pose(const NumberedFingers& nf, const JointAnglesParams& p) {
+  ImageHandFrame frame;
+  return estimate_pose(nf, p, frame);
+}
+
+HandPoseEstimate estimate_pose(const NumberedFingers& nf, const JointAnglesParams& p,
+                               ImageHandFrame& last_frame) {
   HandPoseEstimate e;
   e.palm = nf.palm;
   e.finger = nf.finger;
   const double zp = nf.palm.depth_mm;
   e.palm3d = back_project(nf.palm.center, zp, p);
-  // The thumb side, for the sign of theta1: the visible finger numbers grow away from it.
-  cv::Point2f thumb_dir(0, 0);
-  for (int f = 0; f < kFingers; ++f)
-    if (nf.finger[f].visible) {
-      const cv::Point2f r = nf.finger[f].joint - nf.palm.center;
-      thumb_dir += r * static_cast<float>(2 - f);
-    }
+  const ImageHandFrame frame = image_hand_frame(nf, p, last_frame);
+  last_frame = frame;
   for (int f = 0; f < kFingers; ++f) {
     hf::synth::FingerAngles& a = e.angles.finger[f];
     const NumberedFinger& g = nf.finger[f];
@@ -123,16 +185,19 @@ HandPoseEstimate estimate_pose(const NumberedFingers& nf, const JointAnglesParam
     e.joint3d[f] = back_project(g.joint, zp, p);
     e.tip3d[f] = back_project(g.tip, g.tip_depth_mm > 0 ? g.tip_depth_mm : zp, p);
     const cv::Point3f d = e.tip3d[f] - e.joint3d[f];
-    // In the palm plane: along the radial direction of the joint, and across it.
+    // theta1 (Alg. 8): the joint -> tip direction in the hand's frame against the finger's rest
+    // direction, positive towards the thumb (the ground truth's convention).
+    if (frame.valid) {
+      const cv::Point2d m = frame.to_model(g.tip - g.joint);
+      const double rest = f == 0 ? p.thumb_rest_deg : p.rest_splay_deg[f];
+      a.abduction = std::remainder(std::atan2(m.x, m.y) / kDeg - rest, 360.0);
+    }
+    // Flexion (Alg. 9): the chord's angle out of the palm plane, along the joint's radial
+    // direction.
     cv::Point2f radial = g.joint - nf.palm.center;
     const float rn = std::hypot(radial.x, radial.y);
     radial = rn > 0 ? radial / rn : cv::Point2f(0, -1);
     const double along = d.x * radial.x + d.y * radial.y;
-    const double across = -d.x * radial.y + d.y * radial.x;
-    const double toward_thumb = -thumb_dir.x * radial.y + thumb_dir.y * radial.x;
-    double theta1 = std::atan2(across, along) / kDeg * (toward_thumb >= 0 ? 1 : -1);
-    if (f == 0) theta1 += p.thumb_offset_deg;
-    a.abduction = theta1;
     const double chord = std::atan2(std::abs(d.z), along) / kDeg;
     a.base = p.chord_inversion ? invert_chord(f, chord, p.middle_factor, p.top_factor,
                                               phalanx_lengths(p.phalanx_mm, f))
@@ -168,7 +233,7 @@ void JointAngles::process(ProcessContext& ctx) {
     ctx.emit("angles", held_);  // the simulation keeps its last pose while there is no hand
     return;
   }
-  HandPoseEstimate e = estimate_pose(*nf, p_);
+  HandPoseEstimate e = estimate_pose(*nf, p_, frame_);
   median_filter(history_, p_.median_window, e.angles);
   held_ = e.angles;
   ctx.emit("angles", e.angles);

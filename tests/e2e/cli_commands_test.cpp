@@ -95,6 +95,11 @@ TEST_F(CliCommands, EvalQuickPrintsTableAndJsonThatAgree) {
   int judged = 0;
   for (const auto& [name, row] : rows) {
     ASSERT_TRUE(j["metrics"].contains(name)) << name;
+    if (row.value == "nan") {  // no value (a scene where nothing was detected): null, missed
+      EXPECT_TRUE(j["metrics"][name].is_null()) << name << ": " << j["metrics"][name];
+      if (!row.target.empty()) EXPECT_EQ(row.status, "MISSED") << name;
+      continue;
+    }
     ASSERT_TRUE(j["metrics"][name].is_number()) << name << ": " << j["metrics"][name];
     const double v = j["metrics"][name].get<double>();
     EXPECT_NEAR(v, std::stod(row.value), 5e-5) << name;

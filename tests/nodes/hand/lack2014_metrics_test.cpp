@@ -3,7 +3,11 @@
 // a shown finger reported too rarely, tip/palm errors of chosen offsets, angle errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "nodes/eval/lack2014_metrics.hpp"
@@ -92,7 +96,7 @@ TEST(Lack2014Metrics, ProtocolJudgesTheSecondHalfOfEachHeldState) {
   std::ostringstream log;
   judge_occlusion(frames_of(c), st, &log);
   EXPECT_EQ(st.repetitions, 4);
-  EXPECT_EQ(st.successes, 2) << log.str();        // repetitions 0 and 2
+  EXPECT_EQ(st.successes, 2) << log.str();         // repetitions 0 and 2
   EXPECT_EQ(st.strict_successes, 1) << log.str();  // repetition 0 only
   EXPECT_NE(log.str().find("repetition 1 state {01234}"), std::string::npos) << log.str();
   EXPECT_NE(log.str().find("frame 17: number 2 is on true finger 3"), std::string::npos)
@@ -164,6 +168,38 @@ TEST(Lack2014Metrics, AngleErrorsOfKnownOffsetsAndMissingEstimates) {
     EXPECT_NEAR(a.err[1][4 + k], 75 - 20, 1e-9);
     EXPECT_NEAR(a.err[2][4 + k], 75 - 10, 1e-9);
   }
+}
+
+// The lateral_bend seed split: tuning and held-out seeds are disjoint, and no graph file or test
+// runs lateral_bend on a held-out seed (parameters are never chosen by looking at them).
+TEST(Lack2014Metrics, LateralBendHeldOutSeedsAreNamedNowhereElse) {
+  const std::vector<int> tuning = lateral_bend_seeds(false, false);
+  const std::vector<int> held = lateral_bend_seeds(true, false);
+  ASSERT_EQ(tuning.size(), 5u);
+  ASSERT_EQ(held.size(), 5u);
+  for (int s : held) EXPECT_EQ(std::count(tuning.begin(), tuning.end(), s), 0) << s;
+  EXPECT_EQ(lateral_bend_seeds(true, true), std::vector<int>{held.front()});
+  // No statement or YAML mapping names lateral_bend with a held-out seed ("seed: N", "seed=N").
+  namespace fs = std::filesystem;
+  int files = 0;
+  for (const char* dir : {"graphs", "tests", "benchmarks"})
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+      if (!e.is_regular_file()) continue;
+      const std::string ext = e.path().extension().string();
+      if (ext != ".yaml" && ext != ".cpp" && ext != ".hpp" && ext != ".sh") continue;
+      std::ifstream in(e.path());
+      const std::string text((std::istreambuf_iterator<char>(in)), {});
+      if (text.find("lateral_bend") == std::string::npos) continue;
+      ++files;
+      for (int s : held) {
+        // lateral_bend and the seed in one statement or one YAML mapping
+        const std::string seed = "seed[\"=: ,]+" + std::to_string(s) + "(?![0-9])";
+        EXPECT_FALSE(std::regex_search(text, std::regex("lateral_bend[^;{}]{0,200}" + seed + "|" +
+                                                        seed + "[^;{}]{0,200}lateral_bend")))
+            << e.path() << " runs lateral_bend on held-out seed " << s;
+      }
+    }
+  EXPECT_GT(files, 3);
 }
 
 }  // namespace

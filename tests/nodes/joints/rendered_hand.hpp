@@ -22,11 +22,12 @@ struct Scene {
   NumberedFingers fingers;
 };
 
-inline Scene render(const HandAngles& angles, double tilt_deg = 0,
-                    const hf::synth::HandDimensions& dims = hf::synth::default_dimensions()) {
+// `R`: the hand's rotation (X_camera = R X_hand + t, nodes/synth/hand_model.hpp).
+inline Scene render_posed(const HandAngles& angles, const cv::Matx33d& R,
+                          const hf::synth::HandDimensions& dims = hf::synth::default_dimensions()) {
   const hf::synth::Camera cam;
   hf::synth::HandPose pose;
-  pose.R = hf::synth::rotate_camera_axes(hf::synth::palm_facing_camera(), tilt_deg, 0, 0);
+  pose.R = R;
   pose.t = {-40, 20, 750};
   const hf::synth::HandModel model(dims);
   hf::synth::Rasterizer rast(cam);
@@ -64,6 +65,12 @@ inline Scene render(const HandAngles& angles, double tilt_deg = 0,
     if (g.visible) s.clusters.clusters.push_back(std::move(c));
   }
   return s;
+}
+
+inline Scene render(const HandAngles& angles, double tilt_deg = 0,
+                    const hf::synth::HandDimensions& dims = hf::synth::default_dimensions()) {
+  return render_posed(
+      angles, hf::synth::rotate_camera_axes(hf::synth::palm_facing_camera(), tilt_deg, 0, 0), dims);
 }
 
 inline HandAngles bent(double base, double middle, double top) {
