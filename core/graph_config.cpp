@@ -210,7 +210,8 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
   check_duplicate_keys(root, file);
   if (!root.IsMap())
     throw ConfigError(file + ":1:1", "a graph file must be a map with 'graph' and 'nodes'");
-  check_keys(root, {"graph", "description", "scheduler", "plugins", "nodes"}, file, "a graph file");
+  check_keys(root, {"graph", "description", "evaluation", "scheduler", "plugins", "nodes"}, file,
+             "a graph file");
   GraphConfig g;
   g.file = file;
   if (!root["graph"]) throw ConfigError(file + ":1:1", "missing 'graph: <name>'");
@@ -223,6 +224,7 @@ GraphConfig parse_graph(const std::string& text, const std::string& file) {
                           "' must be letters, digits, '_', '-' and '.', starting with a letter "
                           "or digit (it names the output folder out/<graph>/)");
   if (root["description"]) g.description = scalar(root["description"], file, "'description'");
+  g.evaluation = root["evaluation"] ? scalar(root["evaluation"], file, "'evaluation'") : g.name;
   if (const YAML::Node s = root["scheduler"]) {
     if (!s.IsMap()) throw ConfigError(loc(file, s.Mark()), "'scheduler' must be a map");
     check_keys(s, {"threads", "max_in_flight"}, file, "'scheduler'");

@@ -42,6 +42,9 @@ struct NodeConfig {
 struct GraphConfig {
   std::string file;  // for messages
   std::string name, description;
+  // Which `handflow eval` evaluation scores this graph (`evaluation:`; default: its name). A
+  // variant of a documented graph (its own name, so its own out/<graph>/) names its base's.
+  std::string evaluation;
   int threads = 0;  // 0 = all cores
   int max_in_flight = 4;
   std::vector<std::string> plugins;  // resolved relative to the graph file

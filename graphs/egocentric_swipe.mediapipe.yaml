@@ -1,4 +1,5 @@
-graph: egocentric_swipe
+graph: egocentric_swipe_mediapipe
+evaluation: egocentric_swipe  # scored by the base graph's evaluation
 description: >
   graphs/egocentric_swipe.yaml with MediaPipe's hand models for the fingertip (plugin
   plugins/mediapipe_hands): the palm detector runs when the landmark node is not tracking, the

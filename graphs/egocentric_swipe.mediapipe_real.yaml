@@ -1,4 +1,4 @@
-graph: egocentric_swipe_real
+graph: egocentric_swipe_mediapipe_real
 description: >
   graphs/egocentric_swipe_real.yaml with MediaPipe's hand models (plugin plugins/mediapipe_hands)
   for the fingertip: used by `handflow eval graphs/egocentric_swipe.mediapipe.yaml` for TI1K (the

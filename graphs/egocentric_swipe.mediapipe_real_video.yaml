@@ -1,4 +1,4 @@
-graph: egocentric_swipe_real_video
+graph: egocentric_swipe_mediapipe_real_video
 description: >
   graphs/egocentric_swipe.mediapipe_real.yaml for video (EgoGestAR): MediaPipe's video mode, the
   landmark node tracking its crop from frame to frame and the palm detector running only when the

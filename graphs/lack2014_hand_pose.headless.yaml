@@ -6,7 +6,8 @@
 #     --set camera.dir=out/occ1 --set camera.loop=true --set camera.preload=true --threads 2
 # (preload decodes the PNGs into memory before the run, ~1.8 MB a frame, bounded by
 # camera.max_preload_mb; the time it took is printed on stderr, outside the frame timings)
-graph: lack2014_hand_pose
+graph: lack2014_hand_pose_headless
+evaluation: lack2014_hand_pose  # scored by the base graph's evaluation
 nodes:
   - id: camera
     type: synthetic_rgbd

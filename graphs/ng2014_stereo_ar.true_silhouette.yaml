@@ -18,7 +18,8 @@
 # on the left camera's line of sight (see nodes/eval/ng2014_eval.cpp), and the right view's
 # silhouette centre is the hand's mid-thickness centre seen 60 mm to the side (parallax: +3.4 px
 # in x in the right view even with its true silhouette), which `mean` averages in.
-graph: ng2014_stereo_ar
+graph: ng2014_stereo_ar_true_silhouette
+evaluation: ng2014_stereo_ar  # scored by the base graph's evaluation
 nodes:
   - id: camera
     type: synthetic_stereo

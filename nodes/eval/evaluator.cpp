@@ -72,11 +72,13 @@ int cmd_eval(const std::vector<std::string>& args) {
   opts.quick = quick;
   opts.log = &std::cerr;
   const GraphConfig g = load_graph_file(opts.graph.graph);
-  const Evaluator* e = find_evaluator(g.name);
+  const Evaluator* e = find_evaluator(g.evaluation);
   if (!e) {
     std::string known;
     for (const auto& [name, _] : evaluators()) known += " " + name;
-    throw ConfigError(g.file, "no evaluation for graph '" + g.name + "'; graphs with one:" + known);
+    throw ConfigError(g.file,
+                      "no evaluation '" + g.evaluation + "' for graph '" + g.name +
+                          "' (set 'evaluation: NAME' in the graph file); evaluations:" + known);
   }
   const Metrics m = e->run(opts);
   std::printf("%-44s %12s  %-10s %s\n", "metric", "value", "target", "");

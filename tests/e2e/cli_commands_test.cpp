@@ -139,12 +139,34 @@ TEST_F(CliCommands, EvalErrorsExitOneOrTwo) {
   // A graph without an evaluator: exit 2, naming the graphs that have one.
   Result r = run("eval graphs/synthetic_preview.yaml", kSource);
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("graphs/synthetic_preview.yaml: no evaluation for graph "
-                       "'synthetic_preview'; graphs with one:"),
+  EXPECT_NE(r.out.find("graphs/synthetic_preview.yaml: no evaluation 'synthetic_preview' for graph "
+                       "'synthetic_preview' (set 'evaluation: NAME' in the graph file); "
+                       "evaluations:"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find(" lack2014_hand_pose"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(path("never.json")));
+  // A variant naming an evaluation that does not exist: exit 2, naming it and the file.
+  const std::string g =
+      write("variant.yaml",
+            "graph: my_variant\nevaluation: lack2014_hand_pse\nnodes:\n"
+            "  - id: camera\n    type: test_source\n"
+            "  - id: sink\n    type: null_sink\n    inputs: { in: camera.image }\n");
+  r = run("eval " + g + " --json " + path("never.json"), kSource);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("variant.yaml: no evaluation 'lack2014_hand_pse' for graph 'my_variant'"),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(path("never.json")));
+  // `evaluation:` must be a plain string.
+  const std::string bad =
+      write("bad_eval.yaml",
+            "graph: my_variant\nevaluation: [a, b]\nnodes:\n"
+            "  - id: camera\n    type: test_source\n"
+            "  - id: sink\n    type: null_sink\n    inputs: { in: camera.image }\n");
+  r = run("validate " + bad, kSource);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("bad_eval.yaml:2:"), std::string::npos) << r.out;
   // A node that cannot open in the evaluated graph: a runtime error, exit 1, naming it.
   r = run("eval graphs/ng2014_stereo_ar.yaml --quick --set skin_left.cr_min=200 --json " +
               path("never.json"),

@@ -95,6 +95,25 @@ TEST(GraphFiles, TheFolderHoldsTheDocumentedSystems) {
   EXPECT_GE(files.size(), 19u);
 }
 
+// Each file has its own `graph:` name (the default output folder out/<graph>/: two files of one
+// name would overwrite each other's outputs), and a variant scored by its base graph's
+// evaluation says so with `evaluation:`, naming a graph that exists.
+TEST(GraphFiles, EveryGraphHasItsOwnNameAndEvaluationsNameAGraph) {
+  std::map<std::string, std::string> by_name;
+  std::set<std::string> names;
+  for (const auto& f : graph_files())
+    names.insert(YAML::LoadFile((kGraphDir / f).string())["graph"].as<std::string>());
+  for (const auto& f : graph_files()) {
+    const YAML::Node g = YAML::LoadFile((kGraphDir / f).string());
+    const std::string name = g["graph"].as<std::string>();
+    const auto [it, fresh] = by_name.emplace(name, f);
+    EXPECT_TRUE(fresh) << f << " and " << it->second << " are both graph '" << name << "'";
+    if (g["evaluation"])
+      EXPECT_TRUE(names.count(g["evaluation"].as<std::string>()))
+          << f << ": evaluation '" << g["evaluation"].as<std::string>() << "' is no graph's name";
+  }
+}
+
 TEST_P(GraphFile, ValidatesAndRunsAFewFrames) {
   const std::string file = GetParam();
   const fs::path graph = kGraphDir / file;

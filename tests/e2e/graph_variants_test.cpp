@@ -74,9 +74,10 @@ TEST(GraphVariants, LiveIsTheRealVideoGraphOnTheCameraStream) {
 TEST(GraphVariants, HeadlessIsTheLackGraphWithoutRenderAndWriters) {
   expect_same_apart_from("lack2014_hand_pose.yaml", "lack2014_hand_pose.headless.yaml",
                          {"simulation", "overlay", "video", "frames", "log"}, {});
+  // Scored by the base graph's evaluation.
   EXPECT_EQ(
       YAML::LoadFile(kGraphs + "lack2014_hand_pose.yaml")["graph"].as<std::string>(),
-      YAML::LoadFile(kGraphs + "lack2014_hand_pose.headless.yaml")["graph"].as<std::string>());
+      YAML::LoadFile(kGraphs + "lack2014_hand_pose.headless.yaml")["evaluation"].as<std::string>());
 }
 
 // "The processing nodes and their parameters are those of graphs/ng2014_stereo_ar.yaml": only the
