@@ -20,6 +20,16 @@ target_link_libraries(handflow_core
   PUBLIC TBB::tbb opencv_core nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS})
 target_compile_definitions(handflow_core PRIVATE HANDFLOW_VERSION="${PROJECT_VERSION}")
+# `handflow --version`'s git commit and XNNPACK version, regenerated at every build (the file only
+# changes, and recompiles, when they do).
+set(HANDFLOW_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(handflow_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${HANDFLOW_BUILD_INFO}
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${HANDFLOW_BUILD_INFO}
+  COMMENT "" VERBATIM)
+target_sources(handflow_core PRIVATE ${HANDFLOW_BUILD_INFO})
+add_dependencies(handflow_core handflow_build_info)
 # Calls inside the library (now_ns from the scheduler's hot path) go direct, not through the PLT.
 target_compile_options(handflow_core PRIVATE -fno-semantic-interposition)
 

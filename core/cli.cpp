@@ -13,10 +13,18 @@
 #include <map>
 #include <thread>
 
+#include <oneapi/tbb/version.h>
+#include <spdlog/version.h>
+
+#include <opencv2/core/utility.hpp>
+
 #include "core/catalogue.hpp"
 #include "core/plugin.hpp"
 
 namespace hf {
+extern const char* const kGitCommit;       // build_info.cpp, generated (cmake/build_info.cmake)
+extern const char* const kXnnpackVersion;  // the same
+
 namespace {
 
 std::map<std::string, Command>& commands() {
@@ -127,6 +135,20 @@ void add_displays(GraphConfig& g) {
   }
   if (extra.empty()) throw ConfigError("--show: the graph has no render node with an image output");
   for (auto& c : extra) g.nodes.push_back(std::move(c));
+}
+
+// `handflow --version`: what a bug report needs (the commit, the plugin ABI a plugin must be
+// built for, the libraries actually loaded).
+void print_version() {
+  std::cout << "handflow " << HANDFLOW_VERSION << "\n"
+            << "commit: " << kGitCommit << "\n"
+            << "plugin ABI: " << kPluginAbiVersion << "\n"
+            << "OpenCV: " << cv::getVersionString() << "\n"
+            << "oneTBB: " << TBB_runtime_version() << " (built with " << TBB_VERSION_STRING << ")\n"
+            << "spdlog: " << SPDLOG_VER_MAJOR << "." << SPDLOG_VER_MINOR << "." << SPDLOG_VER_PATCH
+            << "\n"
+            << "XNNPACK (mediapipe_hands plugin): " << kXnnpackVersion << "\n"
+            << "compiler: " << __VERSION__ << "\n";
 }
 
 void print_help() {
@@ -418,7 +440,7 @@ int cli_main(int argc, char** argv) {
     return args.empty() ? kExitInvalid : kExitOk;
   }
   if (args[0] == "--version") {
-    std::cout << "handflow " << HANDFLOW_VERSION << "\n";
+    print_version();
     return kExitOk;
   }
   auto it = commands().find(args[0]);

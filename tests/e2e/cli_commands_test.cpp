@@ -12,7 +12,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <opencv2/core/version.hpp>
+#include <regex>
+
 #include "core/data.hpp"
+#include "core/plugin.hpp"
 #include "tests/common/test_data.hpp"
 #include "tests/e2e/cli_support.hpp"
 
@@ -133,6 +137,20 @@ TEST_F(CliCommands, EvalMarksMissedTargetsAndWritesNullForNoValue) {
   EXPECT_TRUE(j["metrics"]["cube_reprojection_error_px.median"].is_null());
   EXPECT_EQ(j["metrics"]["detection_rate.palm_pose"].get<double>(), 0.0);
   EXPECT_EQ(rows.at("false_hand_rate.no_hand").status, "ok");
+}
+
+// --version names what a bug report needs: the commit of this checkout, the plugin ABI, the
+// libraries.
+TEST_F(CliCommands, VersionNamesTheCommitTheAbiAndTheLibraries) {
+  const Result r = run("--version", kSource);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\ncommit: [0-9a-f]{7,}(-dirty)?\n"))) << r.out;
+  EXPECT_NE(r.out.find("plugin ABI: " + std::to_string(kPluginAbiVersion) + "\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(std::string("OpenCV: ") + CV_VERSION), std::string::npos) << r.out;
+  for (const char* lib : {"oneTBB: ", "spdlog: ", "XNNPACK", "compiler: "})
+    EXPECT_NE(r.out.find(lib), std::string::npos) << lib << "\n" << r.out;
 }
 
 TEST_F(CliCommands, EvalErrorsExitOneOrTwo) {
