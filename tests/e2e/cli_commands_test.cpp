@@ -144,7 +144,10 @@ TEST_F(CliCommands, EvalMarksMissedTargetsAndWritesNullForNoValue) {
 TEST_F(CliCommands, VersionNamesTheCommitTheAbiAndTheLibraries) {
   const Result r = run("--version", kSource);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(std::regex_search(r.out, std::regex("\ncommit: [0-9a-f]{7,}(-dirty)?\n"))) << r.out;
+  const bool checkout = fs::exists(fs::path(HANDFLOW_SOURCE_DIR) / ".git");
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex(checkout ? "\ncommit: [0-9a-f]{7,}(-dirty)?\n" : "\ncommit: unknown")))
+      << r.out;
   EXPECT_NE(r.out.find("plugin ABI: " + std::to_string(kPluginAbiVersion) + "\n"),
             std::string::npos)
       << r.out;
