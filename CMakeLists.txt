@@ -20,6 +20,20 @@ option(HANDFLOW_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # A missing XNNPACK skips the MediaPipe plugin and its tests, except with this (or CI=true).
 option(HANDFLOW_REQUIRE_MEDIAPIPE "Fail the configure step when the MediaPipe plugin cannot be built" OFF)
 set(HANDFLOW_SANITIZE "" CACHE STRING "Sanitizers: '', 'thread' or 'address,undefined'")
+# The Python module (python/): on by default when pybind11 and Python's headers are found.
+# Debian's python3 (the one python3-numpy and python3-pytest are for), not one earlier on PATH.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND Python3_Development.Module_FOUND)
+  set(handflow_python_default ON)
+else()
+  set(handflow_python_default OFF)
+endif()
+option(HANDFLOW_BUILD_PYTHON "Build the handflow Python module (needs pybind11-dev, python3-dev)"
+       ${handflow_python_default})
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 reports a false -Wrestrict inside libstdc++'s char_traits on plain std::string
@@ -52,6 +66,12 @@ endif()
 add_subdirectory(core)
 add_subdirectory(nodes)
 add_subdirectory(plugins)
+if(HANDFLOW_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "HANDFLOW_BUILD_PYTHON is ON but pybind11 was not found (pybind11-dev)")
+  endif()
+  add_subdirectory(python)
+endif()
 if(HANDFLOW_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

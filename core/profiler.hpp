@@ -90,6 +90,8 @@ struct RunReport {
   std::vector<NodeReport> nodes;
   std::vector<SourceReport> sources;
   std::string error;         // empty when the run succeeded
+  std::string error_node;    // the failed node's id, with `error` from a node's process()
+  int64_t error_frame = -1;  // the frame it failed on
   bool interrupted = false;  // stopped by request (Ctrl-C, SIGTERM, SIGHUP)
   int stop_signal = 0;       // the signal that stopped the run (run_graph), 0 = none
 

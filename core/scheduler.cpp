@@ -116,6 +116,12 @@ void Scheduler::Impl::record(RtNode& n, int64_t frame, int64_t t0, int64_t t1, i
 }
 
 void Scheduler::Impl::complete(FrameState& st) {
+  if (opts.on_frame && st.ts.frame < error_frame.load(std::memory_order_relaxed)) {
+    std::vector<Packet> tapped;
+    tapped.reserve(tap_slots.size());
+    for (int s : tap_slots) tapped.push_back(st.slots[s]);
+    opts.on_frame(st.ts, std::move(tapped));
+  }
   const int64_t t = now_ns();
   if (st.ts.frame >= opts.warmup && !st.ts.end_of_stream) {
     latency.add(t - st.ts.capture_ns);
@@ -169,6 +175,8 @@ RunReport Scheduler::Impl::report() const {
     }
   }
   r.error = error;
+  r.error_node = error_node;
+  if (!error_node.empty()) r.error_frame = error_frame.load();
   r.interrupted = stop.load() && error.empty();
   return r;
 }
@@ -213,6 +221,7 @@ RunReport Scheduler::run() {
   m.stop = false;
   m.error_frame = LLONG_MAX;
   m.error.clear();
+  m.error_node.clear();
   m.tracer = m.opts.trace ? std::make_unique<Tracer>(true) : nullptr;
   for (auto& e : m.prev_edges) e->pending_frame = -1;
   for (auto& n : m.nodes) {
@@ -284,6 +293,10 @@ std::string Scheduler::close() {
 
 void Scheduler::request_stop() {
   impl_->stop.store(true);
+}
+
+int64_t Scheduler::failed_frame() const {
+  return impl_->error_frame.load();
 }
 
 Progress Scheduler::progress() const {

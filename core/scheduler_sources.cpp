@@ -10,6 +10,7 @@ void Scheduler::Impl::on_error(const RtNode& n, int64_t frame, const std::string
     std::lock_guard lock(error_mu);
     if (frame < error_frame.load()) {
       error_frame.store(frame);
+      error_node = n.cfg->id;
       error = "node '" + n.cfg->id + "' (" + n.cfg->spec->name + ") failed on frame " +
               std::to_string(frame) + ": " + what;
     }

@@ -1,0 +1,30 @@
+# The handflow Python module (pybind11): build/python/handflow/ is an importable package
+# (PYTHONPATH=build/python), and `cmake --install` puts it where Debian's python3 looks
+# (<prefix>/lib/python3/dist-packages/handflow/, with the engine library beside the module).
+set(HANDFLOW_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "the built Python package's parent")
+set(HANDFLOW_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where `cmake --install` puts the handflow package, relative to the prefix")
+
+pybind11_add_module(handflow_python MODULE NO_EXTRAS
+  src/convert.cpp
+  src/module.cpp
+  src/node_runner_py.cpp
+  src/py_node.cpp
+  src/run.cpp
+)
+target_link_libraries(handflow_python PRIVATE handflow_builtin)
+target_include_directories(handflow_python PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(handflow_python PROPERTIES
+  OUTPUT_NAME _handflow
+  LIBRARY_OUTPUT_DIRECTORY ${HANDFLOW_PYTHON_DIR}/handflow
+  INSTALL_RPATH "$ORIGIN")
+
+set(python_files __init__.py __init__.pyi py.typed)
+foreach(f ${python_files})
+  configure_file(handflow/${f} ${HANDFLOW_PYTHON_DIR}/handflow/${f} COPYONLY)
+endforeach()
+list(TRANSFORM python_files PREPEND handflow/)
+
+install(TARGETS handflow_python LIBRARY DESTINATION ${HANDFLOW_PYTHON_INSTALL_DIR}/handflow)
+install(TARGETS handflow_core LIBRARY DESTINATION ${HANDFLOW_PYTHON_INSTALL_DIR}/handflow)
+install(FILES ${python_files} DESTINATION ${HANDFLOW_PYTHON_INSTALL_DIR}/handflow)
