@@ -116,12 +116,6 @@ void Scheduler::Impl::record(RtNode& n, int64_t frame, int64_t t0, int64_t t1, i
 }
 
 void Scheduler::Impl::complete(FrameState& st) {
-  if (opts.on_frame && st.ts.frame < error_frame.load(std::memory_order_relaxed)) {
-    std::vector<Packet> tapped;
-    tapped.reserve(tap_slots.size());
-    for (int s : tap_slots) tapped.push_back(st.slots[s]);
-    opts.on_frame(st.ts, std::move(tapped));
-  }
   const int64_t t = now_ns();
   if (st.ts.frame >= opts.warmup && !st.ts.end_of_stream) {
     latency.add(t - st.ts.capture_ns);
@@ -293,10 +287,6 @@ std::string Scheduler::close() {
 
 void Scheduler::request_stop() {
   impl_->stop.store(true);
-}
-
-int64_t Scheduler::failed_frame() const {
-  return impl_->error_frame.load();
 }
 
 Progress Scheduler::progress() const {

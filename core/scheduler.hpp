@@ -7,7 +7,6 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "core/graph_config.hpp"
 #include "core/profiler.hpp"
@@ -20,13 +19,6 @@ struct RunOptions {
   int64_t warmup = 0;       // frames run but left out of the statistics
   std::filesystem::path out_dir = ".";
   bool trace = false;  // record a Chrome trace (write it with write_trace)
-  // Taps: outputs ("node.port") handed to `on_frame` once per completed frame, in `taps` order,
-  // before the frame's packets are released (the Python API's Graph.run). Called from the worker
-  // that completes the frame, in completion order (not frame order), not for frames from a node
-  // error on; it may block, which holds the frame's credit (backpressure). A tapped output is
-  // never taken by a later node (ProcessContext::take). Unknown ports: ConfigError at construction.
-  std::vector<std::string> taps;
-  std::function<void(const Timestamp&, std::vector<Packet>&&)> on_frame;
 };
 
 struct Progress {
@@ -53,8 +45,6 @@ class Scheduler {
 
   // Drains the frames in flight and ends the stream. Safe to call from a signal handler.
   void request_stop();
-  // The first frame a node failed on so far (INT64_MAX while none did); safe from any thread.
-  int64_t failed_frame() const;
   Progress progress() const;
   void write_trace(const std::filesystem::path& path) const;
 

@@ -275,7 +275,6 @@ struct Scheduler::Impl {
   std::atomic<int64_t> error_frame{LLONG_MAX};
   std::mutex error_mu;
   std::string error, error_node;
-  std::vector<int> tap_slots;  // RunOptions::taps as output slots
 
   std::atomic<int64_t> done{0}, measured{0};
   int64_t start_ns = 0, measure_start_ns = 0, end_ns = 0;
@@ -287,7 +286,6 @@ struct Scheduler::Impl {
 
   Msg* find_frame(int64_t f) { return frames.find(f); }
   void build_runtime();
-  void resolve_taps();
   void fuse_chains();
   void grant_takes();
   void wire(flow::graph& fg);

@@ -71,40 +71,13 @@ void Scheduler::Impl::build_runtime() {
   for (auto& rt : nodes)
     if (!rt->source && rt->sink) ++n_sinks;
   fuse_chains();
-  resolve_taps();
   grant_takes();
-}
-
-void Scheduler::Impl::resolve_taps() {
-  for (const std::string& tap : opts.taps) {
-    const auto dot = tap.find('.');
-    const int i = dot == std::string::npos ? -1 : graph.find(tap.substr(0, dot));
-    if (i < 0) {
-      std::string ids;
-      for (const auto& n : graph.nodes) ids += (ids.empty() ? "" : ", ") + n.id;
-      throw ConfigError("tap '" + tap + "': " +
-                        (dot == std::string::npos ? std::string("expected node.port")
-                                                  : "no node '" + tap.substr(0, dot) + "'") +
-                        " in graph '" + graph.name + "'; its nodes are: " + ids);
-    }
-    const NodeSpec& spec = *graph.nodes[i].spec;
-    const int o = spec.output_index(tap.substr(dot + 1));
-    if (o < 0) {
-      std::string outs;
-      for (const auto& p : spec.outputs) outs += (outs.empty() ? "" : ", ") + p.name;
-      throw ConfigError("tap '" + tap + "': node '" + graph.nodes[i].id + "' (" + spec.name +
-                        ") has no output '" + tap.substr(dot + 1) +
-                        "'; its outputs are: " + (outs.empty() ? "none" : outs));
-    }
-    tap_slots.push_back(nodes[i]->out_base + o);
-  }
 }
 
 // A node may take an input (NodeSpec: PortSpec::takes) when it is surely that output's last
 // reader in every frame: each other same-frame reader is one of its ancestors (so it finished
-// before this node started), no @prev edge or tap reads the output (the edge's adapter copies the
-// value into the next frame at some point after the producer ran; a tap reads it once the frame
-// completed), and the node reads it on no other input.
+// before this node started), no @prev edge reads the output (its adapter copies the value into
+// the next frame at some point after the producer ran), and the node reads it on no other input.
 // Whether anything else still shares the value is checked per frame (Packet::sole_owner).
 void Scheduler::Impl::grant_takes() {
   const int n = static_cast<int>(nodes.size());
@@ -114,9 +87,8 @@ void Scheduler::Impl::grant_takes() {
       const ValidInput& in = rt->cfg->inputs[i];
       if (in.from_node >= 0 && !in.prev) readers[rt->input_slots[i]].push_back(rt->index);
     }
-  std::vector<char> read_later(n_slots, 0);  // by an @prev edge or a tap (RunOptions::taps)
-  for (auto& e : prev_edges) read_later[nodes[e->from_node]->out_base + e->from_output] = 1;
-  for (int s : tap_slots) read_later[s] = 1;
+  std::vector<char> prev_read(n_slots, 0);
+  for (auto& e : prev_edges) prev_read[nodes[e->from_node]->out_base + e->from_output] = 1;
   for (auto& rt : nodes) {
     const auto& ports = rt->cfg->spec->inputs;
     if (std::none_of(ports.begin(), ports.end(), [](const PortSpec& p) { return p.takes; }))
@@ -136,7 +108,7 @@ void Scheduler::Impl::grant_takes() {
       if (!ports[i].takes || in.from_node < 0 || in.prev) continue;
       const int slot = rt->input_slots[i];
       int own_reads = 0;
-      bool last = !read_later[slot];
+      bool last = !prev_read[slot];
       for (int r : readers[slot]) {
         if (r == rt->index)
           ++own_reads;

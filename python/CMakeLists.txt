@@ -28,3 +28,18 @@ list(TRANSFORM python_files PREPEND handflow/)
 install(TARGETS handflow_python LIBRARY DESTINATION ${HANDFLOW_PYTHON_INSTALL_DIR}/handflow)
 install(TARGETS handflow_core LIBRARY DESTINATION ${HANDFLOW_PYTHON_INSTALL_DIR}/handflow)
 install(FILES ${python_files} DESTINATION ${HANDFLOW_PYTHON_INSTALL_DIR}/handflow)
+
+# tests/python/test_*.py, one ctest each, by Debian's python3 with this build's package first on
+# the path. From the project root, like the C++ tests.
+if(HANDFLOW_BUILD_TESTS)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
+  foreach(t ${python_tests})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.${name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${HANDFLOW_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1"
+      TIMEOUT 900)
+  endforeach()
+endif()

@@ -2,7 +2,6 @@
 // bench, eval, nodes, and the translation of the engine's errors into handflow.GraphError
 // (a graph or argument problem, with file, line and col) and handflow.NodeError (a node failed
 // while running, with node and frame).
-#include <pybind11/stl.h>
 
 #include <filesystem>
 #include <iostream>
@@ -193,8 +192,7 @@ class Graph {
     o.threads = threads.value_or(-1);
     const ValidGraph& g = validate();
     o.out_dir = out_dir ? *out_dir : default_out_dir(g);
-    o.taps = tap;
-    return start_run(g, std::move(o));
+    return start_run(config_, g, std::move(o), tap);
   }
 
   std::string name() { return config_.name; }

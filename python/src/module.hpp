@@ -28,7 +28,9 @@ void bind_python_nodes(py::module_& m);
 // The exception a Python node raised last, or None (for any other node).
 py::object python_error_of(Node* node);
 
-// Starts a run of `g` that hands the `taps` of every frame to Python; see run.cpp.
-py::object start_run(const ValidGraph& g, RunOptions options);
+// Starts a run of `config` (`valid` is it validated) that hands the `taps` ("node.port") of
+// every frame to Python; see run.cpp.
+py::object start_run(const GraphConfig& config, const ValidGraph& valid, RunOptions options,
+                     const std::vector<std::string>& taps);
 
 }  // namespace hf::py_api
