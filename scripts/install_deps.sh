@@ -8,6 +8,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev libtbb-dev libyaml-cpp-dev libspdlog-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   libxnnpack-dev libpthreadpool-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv
 )
 command -v npm >/dev/null 2>&1 || packages+=(npm)
 

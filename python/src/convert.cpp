@@ -96,8 +96,9 @@ Packet numpy_to_mat(const py::handle& value, const Timestamp& ts, const std::str
                          " has no OpenCV image type (use uint8, int8, uint16, int16, int32, "
                          "float16, float32 or float64; a bool mask as .astype(np.uint8) * 255)");
   if (a.ndim() != 2 && a.ndim() != 3)
-    throw py::type_error(what + ": expected an array of shape (rows, cols) or (rows, cols, "
-                                "channels), got " +
+    throw py::type_error(what +
+                         ": expected an array of shape (rows, cols) or (rows, cols, "
+                         "channels), got " +
                          std::to_string(a.ndim()) + " dimensions");
   const int ch = a.ndim() == 3 ? static_cast<int>(a.shape(2)) : 1;
   if (ch < 1 || ch > CV_CN_MAX)
@@ -151,8 +152,8 @@ py::object to_python(const Packet& p) {
 }
 
 bool settable_from_python(const std::string& type) {
-  return type == "Mat" || type == "bool" || type == "int" || type == "double" ||
-         type == "string" || type == "any";
+  return type == "Mat" || type == "bool" || type == "int" || type == "double" || type == "string" ||
+         type == "any";
 }
 
 Packet from_python(const py::handle& value, const std::string& type, const Timestamp& ts,

@@ -61,8 +61,8 @@ std::string set_text(const GraphConfig& g, const std::string& key, const py::han
   const bool is_str = py::isinstance<py::str>(v);
   const bool is_list = py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v);
   auto wrong = [&](const char* wanted) {
-    throw py::type_error(what + ": parameter '" + p->name + "' of " + node_desc + " is " +
-                         wanted + ", got " + type_name_of(v) + " " + std::string(py::repr(v)));
+    throw py::type_error(what + ": parameter '" + p->name + "' of " + node_desc + " is " + wanted +
+                         ", got " + type_name_of(v) + " " + std::string(py::repr(v)));
   };
   if (p) {
     switch (p->kind) {
@@ -131,8 +131,7 @@ class Graph {
       sets_.push_back(key + "=" + set_text(config_, key, v));
       apply_set(config_, sets_.back());
     }
-    for (const auto& n : notes)
-      PyErr_WarnEx(PyExc_UserWarning, ("handflow: " + n).c_str(), 1);
+    for (const auto& n : notes) PyErr_WarnEx(PyExc_UserWarning, ("handflow: " + n).c_str(), 1);
   }
 
   const ValidGraph& validate() {
@@ -153,8 +152,9 @@ class Graph {
         params[py::str(n.spec->params[i].name)] =
             std::visit([](const auto& x) -> py::object { return py::cast(x); }, n.params[i]);
       for (size_t i = 0; i < n.inputs.size(); ++i)
-        inputs[py::str(n.spec->inputs[i].name)] =
-            n.inputs[i].from_node < 0 ? py::object(py::none()) : py::object(py::str(source(g, n.inputs[i])));
+        inputs[py::str(n.spec->inputs[i].name)] = n.inputs[i].from_node < 0
+                                                      ? py::object(py::none())
+                                                      : py::object(py::str(source(g, n.inputs[i])));
       for (size_t i = 0; i < n.output_types.size(); ++i)
         outputs[py::str(n.spec->outputs[i].name)] = n.output_types[i];
       d["params"] = params;

@@ -105,14 +105,12 @@ void bind_node_runner(py::module_& m) {
       .def("reset", &PyNodeRunner::reset, "Node reset(); the frame count starts again at 0.")
       .def("close", &PyNodeRunner::close, "Closes the node (flushes its files).")
       .def(
-          "set_media_time",
-          [](PyNodeRunner& r, double s) { r.runner().set_media_time(s); }, py::arg("seconds"),
-          "Media time of the next frame (default frame / 30).")
+          "set_media_time", [](PyNodeRunner& r, double s) { r.runner().set_media_time(s); },
+          py::arg("seconds"), "Media time of the next frame (default frame / 30).")
       .def_property_readonly("frame", [](const PyNodeRunner& r) { return r.runner().frame(); })
       .def_property_readonly("out_dir",
                              [](const PyNodeRunner& r) { return r.runner().out_dir().string(); })
-      .def_property_readonly("type",
-                             [](const PyNodeRunner& r) { return r.runner().spec().name; });
+      .def_property_readonly("type", [](const PyNodeRunner& r) { return r.runner().spec().name; });
 }
 
 }  // namespace hf::py_api

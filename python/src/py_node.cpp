@@ -35,7 +35,8 @@ ParamValue param_value(const py::handle& v, const std::string& what) {
     }
     return out;
   }
-  throw py::type_error(what + ": a default must be a bool, int, float, str or list of numbers, got " +
+  throw py::type_error(what +
+                       ": a default must be a bool, int, float, str or list of numbers, got " +
                        std::string(py::str(py::type::of(v).attr("__name__"))));
 }
 
