@@ -300,6 +300,8 @@ nodes:
   EXPECT_NE(r.error.find("node 'bad' (test_fail_on) failed on frame 17: injected failure"),
             std::string::npos)
       << r.error;
+  EXPECT_EQ(r.error_node, "bad");  // also apart, for tools (the Python API's NodeError)
+  EXPECT_EQ(r.error_frame, 17);
   const auto& frames = node_as<Recorder>(s, "sink").frames;
   ASSERT_GE(frames.size(), 17u);  // everything before the failing frame reached the sink
   for (int64_t i = 0; i < 17; ++i) EXPECT_EQ(frames[i], i);
@@ -323,6 +325,8 @@ nodes:
   stopper.join();
   EXPECT_TRUE(r.interrupted);
   EXPECT_TRUE(r.error.empty());
+  EXPECT_TRUE(r.error_node.empty());
+  EXPECT_EQ(r.error_frame, -1);
   EXPECT_EQ(node_as<Recorder>(s, "sink").frames.size(), r.frames_total);
 }
 
