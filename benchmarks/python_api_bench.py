@@ -2,7 +2,7 @@
 """What the Python API costs (issue 29's targets), in rounds, since the VM is shared:
 
 1. Tapping a 640x480 image per frame, over the same graph run from Python without taps:
-   test_source (640x480, 8UC3) -> to_grey, one thread; each round iterates over FRAMES frames
+   test_source (640x480, 8UC3) -> null_sink, one thread; each round iterates over FRAMES frames
    without taps, then with tap=["src.image"] (an array per frame, which the loop only reads the
    shape of), interleaved; per frame = wall time / frames. Target <= 20 us per frame.
 2. A Python pass-through node against the C++ identity in the same place: its p50 per call
@@ -57,9 +57,9 @@ def per_frame_us(g, out, tap):
 def main():
     with tempfile.TemporaryDirectory() as d:
         grey = handflow.Graph(graph(d, "tap_cost", """
-  - id: grey
-    type: to_grey
-    inputs: { image: src.image }
+  - id: sink
+    type: null_sink
+    inputs: { in: src.image }
 """))
         cpp = graph(d, "cpp_pass", """
   - id: pass
