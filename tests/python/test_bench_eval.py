@@ -1,5 +1,7 @@
 """handflow.bench and handflow.eval: the CLI's reports as dicts."""
 
+import threading
+
 import pytest
 
 import handflow
@@ -59,3 +61,38 @@ def test_eval_returns_the_metrics():
         assert isinstance(m[k], float), k
     assert m["detection_rate.palm_pose"] > 0.9
     assert m["false_hand_rate.no_hand"] == 0.0
+
+
+def test_the_gil_is_free_while_a_graph_runs(tmp_path):
+    path = write_graph(tmp_path, """
+        graph: py_gil
+        nodes:
+          - id: src
+            type: test_source
+            params: { frames: 1000000, width: 640, height: 480, pattern: noise }
+          - id: grey
+            type: to_grey
+            inputs: { image: src.image }
+        """)
+    counts = {"bench": 0, "run": 0}
+    phase = {"now": None, "stop": False}
+
+    def count():
+        while not phase["stop"]:
+            if phase["now"]:
+                counts[phase["now"]] += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+    try:
+        phase["now"] = "bench"  # the whole run inside one C++ call
+        handflow.bench(path, frames=150, warmup=0, threads=1, out_dir=str(tmp_path))
+        phase["now"] = "run"  # the loop waits in __next__ for each frame
+        for f in handflow.Graph(path).run(frames=150, threads=1, out_dir=str(tmp_path)):
+            pass
+        phase["now"] = None
+    finally:
+        phase["stop"] = True
+        t.join()
+    # Holding the GIL through the run would leave the counting thread at (nearly) nothing.
+    assert counts["bench"] > 10000 and counts["run"] > 10000, counts
