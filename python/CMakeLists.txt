@@ -1,8 +1,10 @@
 # The handflow Python module (pybind11): build/python/handflow/ is an importable package
-# (PYTHONPATH=build/python), and `cmake --install` puts it where Debian's python3 looks
-# (<prefix>/lib/python3/dist-packages/handflow/, with the engine library beside the module).
+# (PYTHONPATH=build/python), and `cmake --install` puts it where Debian's python3 looks:
+# <prefix>/lib/python3.11/dist-packages/handflow/ (on its path for the prefixes /usr/local, the
+# default, and /usr), with the engine library beside the module.
 set(HANDFLOW_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "the built Python package's parent")
-set(HANDFLOW_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+set(HANDFLOW_PYTHON_INSTALL_DIR
+    lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages CACHE STRING
     "Where `cmake --install` puts the handflow package, relative to the prefix")
 
 pybind11_add_module(handflow_python MODULE NO_EXTRAS
