@@ -151,6 +151,11 @@ py::object to_python(const Packet& p) {
   return json_to_python(p.to_json()["value"]);
 }
 
+py::object plain_scalar(const py::handle& v) {
+  if (py::isinstance(v, py::module_::import("numpy").attr("generic"))) return v.attr("item")();
+  return py::reinterpret_borrow<py::object>(v);
+}
+
 bool settable_from_python(const std::string& type) {
   return type == "Mat" || type == "bool" || type == "int" || type == "double" || type == "string" ||
          type == "any";

@@ -31,6 +31,10 @@ py::object json_to_python(const nlohmann::json& j);
 Packet from_python(const py::handle& value, const std::string& type, const Timestamp& ts,
                    const std::string& what);
 
+// A numpy scalar (np.int64(3), np.float32(0.5), np.bool_(True)) as the Python scalar it holds;
+// anything else as it is.
+py::object plain_scalar(const py::handle& v);
+
 // Whether a port of this type can be fed from Python.
 bool settable_from_python(const std::string& type);
 

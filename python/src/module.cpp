@@ -43,8 +43,9 @@ std::string type_name_of(const py::handle& v) {
 
 // A Python value for `--set id.param=` as the YAML text the CLI would take, checked against the
 // parameter's kind when the node and parameter exist (else validate() names what is unknown).
-std::string set_text(const GraphConfig& g, const std::string& key, const py::handle& v) {
+std::string set_text(const GraphConfig& g, const std::string& key, const py::handle& value) {
   const std::string what = "set['" + key + "']";
+  const py::object v = plain_scalar(value);
   const auto dot = key.find('.');
   const ParamSpec* p = nullptr;
   std::string node_desc;
@@ -88,7 +89,8 @@ std::string set_text(const GraphConfig& g, const std::string& key, const py::han
   if (is_str) return v.cast<std::string>();
   if (is_list) {
     std::string s = "[";
-    for (const auto& e : v) {
+    for (const auto& item : v) {
+      const py::object e = plain_scalar(item);
       if (py::isinstance<py::bool_>(e) ||
           !(py::isinstance<py::int_>(e) || py::isinstance<py::float_>(e)))
         throw py::type_error(what + ": a list value holds numbers only, got " + type_name_of(e) +

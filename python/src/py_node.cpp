@@ -20,7 +20,8 @@ py::dict factories() {
   return py::module_::import("handflow._handflow").attr("_node_factories");
 }
 
-ParamValue param_value(const py::handle& v, const std::string& what) {
+ParamValue param_value(const py::handle& value, const std::string& what) {
+  const py::object v = plain_scalar(value);
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
   if (py::isinstance<py::int_>(v)) return v.cast<int64_t>();
   if (py::isinstance<py::float_>(v)) return v.cast<double>();

@@ -1,6 +1,7 @@
 """handflow.Graph: loading, overrides, validation errors with their location, nodes/edges/DOT,
 and the catalogue."""
 
+import numpy as np
 import pytest
 
 import handflow
@@ -89,6 +90,9 @@ def test_set_checks_python_types_against_the_parameter():
     with pytest.raises(TypeError, match="expected a bool, int, float, str or list"):
         handflow.Graph(PREVIEW, set={"camera.nonexistent": {"a": 1}})
     handflow.Graph(PREVIEW, set={"camera.seed": 3, "depth.every": 5}).validate()
+    g = handflow.Graph(PREVIEW, set={"camera.seed": np.int64(4), "camera.fps": np.float32(25)})
+    params = {n["id"]: n for n in g.nodes}["camera"]["params"]
+    assert (params["seed"], params["fps"]) == (4, 25.0)  # numpy scalars count as their values
 
 
 def test_set_and_swap_errors_name_the_override():
