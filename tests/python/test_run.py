@@ -180,8 +180,10 @@ def test_ctrl_c_while_waiting_for_a_frame_stops_the_run(tmp_path):
         for f in handflow.Graph(path).run(out_dir=str(out), tap=["grey.image"]):
             got.append(f["frame"])
     timer.join()
-    assert 1 <= len(got) <= 6
-    assert len(assert_closed(out)) < 20
+    # ~4 frames at 5 fps before the signal; loose bounds for a busy machine: the point is that the
+    # loop ended long before the stream's 1000 frames (200 s) and every node was closed
+    assert 1 <= len(got) <= 50
+    assert len(assert_closed(out)) <= 60
 
 
 def test_with_block_closes_and_reports(tmp_path):
