@@ -169,6 +169,8 @@ RunReport Scheduler::Impl::report() const {
     }
   }
   r.error = error;
+  r.error_node = error_node;
+  if (!error_node.empty()) r.error_frame = error_frame.load();
   r.interrupted = stop.load() && error.empty();
   return r;
 }
@@ -213,6 +215,7 @@ RunReport Scheduler::run() {
   m.stop = false;
   m.error_frame = LLONG_MAX;
   m.error.clear();
+  m.error_node.clear();
   m.tracer = m.opts.trace ? std::make_unique<Tracer>(true) : nullptr;
   for (auto& e : m.prev_edges) e->pending_frame = -1;
   for (auto& n : m.nodes) {

@@ -274,7 +274,7 @@ struct Scheduler::Impl {
   std::atomic<bool> stop{false};
   std::atomic<int64_t> error_frame{LLONG_MAX};
   std::mutex error_mu;
-  std::string error;
+  std::string error, error_node;
 
   std::atomic<int64_t> done{0}, measured{0};
   int64_t start_ns = 0, measure_start_ns = 0, end_ns = 0;
