@@ -34,6 +34,11 @@ else()
 endif()
 option(HANDFLOW_BUILD_PYTHON "Build the handflow Python module (needs pybind11-dev, python3-dev)"
        ${handflow_python_default})
+# In CI the Python tests must run, not vanish with a missing package.
+if("$ENV{CI}" STREQUAL "true" AND NOT HANDFLOW_BUILD_PYTHON)
+  message(FATAL_ERROR "CI=true: the Python module is required (pybind11-dev, python3-dev; "
+                      "scripts/install_deps.sh installs them)")
+endif()
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 reports a false -Wrestrict inside libstdc++'s char_traits on plain std::string
