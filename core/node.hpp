@@ -53,6 +53,9 @@ struct PortSpec {
   bool optional = false;  // inputs only: may be left unconnected (then always empty)
   // Inputs only: the node may take the value instead of copying it (ProcessContext::take).
   bool takes = false;
+  // The type has a JSON form (TypeOps::to_json), i.e. jsonl_writer writes its value; each such
+  // type has a section in docs/outputs.md (tests/e2e/outputs_doc_test.cpp checks). False for "any".
+  bool json = false;
 };
 
 class Node;
@@ -242,18 +245,21 @@ class SpecBuilder {
   }
   template <class T>
   SpecBuilder& input(std::string name, std::string doc) {
-    spec_.inputs.push_back({std::move(name), type_name<T>(), std::move(doc), ""});
+    spec_.inputs.push_back({std::move(name), type_name<T>(), std::move(doc), "", false, false,
+                            type_ops<T>().to_json != nullptr});
     return *this;
   }
   // An input that may be left unconnected in the graph file; it is then always empty.
   template <class T>
   SpecBuilder& optional_input(std::string name, std::string doc) {
-    spec_.inputs.push_back({std::move(name), type_name<T>(), std::move(doc), "", true});
+    spec_.inputs.push_back({std::move(name), type_name<T>(), std::move(doc), "", true, false,
+                            type_ops<T>().to_json != nullptr});
     return *this;
   }
   template <class T>
   SpecBuilder& output(std::string name, std::string doc) {
-    spec_.outputs.push_back({std::move(name), type_name<T>(), std::move(doc), ""});
+    spec_.outputs.push_back({std::move(name), type_name<T>(), std::move(doc), "", false, false,
+                             type_ops<T>().to_json != nullptr});
     return *this;
   }
   // Input `name` (declared before) may be taken: process() may move its value out, e.g. to draw
