@@ -1,6 +1,7 @@
 // jsonl_writer: one JSON object per frame, {"frame", "t", "type", "value"}, for any packet
 // type with a JSON form. The file appears under its name at close, and only when every line was
 // written (a failed or short write, e.g. a full disk, stops the run and leaves the .partial file).
+// docs/outputs.md documents the line fields and every type's JSON form (fields, units, frames).
 //
 // Inputs: in (any)   Parameters: path, skip_empty
 //
