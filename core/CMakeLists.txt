@@ -33,6 +33,11 @@ add_dependencies(handflow_core handflow_build_info)
 # Calls inside the library (now_ns from the scheduler's hot path) go direct, not through the PLT.
 target_compile_options(handflow_core PRIVATE -fno-semantic-interposition)
 
+# The allocator tuning (tune_allocator(), core/mat.hpp) for the programs that run graphs: linked
+# into them, not into the library, which has no global side effects at load.
+add_library(handflow_allocator_tuning OBJECT allocator_tuning.cpp)
+target_link_libraries(handflow_allocator_tuning PRIVATE handflow_core)
+
 add_executable(handflow main.cpp)
-target_link_libraries(handflow PRIVATE handflow_builtin)
+target_link_libraries(handflow PRIVATE handflow_builtin handflow_allocator_tuning)
 set_target_properties(handflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -13,23 +13,12 @@ void nlohmann::adl_serializer<cv::Mat>::to_json(json& j, const cv::Mat& m) {
 
 namespace hf {
 
-namespace {
-// Image buffers come and go every frame. glibc serves a block above its mmap threshold (128 KiB,
-// raised only after such a block is freed) with a fresh mapping whose pages all fault on first
-// touch: a 640x480 mask allocated per frame cost a node 3-8x its work on input that never frees a
-// large block (Lack 2014 on pre-rendered frames: 156 fps, 475 fps with the threshold raised).
-// Every binary linking the engine therefore serves blocks up to 32 MiB (glibc's maximum) from the
-// heap, where freed ones are reused, and trims the heap only beyond 64 MiB free.
-// HANDFLOW_MALLOC=default keeps glibc's behaviour (and GLIBC_TUNABLES then applies).
-struct AllocatorTuning {
-  AllocatorTuning() {
-    const char* env = std::getenv("HANDFLOW_MALLOC");
-    if (env && std::strcmp(env, "default") == 0) return;
-    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
-    mallopt(M_TRIM_THRESHOLD, 64 * 1024 * 1024);
-  }
-} const allocator_tuning;
-}  // namespace
+void tune_allocator() {
+  const char* env = std::getenv("HANDFLOW_MALLOC");
+  if (env && std::strcmp(env, "default") == 0) return;
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 64 * 1024 * 1024);
+}
 
 std::string describe_mat(const cv::Mat& m) {
   if (m.empty()) return "empty";

@@ -20,6 +20,17 @@ struct adl_serializer<cv::Mat> {
 
 namespace hf {
 
+// Image buffers come and go every frame. glibc serves a block above its mmap threshold (128 KiB,
+// raised only after such a block is freed) with a fresh mapping whose pages all fault on first
+// touch: a 640x480 mask allocated per frame cost a node 3-8x its work on input that never frees a
+// large block (Lack 2014 on pre-rendered frames: 156 fps, 475 fps with the threshold raised).
+// This serves blocks up to 32 MiB (glibc's maximum) from the heap, where freed ones are reused,
+// and trims the heap only beyond 64 MiB free; HANDFLOW_MALLOC=default makes it a no-op (glibc's
+// behaviour, and GLIBC_TUNABLES then apply). A process-wide setting, so the library never makes
+// it by itself: the handflow binary, the tests and the benchmarks call it at start
+// (core/allocator_tuning.cpp); an application embedding the engine decides for itself.
+void tune_allocator();
+
 // "640x480 8UC3", or "empty".
 std::string describe_mat(const cv::Mat& m);
 

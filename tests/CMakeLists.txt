@@ -8,7 +8,8 @@ function(handflow_test_binary name dir)
     return()
   endif()
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE handflow_builtin GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE handflow_builtin handflow_allocator_tuning GTest::gtest
+                                        GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     HANDFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
