@@ -4,6 +4,7 @@
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <vector>
 #include <opencv2/core.hpp>
 #include <string>
 
@@ -26,10 +27,39 @@ struct HandLandmarks {
   float handedness = 0.5f;  // probability of a right hand
 };
 
+// Every hand a multi-hand landmark node found in a frame (best first); none = an empty packet.
+struct HandLandmarksList {
+  std::vector<HandLandmarks> hands;
+};
+
+// Hand bounding boxes in image pixels (a detector's, or a dataset's labelled boxes).
+struct HandBoxes {
+  std::vector<cv::Rect> boxes;
+};
+
+// The fingers one hand holds out: extended[0] thumb .. [4] little; count = how many are set.
+struct FingerCount {
+  cv::Rect box;  // the hand in image pixels
+  int count = 0;
+  std::array<bool, 5> extended{};
+  std::vector<cv::Point2f> tips;  // the extended fingers' tips (the overlay's marks)
+};
+
+// Every counted hand of a frame; a frame without a hand is an empty packet, not a count of 0.
+struct FingerCounts {
+  std::vector<FingerCount> hands;
+};
+
 void to_json(nlohmann::json& j, const Fingertip& f);
 void to_json(nlohmann::json& j, const HandLandmarks& h);
+void to_json(nlohmann::json& j, const HandLandmarksList& h);
+void to_json(nlohmann::json& j, const HandBoxes& b);
+void to_json(nlohmann::json& j, const FingerCounts& c);
 
 }  // namespace hf
 
 HF_DECLARE_TYPE(hf::Fingertip, "Fingertip")
 HF_DECLARE_TYPE(hf::HandLandmarks, "HandLandmarks")
+HF_DECLARE_TYPE(hf::HandLandmarksList, "HandLandmarksList")
+HF_DECLARE_TYPE(hf::HandBoxes, "HandBoxes")
+HF_DECLARE_TYPE(hf::FingerCounts, "FingerCounts")

@@ -1,5 +1,6 @@
 #include "plugins/mediapipe_hands/hand_landmarks.hpp"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -45,6 +46,8 @@ hf::NodeSpec HandLandmarksNode::spec() {
       .optional_input<PalmDetections>("palms", "palm detections; the best one is cropped")
       .output<hf::HandLandmarks>("landmarks", "21 keypoints (empty when no hand)")
       .output<HandRect>("rect", "the crop the model ran on (empty when none)")
+      .output<hf::HandLandmarksList>(
+          "hands", "every hand found (max_hands > 1: one per distinct palm; empty when none)")
       .choice(&Params::model, "model", "hand_landmark_<model>.tflite", {"lite", "full"})
       .path(&Params::model_dir, "model_dir",
             "model folder (\"\" = HANDFLOW_MODEL_DIR or ~/.cache/handflow/mediapipe)",
@@ -61,6 +64,10 @@ hf::NodeSpec HandLandmarksNode::spec() {
              20)
       .param(&Params::try_flipped, "try_flipped",
              "when a palm crop holds no hand, also try that palm turned by 180 degrees")
+      .param(&Params::max_hands, "max_hands",
+             "still images (tracking: false): up to this many hands, one per palm not inside a "
+             "hand found already (1 = MediaPipe's single hand)",
+             1, 16)
       .example(
           "plugins: [../build/plugins/mediapipe_hands.so]\nnodes:\n  - id: hand\n    type: "
           "mp_hand_landmarks\n    inputs: { image: camera.image, palms: palm.palms }")
@@ -90,8 +97,60 @@ bool usable(const HandRect& r) {
 
 }  // namespace
 
+namespace {
+
+std::array<cv::Point2f, 21> points2d(const hf::HandLandmarks& l) {
+  std::array<cv::Point2f, 21> pts;
+  for (int i = 0; i < 21; ++i) pts[i] = {l.points[i].x, l.points[i].y};
+  return pts;
+}
+
+// The landmarks' bounding box: a palm whose centre lies in it is that hand again.
+cv::Rect2f landmark_box(const hf::HandLandmarks& h) {
+  const auto pts = points2d(h);
+  return cv::boundingRect(std::vector<cv::Point2f>(pts.begin(), pts.end()));
+}
+
+}  // namespace
+
+void HandLandmarksNode::process_many(hf::ProcessContext& ctx, const cv::Mat& img,
+                                     const PalmDetections& palms) {
+  hf::HandLandmarksList found;
+  std::optional<HandRect> first_crop;
+  for (const PalmDetection& palm : palms.palms) {
+    if (static_cast<int>(found.hands.size()) >= p_.max_hands) break;
+    const cv::Point2f c = palm.rect.center;
+    if (std::any_of(found.hands.begin(), found.hands.end(),
+                    [&](const hf::HandLandmarks& h) { return landmark_box(h).contains(c); }))
+      continue;
+    std::vector<HandRect> crops{palm.rect};
+    if (p_.try_flipped) crops.push_back(flipped_palm_rect(palm));
+    for (const HandRect& crop : crops) {
+      if (!usable(crop)) continue;
+      HandRect used = crop;
+      hf::HandLandmarks h = model_->run(img, crop);
+      for (int pass = 0; pass < p_.refine && h.presence >= p_.presence_threshold; ++pass) {
+        used = landmarks_to_hand_rect(points2d(h));
+        h = model_->run(img, used);
+      }
+      if (h.presence < p_.presence_threshold) continue;
+      if (!first_crop) first_crop = used;
+      found.hands.push_back(std::move(h));
+      break;
+    }
+  }
+  if (found.hands.empty()) return;
+  ctx.emit("rect", *first_crop);
+  ctx.emit("landmarks", found.hands.front());
+  ctx.emit("hands", std::move(found));
+}
+
 void HandLandmarksNode::process(hf::ProcessContext& ctx) {
   const cv::Mat& img = hf::require_mat(ctx, "image", CV_8UC3);
+  if (const auto* palms = ctx.get<PalmDetections>("palms"); p_.max_hands > 1 && palms) {
+    process_many(ctx, img, *palms);
+    return;
+  }
   std::vector<HandRect> crops;  // in the order they are tried
   if (const auto* palms = ctx.get<PalmDetections>("palms"); palms && !palms->palms.empty()) {
     const size_t n = std::min(palms->palms.size(), static_cast<size_t>(p_.palm_candidates));
@@ -112,11 +171,6 @@ void HandLandmarksNode::process(hf::ProcessContext& ctx) {
     if (h.presence >= p_.presence_threshold) break;
   }
   if (!crop) return;
-  const auto points2d = [](const hf::HandLandmarks& l) {
-    std::array<cv::Point2f, 21> pts;
-    for (int i = 0; i < 21; ++i) pts[i] = {l.points[i].x, l.points[i].y};
-    return pts;
-  };
   for (int pass = 0; pass < p_.refine && h.presence >= p_.presence_threshold; ++pass) {
     crop = landmarks_to_hand_rect(points2d(h));
     h = model_->run(img, *crop);
@@ -124,6 +178,7 @@ void HandLandmarksNode::process(hf::ProcessContext& ctx) {
   ctx.emit("rect", *crop);
   if (h.presence < p_.presence_threshold) return;  // lost: the detector runs next frame
   if (p_.tracking) track_ = landmarks_to_hand_rect(points2d(h));
+  ctx.emit("hands", hf::HandLandmarksList{{h}});
   ctx.emit("landmarks", std::move(h));
 }
 

@@ -18,9 +18,14 @@
 // (1 candidate, no flip) are MediaPipe's own behaviour.
 //
 // Inputs: image (Mat 8UC3 BGR), palms (optional MpPalmDetections)
-// Outputs: landmarks (HandLandmarks), rect (MpHandRect: the crop used)
+// max_hands (still images, default 1): with more, every palm of `palms` (best first) whose
+// centre is not inside an already found hand's landmarks gets its own landmark run (and refine
+// passes, and its flipped try), up to max_hands hands; `hands` lists them, `landmarks` and `rect`
+// are the first. With 1, `hands` holds the one hand of `landmarks`.
+//
+// Outputs: landmarks (HandLandmarks), rect (MpHandRect: the crop used), hands (HandLandmarksList)
 // Parameters: model, model_dir, threads, presence_threshold, tracking, refine, palm_candidates,
-//   try_flipped
+//   try_flipped, max_hands
 //
 //   - id: hand
 //     type: mp_hand_landmarks
@@ -35,6 +40,7 @@
 #include "core/node.hpp"
 #include "nodes/types/hand_types.hpp"
 #include "plugins/mediapipe_hands/hand_geometry.hpp"
+#include "plugins/mediapipe_hands/mp_types.hpp"
 #include "plugins/mediapipe_hands/xnn_model.hpp"
 
 namespace handflow::mp {
@@ -48,6 +54,7 @@ struct HandLandmarksParams {
   int refine = 0;
   int palm_candidates = 1;
   bool try_flipped = false;
+  int max_hands = 1;
 };
 
 // The landmark model without the node.
@@ -73,6 +80,8 @@ class HandLandmarksNode final : public hf::Node {
   void reset() override { track_.reset(); }
 
  private:
+  // max_hands > 1: one landmark run (and its refine passes) per palm not inside a found hand.
+  void process_many(hf::ProcessContext& ctx, const cv::Mat& img, const PalmDetections& palms);
   Params p_;
   std::unique_ptr<LandmarkModel> model_;
   std::optional<HandRect> track_;
