@@ -11,17 +11,24 @@ nodes:
   - id: camera
     type: video_source
     params: { uri: "${HANDFLOW_DATA:-../shared/data}/hands/finger-count/epsrc/5/*" }
+  # Chosen on epsrc only (the tuning set): a permissive palm threshold with the landmark model's
+  # presence (>= 0.5) as the hand check, and the flipped palm tried; hands found on epsrc:
+  # 183 of 200 (0.5, not flipped), 184 (0.5, flipped), 188 (0.3), 192 (0.1).
   - id: palm
     type: mp_palm_detector
     inputs: { image: camera.image }
-    params: { model: full, score_threshold: 0.5, nms_threshold: 0.3 }
+    params: { model: full, score_threshold: 0.1, nms_threshold: 0.3 }
+  # max_hands: 4 (subhi's scenes hold two hands and faces; a face's palm crop has no presence).
   - id: hand
     type: mp_hand_landmarks
     inputs: { image: camera.image, palms: palm.palms }
-    params: { model: full, presence_threshold: 0.5, tracking: false, refine: 2, max_hands: 4 }
+    params: { model: full, presence_threshold: 0.5, tracking: false, refine: 2, max_hands: 4,
+              try_flipped: true }
+  # Joint-angle thresholds chosen on epsrc (see landmark_finger_count.hpp); 183 of 200 exact there.
   - id: count
     type: landmark_finger_count
     inputs: { hands: hand.hands }
+    params: { finger_flex_deg: 70, finger_mcp_deg: 70, thumb_flex_deg: 25, thumb_spread_deg: 10 }
   - id: counts
     type: jsonl_writer
     inputs: { in: count.counts }

@@ -31,7 +31,7 @@ NodeSpec LandmarkFingerCount::spec() {
       .parallel()
       .example(
           "- id: count\n  type: landmark_finger_count\n  inputs: { hands: hand.hands }\n"
-          "  params: { finger_flex_deg: 90, thumb_flex_deg: 60, thumb_spread_deg: 30 }")
+          "  params: { finger_flex_deg: 70, thumb_flex_deg: 25, thumb_spread_deg: 10 }")
       .build();
 }
 

@@ -19,7 +19,7 @@
 //   - id: count
 //     type: landmark_finger_count
 //     inputs: { hands: hand.hands }
-//     params: { finger_flex_deg: 90, thumb_flex_deg: 60, thumb_spread_deg: 30 }
+//     params: { finger_flex_deg: 70, thumb_flex_deg: 25, thumb_spread_deg: 10 }
 #pragma once
 
 #include <array>
@@ -30,8 +30,11 @@
 namespace hf::nodes {
 
 struct LandmarkFingerCountParams {
-  double finger_flex_deg = 90, finger_mcp_deg = 70;
-  double thumb_flex_deg = 60, thumb_spread_deg = 30;
+  // Chosen on the tuning data set only (epsrc; README "Finger counting"): a grid of finger_flex
+  // 40-120, finger_mcp 50-90, thumb_flex 20-100, thumb_spread 0-50; exact counts are flat over
+  // finger_flex 60-80 and finger_mcp 50-90, and the thumb's flexion decides (25-30).
+  double finger_flex_deg = 70, finger_mcp_deg = 70;
+  double thumb_flex_deg = 25, thumb_spread_deg = 10;
   bool use_depth = true;
 };
 
