@@ -37,3 +37,10 @@ nodes:
     type: jsonl_writer
     inputs: { in: hand.hands }
     params: { path: hands.jsonl }
+  - id: overlay
+    type: finger_count_overlay
+    inputs: { image: camera.image, counts: count.counts }
+  - id: frames
+    type: image_writer
+    inputs: { image: overlay.image }
+    params: { path: "overlay/%04d.png" }

@@ -27,6 +27,10 @@ NodeSpec ContourFingerCount::spec() {
              "narrowest finger where it crosses the circle (x palm radius)", 0, 5)
       .param(&Params::max_width, "max_width",
              "widest finger where it crosses the circle (x palm radius; wider = wrist)", 0, 10)
+      .param(&Params::valley_depth, "valley_depth",
+             "fingers side by side: a tip stands out this much (x palm radius) from the notches "
+             "beside it",
+             0.01, 5)
       .param(&Params::thumb_angle_deg, "thumb_angle_deg",
              "a thumb lies at least this far off the hand axis", 0, 180)
       .param(&Params::thumb_gap_deg, "thumb_gap_deg",
@@ -91,26 +95,42 @@ FingerCount count_fingers_on_contour(const std::vector<cv::Point>& contour, cv::
     if (border[i]) wrist += cv::Point2d(contour[i]), ++on_border;
   // Runs of outside points, cyclically, from an inside point.
   const auto first_inside = std::find(outside.begin(), outside.end(), false);
+  // A run is one finger or several side by side (fingers held together leave only shallow
+  // notches between their tips): its tips are the peaks of the distance from c along it, each
+  // standing out from the valleys beside it by valley_depth r (hysteresis).
   struct Run {
-    cv::Point2d tip;
+    std::vector<cv::Point2d> tips;
     double width;
     bool touches_border;
   };
+  const double drop = p.valley_depth * r;
   std::vector<Run> runs;
   if (first_inside != outside.end()) {
     const size_t start = static_cast<size_t>(first_inside - outside.begin());
     std::vector<size_t> cur;
     const auto close_run = [&]() {
       if (cur.empty()) return;
-      size_t far = cur.front();
-      bool touches = false;
+      Run run{{}, 0, false};
+      size_t peak = cur.front();
+      double low = d[peak];
+      bool rising = true;
       for (size_t i : cur) {
-        if (d[i] > d[far]) far = i;
-        touches = touches || border[i];
+        run.touches_border = run.touches_border || border[i];
+        if (rising) {
+          if (d[i] > d[peak]) peak = i;
+          if (d[i] < d[peak] - drop) {
+            if (d[peak] >= 1.05 * radius) run.tips.emplace_back(contour[peak]);
+            rising = false, low = d[i];
+          }
+        } else {
+          low = std::min(low, d[i]);
+          if (d[i] > low + drop) rising = true, peak = i;
+        }
       }
+      if (rising && d[peak] >= 1.05 * radius) run.tips.emplace_back(contour[peak]);
       const cv::Point a = contour[cur.front()], b = contour[cur.back()];
-      if (d[far] >= 1.05 * radius)
-        runs.push_back({cv::Point2d(contour[far]), std::hypot(a.x - b.x, a.y - b.y), touches});
+      run.width = std::hypot(a.x - b.x, a.y - b.y);
+      if (!run.tips.empty()) runs.push_back(std::move(run));
       cur.clear();
     };
     for (size_t k = 0; k < n; ++k) {
@@ -126,12 +146,13 @@ FingerCount count_fingers_on_contour(const std::vector<cv::Point>& contour, cv::
   std::vector<cv::Point2d> tips;
   for (const Run& run : runs) {
     if (run.touches_border) continue;
-    if (run.width > p.max_width * r) {
-      if (!on_border && run.width > widest) widest = run.width, wrist = run.tip;
+    const double fingers = static_cast<double>(run.tips.size());
+    if (run.width > fingers * p.max_width * r) {
+      if (!on_border && run.width > widest) widest = run.width, wrist = run.tips.front();
       continue;
     }
     if (run.width < p.min_width * r) continue;
-    tips.push_back(run.tip);
+    tips.insert(tips.end(), run.tips.begin(), run.tips.end());
   }
   const cv::Point2d wrist_at =
       on_border ? wrist / on_border : (widest > 0 ? wrist : c + cv::Point2d(0, r));

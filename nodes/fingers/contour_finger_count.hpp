@@ -4,10 +4,12 @@
 //   1. the largest outer contour of the mask inside the box (area >= min_area_px, else no hand);
 //   2. the palm: the maximum of the distance transform of the filled contour (centre c, radius r);
 //   3. the contour's runs outside the circle of radius circle_ratio r around c: each run is a
-//      protrusion; a finger is a run narrower than max_width r where it crosses the circle (its
-//      two ends' distance), wider than min_width r (a notch), not touching the image border (the
-//      forearm enters from the border) and reaching past 1.05 x the circle; its tip is its point
-//      farthest from c. A wide run is the wrist or the forearm;
+//      protrusion of one finger or several held together: its tips are the peaks of the distance
+//      from c along it that stand out by valley_depth r from the notches beside them and reach
+//      past 1.05 x the circle. A run of k tips holds k fingers when it is narrower than
+//      k max_width r where it crosses the circle (its two ends' distance), wider than min_width r
+//      (a notch) and does not touch the image border (the forearm enters from the border); a
+//      wider run is the wrist or the forearm;
 //   4. which finger: by angle around c, measured from the hand's axis (c away from the wrist:
 //      the mean of the contour's border points, else the widest run, else the image's down). A
 //      tip more than thumb_angle_deg off the axis with no other tip within thumb_gap_deg is the
@@ -17,7 +19,8 @@
 // A frame with no box or no hand contour emits nothing (no invented count).
 //
 // Inputs: mask (Mat 8UC1), boxes (HandBoxes)   Outputs: counts (FingerCounts)
-// Parameters: min_area_px, circle_ratio, min_width, max_width, thumb_angle_deg, thumb_gap_deg
+// Parameters: min_area_px, circle_ratio, min_width, max_width, valley_depth, thumb_angle_deg,
+//   thumb_gap_deg
 //
 //   - id: count
 //     type: contour_finger_count
@@ -38,6 +41,7 @@ struct ContourFingerCountParams {
   double min_area_px = 400;
   double circle_ratio = 1.8;
   double min_width = 0.25, max_width = 1.0;
+  double valley_depth = 0.45;
   double thumb_angle_deg = 50, thumb_gap_deg = 30;
 };
 

@@ -148,6 +148,9 @@ cv::Mat box_skin_mask(const cv::Mat& bgr, const std::vector<cv::Rect>& boxes,
       gc(local).setTo(cv::GC_PR_BGD);
       gc(local).setTo(cv::GC_PR_FGD, hand);
       cv::Mat bgd, fgd;
+      // GrabCut seeds its mixtures by k-means from OpenCV's per-thread generator: a fixed state
+      // makes the mask the same whichever thread and frame order the node runs in.
+      cv::theRNG().state = 0x2545F4914F6CDD1DULL;
       try {
         cv::grabCut(bgr(ring), gc, cv::Rect(), bgd, fgd, p.refine_iterations,
                     cv::GC_INIT_WITH_MASK);
