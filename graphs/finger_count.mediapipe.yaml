@@ -10,7 +10,7 @@ plugins: ["${HANDFLOW_BUILD_DIR:-../build}/plugins/mediapipe_hands.so"]
 nodes:
   - id: camera
     type: video_source
-    params: { uri: "${HANDFLOW_DATA:-../shared/data}/hands/finger-count/epsrc/5/*" }
+    params: { uri: "${HANDFLOW_DATA:-../shared/data}/hands/finger-count/epsrc/5/*.jpg" }
   # Chosen on epsrc only (the tuning set): a permissive palm threshold with the landmark model's
   # presence (>= 0.5) as the hand check, and the flipped palm tried; hands found on epsrc:
   # 183 of 200 (0.5, not flipped), 184 (0.5, flipped), 188 (0.3), 192 (0.1).
@@ -18,7 +18,7 @@ nodes:
     type: mp_palm_detector
     inputs: { image: camera.image }
     params: { model: full, score_threshold: 0.1, nms_threshold: 0.3 }
-  # max_hands: 4 (subhi's scenes hold two hands and faces; a face's palm crop has no presence).
+  # max_hands: 4 (a scene may hold two hands and faces; a face's palm crop has no presence).
   - id: hand
     type: mp_hand_landmarks
     inputs: { image: camera.image, palms: palm.palms }

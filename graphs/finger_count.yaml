@@ -5,19 +5,19 @@ description: >
   (box_skin_mask) segments each hand, and the palm circle on its silhouette counts the extended
   fingers (contour_finger_count). `camera.uri` is an image glob; a still image without a hand
   writes nothing (no invented count). `handflow eval graphs/finger_count.yaml` runs it on
-  hands/finger-count (epsrc, sign-digits, subhi) and the skin node on the Padova masks
+  every set of hands/finger-count and the skin node on the Padova masks
   (graphs/finger_count.skin_padova.yaml). The MediaPipe chain: finger_count.mediapipe.yaml.
 scheduler: { threads: 0, max_in_flight: 4 }
 nodes:
   - id: camera
     type: video_source
-    params: { uri: "${HANDFLOW_DATA:-../shared/data}/hands/finger-count/epsrc/5/*" }
+    params: { uri: "${HANDFLOW_DATA:-../shared/data}/hands/finger-count/epsrc/5/*.jpg" }
   # Coarse: eq. (1)'s fixed box, only to say where hands may be (its IoU on Padova is 0.20).
   - id: coarse
     type: skin_mask
     inputs: { image: camera.image }
     params: { open_px: 5, close_px: 0 }
-  # max_hands: 4: a scene may hold two hands and faces (subhi); the largest hand is scored on the
+  # max_hands: 4: a scene may hold two hands and faces; the largest hand is scored on the
   # one-hand sets.
   - id: boxes
     type: skin_hand_boxes

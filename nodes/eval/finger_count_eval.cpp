@@ -86,8 +86,8 @@ CountScore score_folders(const EvalOptions& opts, const fs::path& root, std::ost
     CountScore d;
     for (const FingerCounts* c : counts) d.add(label, largest_hand(c));
     if (log)
-      *log << "finger_count: " << root.filename().string() << "/" << dir.filename().string()
-           << ": " << d.exact << " of " << d.labelled << " exact, " << d.found << " found\n";
+      *log << "finger_count: " << root.filename().string() << "/" << dir.filename().string() << ": "
+           << d.exact << " of " << d.labelled << " exact, " << d.found << " found\n";
     s.merge(d);
   }
   return s;
@@ -126,8 +126,7 @@ void add_count_metrics(Metrics& m, const std::string& set, const CountScore& s,
   m["finger_count_mae." + set] = {s.mae(), "", "mean |count - label| over the found hands"};
 }
 
-void evaluate_padova(const EvalOptions& opts, const fs::path& root, Metrics& m,
-                     std::ostream* log) {
+void evaluate_padova(const EvalOptions& opts, const fs::path& root, Metrics& m, std::ostream* log) {
   const auto images = sorted_files(root / "rgb", ".jpg");
   const auto masks = sorted_files(root / "mask", ".png");
   const auto dets = sorted_files(root / "det", ".txt");
@@ -181,8 +180,8 @@ Metrics finger_count_evaluate(const EvalOptions& opts) {
   std::ostream* log = opts.log;
   const fs::path hands = data_dir() / "hands";
   const fs::path count_root = hands / "finger-count", padova = hands / "skin-masks";
-  for (const fs::path& p : {count_root / "epsrc", count_root / "sign-digits", count_root / "subhi",
-                            padova})
+  for (const fs::path& p :
+       {count_root / "epsrc", count_root / "sign-digits", count_root / "subhi", padova})
     if (!fs::is_directory(p)) {
       if (in_ci()) throw RuntimeError("finger_count eval: real data missing in CI: " + p.string());
       if (log) *log << "finger_count: no data at " << p << ", skipped (set HANDFLOW_DATA)\n";

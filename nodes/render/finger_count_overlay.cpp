@@ -30,8 +30,8 @@ void FingerCountOverlay::process(ProcessContext& ctx) {
   const int thick = std::max(1, static_cast<int>(2 * scale));
   const auto* counts = ctx.get<FingerCounts>("counts");
   if (!counts || counts->hands.empty()) {
-    cv::putText(out, "no hand", {10, static_cast<int>(30 * scale)}, cv::FONT_HERSHEY_SIMPLEX,
-                scale, {0, 0, 255}, thick);
+    cv::putText(out, "no hand", {10, static_cast<int>(30 * scale)}, cv::FONT_HERSHEY_SIMPLEX, scale,
+                {0, 0, 255}, thick);
   } else {
     static constexpr char kInitials[5] = {'T', 'I', 'M', 'R', 'L'};
     for (const FingerCount& h : counts->hands) {

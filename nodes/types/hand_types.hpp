@@ -4,9 +4,9 @@
 
 #include <array>
 #include <nlohmann/json.hpp>
-#include <vector>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "core/packet.hpp"
 

@@ -50,7 +50,8 @@ std::vector<std::string> data_paths(const std::string& text) {
 const std::map<std::string, int> kDataCounts = {
     {"esp32-cam/calibration/*.jpg", 50},      {"esp32-cam/screen-frames/*.jpg", 8},
     {"hands/depth-sr305/20210326-230536", 8}, {"hands/egogestar/testvideo_left_1.mp4", 1},
-    {"opencv-samples/stereo_calib.xml", 26},
+    {"opencv-samples/stereo_calib.xml", 26},  {"hands/finger-count/epsrc/5/*.jpg", 40},
+    {"hands/skin-masks/rgb/*.jpg", 30},       {"hands/skin-masks/det/*.txt", 30},
 };
 
 // The files the data folder holds for `sub`.

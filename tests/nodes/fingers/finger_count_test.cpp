@@ -32,8 +32,8 @@ cv::Mat silhouette(unsigned visible, double roll_deg) {
   const hf::synth::Rasterizer raster(cam);
   hf::synth::Buffers buf;
   buf.reset(cam);
-  for (const auto& c : HandModel().capsules(hf::synth::occlusion_posture(visible),
-                                            pose_for(roll_deg), 1.0, true))
+  for (const auto& c :
+       HandModel().capsules(hf::synth::occlusion_posture(visible), pose_for(roll_deg), 1.0, true))
     raster.draw(hf::synth::Primitive::capsule(c.a, c.b, c.r, c.label, 0), buf);
   return buf.label != 0;
 }

@@ -44,8 +44,9 @@ cv::Mat scene(const cv::Mat& shape, const Tone& tone, const Light& light) {
   for (int y = 0; y < img.rows; ++y)
     for (int x = 0; x < img.cols; ++x) {
       const bool skin = shape.at<uchar>(y, x) != 0;
-      const cv::Vec3d base = skin ? tone.bgr * (0.8 + 0.4 * x / img.cols)
-                                  : ((x / 24) % 2 ? cv::Vec3d(120, 140, 110) : cv::Vec3d(80, 95, 90));
+      const cv::Vec3d base =
+          skin ? tone.bgr * (0.8 + 0.4 * x / img.cols)
+               : ((x / 24) % 2 ? cv::Vec3d(120, 140, 110) : cv::Vec3d(80, 95, 90));
       cv::Vec3b& px = img.at<cv::Vec3b>(y, x);
       for (int c = 0; c < 3; ++c)
         px[c] = cv::saturate_cast<uchar>(base[c] * light.gain[c] + rng.gaussian(4));
@@ -60,9 +61,10 @@ double iou(const cv::Mat& a, const cv::Mat& b) {
 
 const Tone kTones[] = {
     {"light", {150, 170, 225}}, {"medium", {95, 125, 180}}, {"dark", {45, 60, 95}}};
-const Light kLights[] = {
-    {"white", {1, 1, 1}}, {"blue", {1.3, 1.0, 0.7}}, {"orange", {0.6, 0.9, 1.25}},
-    {"green", {0.8, 1.25, 0.8}}};
+const Light kLights[] = {{"white", {1, 1, 1}},
+                         {"blue", {1.3, 1.0, 0.7}},
+                         {"orange", {0.6, 0.9, 1.25}},
+                         {"green", {0.8, 1.25, 0.8}}};
 
 }  // namespace
 
@@ -126,9 +128,9 @@ TEST(BoxSkinMask, NoBoxIsAnEmptyMaskAndBadInputIsAnError) {
 
 TEST(SkinHandBoxes, LargestComponentsFirstGrownAndClippedSmallOnesDropped) {
   cv::Mat m = cv::Mat::zeros(200, 300, CV_8UC1);
-  m(cv::Rect(10, 20, 50, 100)).setTo(255);    // 5000 px
-  m(cv::Rect(200, 50, 80, 100)).setTo(255);   // 8000 px
-  m(cv::Rect(120, 180, 5, 5)).setTo(255);     // 25 px: below 1% of 60000
+  m(cv::Rect(10, 20, 50, 100)).setTo(255);   // 5000 px
+  m(cv::Rect(200, 50, 80, 100)).setTo(255);  // 8000 px
+  m(cv::Rect(120, 180, 5, 5)).setTo(255);    // 25 px: below 1% of 60000
   hf::NodeRunner r("type: skin_hand_boxes\nparams: { grow_frac: 0.1, max_hands: 3 }");
   r.set("mask", m);
   r.step();
