@@ -13,11 +13,12 @@ nodes:
     params: { uri: "${HANDFLOW_DATA:-../shared/data}/hands/finger-count/epsrc/5/*.jpg" }
   # Chosen on epsrc only (the tuning set): a permissive palm threshold with the landmark model's
   # presence (>= 0.5) as the hand check, and the flipped palm tried; hands found on epsrc:
-  # 183 of 200 (0.5, not flipped), 184 (0.5, flipped), 188 (0.3), 192 (0.1).
+  # 183 of 200 (0.5, not flipped), 184 (0.5, flipped), 188 (0.3), 192 (0.1). max_palms: 8 so
+  # that max_hands below has palms to work on (the detector's default keeps the best one only).
   - id: palm
     type: mp_palm_detector
     inputs: { image: camera.image }
-    params: { model: full, score_threshold: 0.1, nms_threshold: 0.3 }
+    params: { model: full, score_threshold: 0.1, nms_threshold: 0.3, max_palms: 8 }
   # max_hands: 4 (a scene may hold two hands and faces; a face's palm crop has no presence).
   - id: hand
     type: mp_hand_landmarks

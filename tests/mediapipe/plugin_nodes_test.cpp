@@ -160,6 +160,38 @@ TEST_F(MediapipePlugin, TracksWithoutPalmsAndLosesAnEmptyImage) {
   EXPECT_TRUE(palm.output("palms").empty());
 }
 
+TEST_F(MediapipePlugin, MaxHandsFindsEachHandOnceAndTheLandmarkCount) {
+  HANDFLOW_REQUIRE_MODEL(palm_model, "palm_detection_lite.tflite");
+  const auto dir = testing::data_dir() / "hands" / "ti1k";
+  HANDFLOW_REQUIRE_DATA(dir);
+  const cv::Mat one = cv::imread((dir / "images" / "TI1K_IMAGE_0001.jpg").string());
+  ASSERT_FALSE(one.empty());
+  cv::Mat two;
+  cv::hconcat(one, one, two);  // the same hand twice, side by side
+  const auto hands_in = [](const cv::Mat& img) {
+    hf::NodeRunner palm("type: mp_palm_detector\nparams: { score_threshold: 0.1, max_palms: 8 }");
+    hf::NodeRunner hand(
+        "type: mp_hand_landmarks\nparams: { tracking: false, refine: 1, max_hands: 4 }");
+    palm.set("image", img);
+    palm.step();
+    hand.set("image", img);
+    hand.set("palms", palm.output("palms"));
+    hand.step();
+    const auto* list = hand.get<hf::HandLandmarksList>("hands");
+    const auto* first = hand.get<hf::HandLandmarks>("landmarks");
+    if (list && first) {
+      EXPECT_EQ(list->hands.front().points[8], first->points[8]);
+    }
+    return list ? list->hands : std::vector<hf::HandLandmarks>{};
+  };
+  // Several palms of one hand (a permissive threshold gives more than one) are one hand.
+  EXPECT_EQ(hands_in(one).size(), 1u);
+  const auto both = hands_in(two);
+  ASSERT_EQ(both.size(), 2u);
+  const float x0 = both[0].points[0].x, x1 = both[1].points[0].x;
+  EXPECT_NEAR(std::abs(x0 - x1), one.cols, 0.05 * one.cols);  // one in each half
+}
+
 TEST_F(MediapipePlugin, TryFlippedRecoversAPalmDetectedUpsideDown) {
   HANDFLOW_REQUIRE_MODEL(palm_model, "palm_detection_lite.tflite");
   const auto dir = testing::data_dir() / "hands" / "ti1k";
