@@ -1,4 +1,5 @@
-graph: finger_count
+graph: finger_count_mediapipe
+evaluation: finger_count  # scored by the base graph's evaluation
 description: >
   graphs/finger_count.yaml with MediaPipe's hand models (plugin plugins/mediapipe_hands): the palm
   detector on every still image, the landmark model on each palm (up to 4 hands), and the fingers
