@@ -20,6 +20,20 @@ option(HANDFLOW_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # A missing XNNPACK skips the MediaPipe plugin and its tests, except with this (or CI=true).
 option(HANDFLOW_REQUIRE_MEDIAPIPE "Fail the configure step when the MediaPipe plugin cannot be built" OFF)
 set(HANDFLOW_SANITIZE "" CACHE STRING "Sanitizers: '', 'thread' or 'address,undefined'")
+# libFuzzer harnesses (tests/fuzz/) with ASan+UBSan, in their own build folder: clang only, and
+# nothing else is built there (scripts/fuzz.sh: CC=clang-14 CXX=clang++-14, build-fuzz/).
+option(HANDFLOW_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang) instead of the project" OFF)
+if(HANDFLOW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HANDFLOW_FUZZ needs clang (CXX=clang++-14); this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(HANDFLOW_BUILD_TESTS OFF)
+  set(HANDFLOW_BUILD_BENCHMARKS OFF)
+  set(HANDFLOW_SANITIZE "")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 reports a false -Wrestrict inside libstdc++'s char_traits on plain std::string
@@ -51,6 +65,10 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(nodes)
+if(HANDFLOW_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(plugins)
 if(HANDFLOW_BUILD_TESTS)
   add_subdirectory(tests)

@@ -1,8 +1,13 @@
 // Engine overhead and pipelining, each beside its baseline in the same binary:
 //  - a chain of 10 identity nodes per frame: handflow vs the same topology written directly in
 //    tbb::flow (input_node + limiter + function_nodes) vs a sequential loop;
-//  - 4 serial nodes of 1 ms busy work: frames per second on 1 and 2 threads.
-// Counters: `ns_per_node_frame` (time per frame per node), `fps`.
+//  - 4 serial nodes of 1 ms busy work: frames per second on 1 and 2 threads;
+//  - 4 nodes of 1 ms busy work (serial and parallel) with the graph's default settings (no
+//    max_in_flight given): the 2-thread / 1-thread throughput ratio, both measured in each
+//    iteration (issue 25's target: >= 1.9x). Run with repetitions for the median:
+//      engine_bench --benchmark_filter=Speedup --benchmark_repetitions=7 \
+//        --benchmark_report_aggregates_only=true
+// Counters: `ns_per_node_frame` (time per frame per node), `fps`, `speedup`.
 #include <benchmark/benchmark.h>
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/task_arena.h>
@@ -27,10 +32,14 @@ cv::Mat tiny_frame(int64_t i) {
   return cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(static_cast<double>(i % 255)));
 }
 
-std::string chain_yaml(const char* type, int work_us, int64_t frames, int width) {
+// `in_flight` 0: the graph's default (no scheduler section).
+std::string chain_yaml(const char* type, int work_us, int64_t frames, int width,
+                       int in_flight = kInFlight) {
   std::string y =
-      "graph: chain\nscheduler: { max_in_flight: " + std::to_string(kInFlight) +
-      " }\nnodes:\n  - { id: src, type: test_source, params: { frames: " + std::to_string(frames) +
+      "graph: chain\n" +
+      (in_flight ? "scheduler: { max_in_flight: " + std::to_string(in_flight) + " }\n"
+                 : std::string()) +
+      "nodes:\n  - { id: src, type: test_source, params: { frames: " + std::to_string(frames) +
       ", width: " + std::to_string(width) + ", height: " + std::to_string(width) +
       ", pattern: black } }\n";
   std::string prev = "src.image";
@@ -143,6 +152,34 @@ void BM_Handflow_Pipeline4x1ms(benchmark::State& state) {
                                              benchmark::Counter::kIsRate);
 }
 
+// Pipelining at the default settings: per iteration the same graph (4 nodes of 1 ms busy work,
+// serial or parallel, the default max_in_flight) runs on 1 and on 2 threads; `speedup` is the
+// ratio of the two throughputs, `fps_1`/`fps_2` the throughputs themselves.
+void BM_Handflow_Pipeline4x1ms_Speedup(benchmark::State& state) {
+  const char* type = state.range(0) ? "identity" : "serial_identity";
+  constexpr int64_t kPipeFrames = 100;
+  const hf::ValidGraph g = hf::validate(
+      hf::parse_graph(chain_yaml(type, 1000, kPipeFrames, 1, 0), "pipe"), hf::Registry::global());
+  double speedup = 0, fps[2] = {0, 0};
+  for (auto _ : state) {
+    double seconds[2];
+    for (int threads = 1; threads <= 2; ++threads) {
+      hf::RunOptions o;
+      o.threads = threads;
+      hf::Scheduler s(g, o);
+      const hf::RunReport r = s.run();
+      if (!r.error.empty()) state.SkipWithError(r.error.c_str());
+      seconds[threads - 1] = r.seconds;
+      fps[threads - 1] += r.frames_total / r.seconds;
+    }
+    speedup += seconds[0] / seconds[1];
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["speedup"] = speedup / n;
+  state.counters["fps_1"] = fps[0] / n;
+  state.counters["fps_2"] = fps[1] / n;
+}
+
 }  // namespace
 
 BENCHMARK(BM_Sequential_IdentityChain)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -160,6 +197,14 @@ BENCHMARK(BM_Handflow_Pipeline4x1ms)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+BENCHMARK(BM_Handflow_Pipeline4x1ms_Speedup)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("parallel")
+    ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

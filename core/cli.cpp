@@ -11,6 +11,7 @@
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "core/catalogue.hpp"
@@ -145,11 +146,12 @@ void print_help() {
 int cmd_run(const std::vector<std::string>& args) {
   const GraphArgs a =
       parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames", "--threads", "--out",
-                              "--profile", "--show", "--allow-outside-out"});
+                              "--profile", "--show", "--allow-outside-out", "--strict"});
   const ValidGraph g = load_graph(a);
   RunOptions o;
   o.threads = a.threads;
   o.max_frames = a.frames;
+  o.strict = a.strict;
   o.out_dir = a.out.empty() ? default_out_dir(g) : a.out;
   o.trace = !a.profile.empty();
   const RunReport r = run_graph(g, o, isatty(STDERR_FILENO), a.profile);
@@ -162,6 +164,7 @@ int cmd_run(const std::vector<std::string>& args) {
     if (s.dropped)
       std::fprintf(stderr, "handflow: source '%s' dropped %llu frames (drop_oldest)\n",
                    s.id.c_str(), static_cast<unsigned long long>(s.dropped));
+  print_corrupt_input_warnings(r);
   if (!r.error.empty()) {
     std::fprintf(stderr, "handflow: error: %s\n", r.error.c_str());
     return kExitRuntime;
@@ -222,10 +225,11 @@ int cmd_nodes(const std::vector<std::string>& args) {
 int cmd_bench(const std::vector<std::string>& args) {
   GraphArgs a =
       parse_graph_args(args, {"--set", "--swap", "--plugin", "--frames", "--warmup", "--threads",
-                              "--out", "--json", "--profile", "--allow-outside-out"});
+                              "--out", "--json", "--profile", "--allow-outside-out", "--strict"});
   const ValidGraph g = load_graph(a);
   RunOptions o;
   o.threads = a.threads;
+  o.strict = a.strict;
   o.max_frames = a.frames >= 0 ? a.frames : 300;
   o.warmup = a.warmup >= 0 ? a.warmup : 30;
   o.out_dir = a.out.empty() ? default_out_dir(g) + "/bench" : a.out;
@@ -248,9 +252,10 @@ const bool kBuiltins = [] {
   register_command(
       {"run",
        "run GRAPH [--set id.param=v]... [--swap id=type]... [--frames N] [--threads N] "
-       "[--out DIR] [--profile trace.json] [--show] [--allow-outside-out]",
+       "[--out DIR] [--profile trace.json] [--show] [--allow-outside-out] [--strict]",
        "run a graph; outputs go under DIR (default out/<graph>/); a writer's path outside DIR "
-       "is refused unless --allow-outside-out",
+       "is refused unless --allow-outside-out; corrupt input frames are counted and named "
+       "(--strict: an error, exit 1)",
        cmd_run});
   register_command({"validate", "validate GRAPH [--set ...] [--swap ...] [--allow-outside-out]",
                     "check a graph file without running it", cmd_validate});
@@ -260,7 +265,7 @@ const bool kBuiltins = [] {
   register_command(
       {"bench",
        "bench GRAPH [--frames N] [--warmup N] [--threads N] [--json FILE] [--out DIR] "
-       "[--allow-outside-out]",
+       "[--allow-outside-out] [--strict]",
        "run a graph and print per-node latency (p50/p90/p99/max), throughput and memory",
        cmd_bench});
   return true;
@@ -322,6 +327,8 @@ GraphArgs parse_graph_args(const std::vector<std::string>& args,
       a.show = true;
     else if (flag == "--allow-outside-out")
       a.allow_outside_out = true;
+    else if (flag == "--strict")
+      a.strict = true;
   }
   if (a.graph.empty()) throw ConfigError("no graph file given");
   return a;
@@ -339,6 +346,12 @@ ValidGraph load_graph(const GraphArgs& a) {
   if (a.show) add_displays(g);
   for (const auto& n : notes) std::fprintf(stderr, "handflow: note: %s\n", n.c_str());
   return validate(g, Registry::global());
+}
+
+void print_corrupt_input_warnings(const RunReport& r) {
+  std::istringstream lines(r.corrupt_input_warnings());
+  for (std::string line; std::getline(lines, line);)
+    std::fprintf(stderr, "handflow: warning: %s\n", line.c_str());
 }
 
 std::string default_out_dir(const ValidGraph& g) {

@@ -29,6 +29,7 @@ struct GraphArgs {
   std::string out, profile, json;
   bool show = false;
   bool allow_outside_out = false;  // writers may write outside --out (GraphConfig)
+  bool strict = false;             // corrupt inputs are errors (RunOptions::strict)
 };
 
 // Parses `args` (after the command name); `allowed` lists the flags this command takes.
@@ -44,6 +45,9 @@ ValidGraph load_graph(const GraphArgs& a);
 // Returns the report; throws RuntimeError if a node cannot open.
 RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress,
                     const std::string& trace_path = "");
+
+// Prints RunReport::corrupt_input_warnings() on stderr, "handflow: warning: " before each line.
+void print_corrupt_input_warnings(const RunReport& r);
 
 // The default output folder of a graph: out/<graph name>/.
 std::string default_out_dir(const ValidGraph& g);

@@ -56,6 +56,15 @@ bool only_header(const cv::Mat& m) {
   return m.u != nullptr && __atomic_load_n(&m.u->refcount, __ATOMIC_ACQUIRE) == 1;
 }
 
+void check_same_size(const cv::Mat& a, std::string_view a_what, const cv::Mat& b,
+                     std::string_view b_what) {
+  if (a.size() == b.size()) return;
+  throw RuntimeError(std::string(a_what) + " is " + describe_mat(a) + " but " +
+                     std::string(b_what) + " is " + describe_mat(b) +
+                     ": they are read pixel for pixel together and must be the same size "
+                     "(depth registered to the colour view)");
+}
+
 cv::Mat writable_mat(ProcessContext& ctx, std::string_view port, int cv_type) {
   const cv::Mat& m = require_mat(ctx, port, cv_type);
   // The pixels are this header's alone; the packet must be too, which take() checks.

@@ -37,5 +37,10 @@ bool only_header(const cv::Mat& m);
 cv::Mat writable_mat(ProcessContext& ctx, std::string_view port, int cv_type = -1);
 // The same check for a Mat from elsewhere; `what` names it in the message.
 void check_mat(const cv::Mat& m, int cv_type, std::string_view what);
+// Two images a node reads pixel for pixel together (a mask and the depth it was cut from, colour
+// and depth) must have the same size: throws RuntimeError naming both ("input 'depth' is
+// 320x240 16UC1 but input 'segment' mask is 640x480 8UC1: ..."), never reads past the smaller.
+void check_same_size(const cv::Mat& a, std::string_view a_what, const cv::Mat& b,
+                     std::string_view b_what);
 
 }  // namespace hf

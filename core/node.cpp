@@ -83,6 +83,28 @@ bool ProcessContext::wait_until(std::chrono::steady_clock::time_point t) const {
   return false;
 }
 
+void CorruptInputs::add(const std::string& what) {
+  if (strict_) throw RuntimeError("corrupt input (--strict): " + what);
+  std::lock_guard lock(mu_);
+  ++count_;
+  if (examples_.size() < kExamples) examples_.push_back(what);
+}
+
+uint64_t CorruptInputs::count() const {
+  std::lock_guard lock(mu_);
+  return count_;
+}
+
+std::vector<std::string> CorruptInputs::examples() const {
+  std::lock_guard lock(mu_);
+  return examples_;
+}
+
+void ProcessContext::corrupt_input(const std::string& what) {
+  if (!corrupt_) throw RuntimeError("corrupt input: " + what);
+  corrupt_->add(what);
+}
+
 void ProcessContext::no_port(const char* kind, std::string_view port) const {
   throw std::logic_error("node '" + spec_.name + "' has no " + kind + " port '" +
                          std::string(port) + "'");

@@ -32,6 +32,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -81,6 +82,7 @@ struct NodeSpec {
   std::function<std::unique_ptr<Node>(const ParamSet&)> factory;
   // Checks the values beyond each one's type and range (a pattern's syntax, values that
   // contradict each other) when the graph is validated; null = nothing more to check.
+  // SpecBuilder::check adds one rule at a time; the first rule that finds an issue reports it.
   std::function<std::optional<ParamIssue>(const ParamSet&)> check;
 
   bool is_source() const { return inputs.empty(); }
@@ -114,6 +116,25 @@ struct NodeEnv {
   std::filesystem::path out_dir;  // the run's output folder (created before open)
   // Resolves a relative output path under out_dir and creates its parent folder.
   std::filesystem::path output_path(const std::string& p) const;
+};
+
+// The corrupt inputs one node met in a run (a truncated JPEG, an undecodable video frame, a depth
+// image of the wrong size or type; see ProcessContext::corrupt_input): counted, the first few
+// named in the run summary. With `strict` (--strict) each one is an error instead.
+class CorruptInputs {
+ public:
+  static constexpr size_t kExamples = 3;
+  explicit CorruptInputs(bool strict = false) : strict_(strict) {}
+  // Counts `what`; throws RuntimeError when strict.
+  void add(const std::string& what);
+  uint64_t count() const;
+  std::vector<std::string> examples() const;  // the first kExamples, in the order met
+
+ private:
+  bool strict_;
+  mutable std::mutex mu_;
+  uint64_t count_ = 0;
+  std::vector<std::string> examples_;
 };
 
 // One frame's view of a node's ports, given to process().
@@ -177,6 +198,14 @@ class ProcessContext {
   // The scheduler's stop flag (null in a NodeRunner: never stopping).
   void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
 
+  // Reports an input of this frame the node found corrupt and left out or used only in part:
+  // `what` names it and why ("frames/0007.jpg: truncated JPEG (no end-of-image marker)"). It is
+  // counted and named in the run summary, and the run goes on; under --strict it throws
+  // RuntimeError, an error of this node like any other. Never silent, never a crash.
+  void corrupt_input(const std::string& what);
+  // Where corrupt_input() counts (the scheduler's per-node record; null: it throws, as strict).
+  void set_corrupt_inputs(CorruptInputs* c) { corrupt_ = c; }
+
  private:
   // Inline: every emit() looks its port up by name, and a call into the library costs more than
   // comparing a few short strings.
@@ -199,6 +228,7 @@ class ProcessContext {
   Packet* const* owned_;
   bool end_of_stream_ = false;
   const std::atomic<bool>* stop_ = nullptr;
+  CorruptInputs* corrupt_ = nullptr;
 };
 
 class Node {
@@ -297,8 +327,11 @@ class SpecBuilder {
   // A check of the parameter values, run by `validate` after every value passed its range: returns
   // the parameter that is wrong and why, or nullopt. Errors found here are graph errors (exit 2)
   // with the value's location, instead of a failure at open().
+  // Called more than once, each adds a rule; they run in order and the first issue is reported.
   SpecBuilder& check(std::function<std::optional<ParamIssue>(const Params&)> fn) {
-    spec_.check = [fn = std::move(fn)](const ParamSet& values) {
+    spec_.check = [before = std::move(spec_.check), fn = std::move(fn)](const ParamSet& values) {
+      if (before)
+        if (auto issue = before(values)) return issue;
       Params p{};
       values.apply(&p);
       return fn(p);

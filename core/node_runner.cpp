@@ -63,6 +63,7 @@ bool NodeRunner::step() {
     owned[i] = spec_->inputs[i].takes ? &inputs_[i] : nullptr;
   for (auto& o : outputs_) o = Packet();
   ProcessContext ctx(*spec_, ts, ins.data(), outputs_.data(), owned.data());
+  ctx.set_corrupt_inputs(&corrupt_);
   node_->process(ctx);
   if (ctx.ended()) return false;
   for (auto& o : outputs_)
@@ -87,6 +88,7 @@ void NodeRunner::step_flush() {
   // As in the scheduler, a node with nothing to work on is not called on the flush frame.
   if (spec_->runs_on_flush(ins.data())) {
     ProcessContext ctx(*spec_, ts, ins.data(), outputs_.data());
+    ctx.set_corrupt_inputs(&corrupt_);
     node_->process(ctx);
   }
   for (auto& o : outputs_)

@@ -56,6 +56,8 @@ class NodeRunner {
   void reset();  // node reset(); frame numbering starts again at 0
   void close();
   Node& node() { return *node_; }
+  // The corrupt inputs the node reported (ProcessContext::corrupt_input), counted as in a run.
+  const CorruptInputs& corrupt_inputs() const { return corrupt_; }
   const NodeSpec& spec() const { return *spec_; }
 
  private:
@@ -70,6 +72,7 @@ class NodeRunner {
   int64_t frame_ = 0;
   double media_time_ = -1, last_media_time_ = 0;
   std::vector<Packet> inputs_, outputs_;
+  CorruptInputs corrupt_;
 };
 
 }  // namespace hf

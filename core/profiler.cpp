@@ -181,7 +181,9 @@ nlohmann::json RunReport::to_json() const {
                        {"p99_us", n.p99_us},
                        {"max_us", n.max_us},
                        {"queue_wait_p50_us", n.queue_wait_p50_us},
-                       {"drops", n.drops}});
+                       {"drops", n.drops},
+                       {"corrupt_inputs", n.corrupt_inputs},
+                       {"corrupt_examples", n.corrupt_examples}});
   nlohmann::json sources_j = nlohmann::json::array();
   for (const auto& s : sources)
     sources_j.push_back(
@@ -198,6 +200,21 @@ nlohmann::json RunReport::to_json() const {
           {"nodes", nodes_j},
           {"sources", sources_j},
           {"error", error}};
+}
+
+std::string RunReport::corrupt_input_warnings() const {
+  std::string out;
+  for (const auto& n : nodes) {
+    if (!n.corrupt_inputs) continue;
+    out += "node '" + n.id + "' (" + n.type + ") met " + std::to_string(n.corrupt_inputs) +
+           " corrupt input" + (n.corrupt_inputs == 1 ? "" : "s") +
+           " (--strict makes them errors): ";
+    for (size_t i = 0; i < n.corrupt_examples.size(); ++i)
+      out += (i ? "; " : "") + n.corrupt_examples[i];
+    if (n.corrupt_inputs > n.corrupt_examples.size()) out += "; ...";
+    out += "\n";
+  }
+  return out;
 }
 
 std::string RunReport::table() const {
@@ -225,6 +242,7 @@ std::string RunReport::table() const {
     if (s.dropped)
       o << "source " << s.id << ": " << s.frames << " frames admitted, " << s.dropped
         << " dropped (" << s.overflow << ")\n";
+  o << corrupt_input_warnings();
   return o.str();
 }
 

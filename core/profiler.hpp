@@ -70,6 +70,9 @@ struct NodeReport {
   uint64_t calls = 0, drops = 0;
   uint64_t timed_calls = 0;  // calls behind the percentiles (sub-2-us nodes are sampled 1 in 8)
   double p50_us = 0, p90_us = 0, p99_us = 0, max_us = 0, queue_wait_p50_us = 0;
+  // Corrupt inputs the node met and went on without (ProcessContext::corrupt_input).
+  uint64_t corrupt_inputs = 0;
+  std::vector<std::string> corrupt_examples;  // the first few, each naming the file or frame
 };
 
 struct SourceReport {
@@ -94,6 +97,8 @@ struct RunReport {
   int stop_signal = 0;       // the signal that stopped the run (run_graph), 0 = none
 
   nlohmann::json to_json() const;
+  // One line per node that met corrupt inputs: how many and the first few by name ("" none).
+  std::string corrupt_input_warnings() const;
   std::string table() const;  // the per-node table `handflow bench` prints
 };
 

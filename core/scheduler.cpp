@@ -61,6 +61,7 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
       owned[i] = n.owns[i] ? &st->slots[n.input_slots[i]] : nullptr;
   if (!skip) {
     ProcessContext ctx(*n.cfg->spec, st->ts, ins, outs, n.owns.empty() ? nullptr : owned);
+    ctx.set_corrupt_inputs(n.corrupt.get());
     try {
       n.node->process(ctx);
     } catch (const std::exception& e) {
@@ -162,6 +163,10 @@ RunReport Scheduler::Impl::report() const {
     nr.p99_us = n->proc.percentile(0.99) / 1e3;
     nr.max_us = n->proc.max() / 1e3;
     nr.queue_wait_p50_us = n->wait.percentile(0.5) / 1e3;
+    if (n->corrupt) {
+      nr.corrupt_inputs = n->corrupt->count();
+      nr.corrupt_examples = n->corrupt->examples();
+    }
     if (n->source) {
       nr.drops = n->live_dropped;
       r.sources.push_back(
@@ -216,6 +221,7 @@ RunReport Scheduler::run() {
   m.tracer = m.opts.trace ? std::make_unique<Tracer>(true) : nullptr;
   for (auto& e : m.prev_edges) e->pending_frame = -1;
   for (auto& n : m.nodes) {
+    n->corrupt = std::make_unique<CorruptInputs>(m.opts.strict);
     n->next = 0;
     n->credits = 0;
     n->ended = false;

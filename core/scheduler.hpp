@@ -19,6 +19,9 @@ struct RunOptions {
   int64_t warmup = 0;       // frames run but left out of the statistics
   std::filesystem::path out_dir = ".";
   bool trace = false;  // record a Chrome trace (write it with write_trace)
+  // --strict: a corrupt input (ProcessContext::corrupt_input) is an error of its node, not a
+  // counted warning.
+  bool strict = false;
 };
 
 struct Progress {

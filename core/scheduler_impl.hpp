@@ -179,6 +179,7 @@ struct RtNode {
   std::vector<int> direct_succ;
   std::atomic<int> waiting{0};
   std::atomic<uint64_t> calls{0}, drops{0};
+  std::unique_ptr<CorruptInputs> corrupt;     // this run's (made at the start of each run)
   std::unique_ptr<SlotCounter[]> slot_calls;  // parallel nodes, during a run: calls per worker
   int n_slot_calls = 0;
   Histogram proc, wait;

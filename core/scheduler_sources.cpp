@@ -111,6 +111,7 @@ void Scheduler::Impl::pump_body(RtNode& s, Credits c, Pump::output_ports_type& p
     } else {
       ProcessContext ctx(*s.cfg->spec, ts, nullptr, outs.data());
       ctx.set_stop_flag(&stop);
+      ctx.set_corrupt_inputs(s.corrupt.get());
       const int64_t t0 = ts.capture_ns;  // one clock read serves as capture and start time
       try {
         s.node->process(ctx);
@@ -147,6 +148,7 @@ void Scheduler::Impl::capture_loop(RtNode& s) {
     Timestamp ts{seq, now_ns(), 0.0};
     ProcessContext ctx(*s.cfg->spec, ts, nullptr, outs.data());
     ctx.set_stop_flag(&stop);
+    ctx.set_corrupt_inputs(s.corrupt.get());
     const int64_t t0 = now_ns();
     try {
       s.node->process(ctx);

@@ -8,6 +8,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev libtbb-dev libyaml-cpp-dev libspdlog-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   libxnnpack-dev libpthreadpool-dev
+  clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer harnesses (tests/fuzz/)
 )
 command -v npm >/dev/null 2>&1 || packages+=(npm)
 

@@ -1,5 +1,6 @@
 #include "nodes/capture/video_source.hpp"
 #include "core/registry.hpp"
+#include "nodes/capture/image_file.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -116,6 +117,8 @@ double VideoSource::live_time(double stream_s) {
 
 void VideoSource::reset() {
   next_ = 0;
+  skipped_ = 0;
+  read_in_pass_ = 0;
   if (!files_.empty() || live_) return;
   cap_.set(cv::CAP_PROP_POS_FRAMES, 0);
 }
@@ -131,22 +134,38 @@ void VideoSource::process(ProcessContext& ctx) {
   cv::Mat frame;
   double t = next_ / (file_fps_ > 0 ? file_fps_ : p_.fps);
   if (!files_.empty()) {
-    size_t i = static_cast<size_t>(next_);
-    if (i >= files_.size()) {
-      if (!p_.loop) return ctx.end_of_stream();
-      i %= files_.size();
+    // A corrupt image is left out (reported; --strict: an error) and the next one read instead.
+    for (size_t corrupt = 0; frame.empty(); ++corrupt, ++skipped_) {
+      size_t i = static_cast<size_t>(next_ + skipped_);
+      if (i >= files_.size()) {
+        if (!p_.loop) return ctx.end_of_stream();
+        i %= files_.size();
+      }
+      if (corrupt == files_.size())
+        throw RuntimeError("every image matching '" + p_.uri + "' is corrupt");
+      std::string problem;
+      frame = read_image_file(files_[i], cv::IMREAD_COLOR, problem);
+      if (frame.empty()) {
+        ctx.corrupt_input("image '" + files_[i] + "': " + problem);
+        continue;
+      }
+      break;
     }
-    frame = cv::imread(files_[i], cv::IMREAD_COLOR);
-    if (frame.empty())
-      throw RuntimeError("cannot read image '" + files_[i] +
-                         "' (missing, corrupt or not an image)");
     t = next_ / p_.fps;
   } else {
     if (!cap_.read(frame) || frame.empty()) {
+      // A file that ends before the frame count its container gives was cut short, or frames in
+      // it did not decode (FFmpeg skips them): the run would silently lack them.
+      if (!live_ && file_frames_ > 0 && read_in_pass_ < file_frames_)
+        ctx.corrupt_input("video '" + p_.uri + "': ended after " + std::to_string(read_in_pass_) +
+                          " of its " + std::to_string(file_frames_) +
+                          " frames (truncated, or frames that did not decode)");
+      read_in_pass_ = 0;
       if (!p_.loop || live_ || next_ == 0) return ctx.end_of_stream();
       cap_.set(cv::CAP_PROP_POS_FRAMES, 0);
       if (!cap_.read(frame) || frame.empty()) return ctx.end_of_stream();
     }
+    ++read_in_pass_;
     if (live_) t = live_time(cap_.get(cv::CAP_PROP_POS_MSEC) / 1000.0);
   }
   if (frame.type() == CV_8UC1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);

@@ -3,6 +3,9 @@
 // Cameras and URLs are live: the scheduler drops the oldest frames when the graph is behind
 // (override with `overflow: block` on the node). A live frame's media time is the stream's own
 // clock when it has one, else the time since the first frame was captured (MJPEG over HTTP).
+// A corrupt image of a sequence (truncated, undecodable) is left out and a file that ends before
+// its container's frame count is reported, both as corrupt inputs (counted in the run summary;
+// --strict: an error).
 //
 // Outputs: image (Mat 8UC3)
 // Parameters: uri, fps (media time of image sequences and files that report none), frames
@@ -50,6 +53,8 @@ class VideoSource final : public Node {
   std::vector<std::string> files_;  // an image sequence
   cv::VideoCapture cap_;
   int64_t next_ = 0;
+  int64_t skipped_ = 0;       // corrupt images of the sequence left out so far
+  int64_t read_in_pass_ = 0;  // frames read from the file since its start (a loop restarts it)
   double file_fps_ = 0;
   int64_t file_frames_ = -1;
   // Live streams: see live_time().

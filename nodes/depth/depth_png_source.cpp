@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/registry.hpp"
+#include "nodes/capture/image_file.hpp"
 
 namespace hf::lack {
 
@@ -68,11 +69,26 @@ void DepthPngSource::open(const NodeEnv&) {
 }
 
 void DepthPngSource::process(ProcessContext& ctx) {
-  if (next_ >= files_.size()) return ctx.end_of_stream();
-  const cv::Mat raw = cv::imread(files_[next_].string(), cv::IMREAD_UNCHANGED);
-  if (raw.type() != CV_16UC1)
-    throw RuntimeError("'" + files_[next_].string() + "' is not a 16-bit depth PNG (" +
-                       describe_mat(raw) + ")");
+  // A frame that is corrupt, not 16-bit or of another size than the first is left out, reported
+  // as a corrupt input (--strict: an error).
+  cv::Mat raw;
+  for (; raw.empty(); ++next_) {
+    if (next_ >= files_.size()) return ctx.end_of_stream();
+    std::string problem;
+    raw = nodes::read_image_file(files_[next_].string(), cv::IMREAD_UNCHANGED, problem);
+    if (problem.empty() && raw.type() != CV_16UC1)
+      problem = "not a 16-bit depth PNG (" + describe_mat(raw) + ")";
+    if (problem.empty() && !size_.empty() && raw.size() != size_)
+      problem = "is " + describe_mat(raw) + ", the first frame " + std::to_string(size_.width) +
+                "x" + std::to_string(size_.height);
+    if (!problem.empty()) {
+      raw.release();
+      ctx.corrupt_input("depth frame '" + files_[next_].string() + "': " + problem);
+      continue;
+    }
+    if (size_.empty()) size_ = raw.size();
+    break;
+  }
   cv::Mat mm;
   raw.convertTo(mm, CV_16UC1, p_.depth_unit_mm);
   cv::Mat grey;

@@ -38,7 +38,10 @@ class DepthPngSource final : public Node {
   explicit DepthPngSource(const Params& p) : p_(p) {}
   void open(const NodeEnv& env) override;
   void process(ProcessContext& ctx) override;
-  void reset() override { next_ = 0; }
+  void reset() override {
+    next_ = 0;
+    size_ = {};
+  }
   int64_t expected_frames() const override { return static_cast<int64_t>(files_.size()); }
 
  private:
@@ -46,6 +49,7 @@ class DepthPngSource final : public Node {
   Params p_;
   std::vector<std::filesystem::path> files_;
   size_t next_ = 0;
+  cv::Size size_;  // the first frame's; a frame of another size is a corrupt input
 };
 
 // The PNG files of `dir` in numeric order of their stems.

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 
 #include "core/plugin.hpp"
 #include "core/registry.hpp"
@@ -68,7 +69,8 @@ int cmd_eval(const std::vector<std::string>& args) {
       rest.push_back(a);
   }
   EvalOptions opts;
-  opts.graph = parse_graph_args(rest, {"--set", "--swap", "--plugin", "--threads", "--json"});
+  opts.graph =
+      parse_graph_args(rest, {"--set", "--swap", "--plugin", "--threads", "--json", "--strict"});
   opts.quick = quick;
   opts.log = &std::cerr;
   const GraphConfig g = load_graph_file(opts.graph.graph);
@@ -100,7 +102,7 @@ int cmd_eval(const std::vector<std::string>& args) {
 }
 
 HF_REGISTER_COMMAND(
-    "eval", "eval GRAPH [--json FILE] [--quick] [--set ...] [--swap ...]",
+    "eval", "eval GRAPH [--json FILE] [--quick] [--strict] [--set ...] [--swap ...]",
     "evaluate a documented system's graph against ground truth (synthetic and real data)", cmd_eval)
 
 }  // namespace
@@ -152,11 +154,16 @@ Collected run_collect(const EvalOptions& opts, const std::vector<std::string>& s
   RunOptions ro;
   ro.threads = opts.graph.threads;
   ro.max_frames = max_frames;
+  ro.strict = opts.graph.strict;
   ro.out_dir =
       std::filesystem::temp_directory_path() / ("handflow-eval-" + std::to_string(getpid()));
   Scheduler s(vg, ro);
   const RunReport r = s.run();
   const std::string close_errors = s.close();
+  if (opts.log) {
+    std::istringstream lines(r.corrupt_input_warnings());
+    for (std::string line; std::getline(lines, line);) *opts.log << "warning: " << line << '\n';
+  }
   if (!r.error.empty()) throw RuntimeError(r.error);
   if (!close_errors.empty()) throw RuntimeError(close_errors);
   Collected out(r.frames_total);

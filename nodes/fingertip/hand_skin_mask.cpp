@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/mat.hpp"
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/skin/bit_image.hpp"
 #include "nodes/skin/skin_mask.hpp"
@@ -36,13 +37,14 @@ NodeSpec HandSkinMask::spec() {
       .example(
           "- id: skin\n  type: hand_skin_mask\n  inputs: { image: camera.image }\n"
           "  params: { luma_split: otsu, clip_luma: 250, open_px: 7 }")
+      .check(
+          [](const Params& p) { return rules::not_above("cb_min", p.cb_min, "cb_max", p.cb_max); })
+      .check(
+          [](const Params& p) { return rules::not_above("cr_min", p.cr_min, "cr_max", p.cr_max); })
       .build();
 }
 
-HandSkinMask::HandSkinMask(const Params& p) : p_(p) {
-  if (p_.cb_min > p_.cb_max || p_.cr_min > p_.cr_max)
-    throw ConfigError("hand_skin_mask: cb_min/cr_min must not exceed cb_max/cr_max");
-}
+HandSkinMask::HandSkinMask(const Params& p) : p_(p) {}
 
 int otsu_threshold(const cv::Mat& grey, const cv::Mat& mask) {
   double hist[256] = {0};

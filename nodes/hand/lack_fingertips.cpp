@@ -215,6 +215,7 @@ void Fingertips::process(ProcessContext& ctx) {
   const cv::Mat* depth = ctx.get<cv::Mat>("depth");
   if (depth) check_mat(*depth, CV_16UC1, "input 'depth'");
   if (!seg || !palm) return;
+  if (depth) check_same_size(*depth, "input 'depth'", seg->mask, "input 'segment' mask");
   FingertipSet out;
   out.tips = find_fingertips(*seg, *palm, p_, depth);
   std::vector<cv::Point2f> kept;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 
 namespace hf::lack {
@@ -37,6 +38,15 @@ NodeSpec HandLocate::spec() {
       .example(
           "- id: locate\n  type: lack_hand_locate\n"
           "  inputs: { depth: camera.depth, palm: palm.palm@prev }")
+      .check([](const Params& p) {
+        return rules::not_above("min_depth_mm", p.min_depth_mm, "max_depth_mm", p.max_depth_mm);
+      })
+      .check([](const Params& p) {
+        return rules::not_above("min_area_mm2", p.min_area_mm2, "max_area_mm2", p.max_area_mm2);
+      })
+      .check([](const Params& p) {
+        return rules::not_above("min_palm_mm", p.min_palm_mm, "max_palm_mm", p.max_palm_mm);
+      })
       .build();
 }
 

@@ -89,6 +89,7 @@ void PalmCenter::process(ProcessContext& ctx) {
   palm.depth_mm = seg->depth_mm;
   if (const cv::Mat* depth = ctx.get<cv::Mat>("depth")) {
     check_mat(*depth, CV_16UC1, "input 'depth'");
+    check_same_size(*depth, "input 'depth'", seg->mask, "input 'segment' mask");
     const int h = std::max(1, cvRound(inscribed / 2));
     std::vector<uint16_t> vals;
     const cv::Point c(cvRound(palm.center.x), cvRound(palm.center.y));

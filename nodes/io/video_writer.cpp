@@ -3,9 +3,51 @@
 #include <opencv2/videoio.hpp>
 #include "core/registry.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <opencv2/imgproc.hpp>
 
 namespace hf::nodes {
+
+std::optional<ParamIssue> codec_issue(const std::string& codec, const std::string& path) {
+  if (codec.size() != 4 ||
+      !std::all_of(codec.begin(), codec.end(), [](char c) { return c >= ' ' && c <= '~'; }))
+    return ParamIssue{"codec", "must be a FOURCC of 4 printable characters (MJPG, mp4v, XVID)"};
+  // What OpenCV 4.6 with Debian 12's FFmpeg opens for writing, measured per container (every
+  // pair opened and written): each codec with the containers it cannot go in.
+  struct Known {
+    const char* codec;
+    const char* not_in;
+  };
+  static constexpr Known kKnown[] = {
+      {"MJPG", ".webm"},      {"XVID", ".webm"},      {"DIVX", ".webm"},
+      {"DX50", ".webm"},      {"FMP4", ".webm"},      {"MP4V", ".webm"},
+      {"AVC1", ".webm"},      {"H264", ".webm"},      {"X264", ".webm"},
+      {"HEV1", ".webm"},      {"HEVC", ".webm"},      {"MJ2C", ".webm"},
+      {"PNG ", ".webm"},      {"MPEG", ".mov .webm"}, {"I420", ".mp4 .webm"},
+      {"IYUV", ".mp4 .webm"}, {"FFV1", ".mp4 .webm"}, {"WMV2", ".mp4 .webm"},
+      {"FLV1", ".mp4 .webm"}, {"THEO", ".mp4 .webm"}, {"HFYU", ".mp4 .webm"},
+      {"VP80", ".mp4 .mov"},  {"VP90", ".mov"},       {"VP09", ".mov"}};
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".avi" && ext != ".mp4" && ext != ".mkv" && ext != ".mov" && ext != ".webm")
+    return ParamIssue{"path",
+                      "must end in .avi, .mp4, .mkv, .mov or .webm (the containers video "
+                      "files are written in), not '" +
+                          ext + "'"};
+  std::string upper = codec;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  for (const Known& k : kKnown) {
+    if (upper != k.codec) continue;
+    if (std::string(k.not_in).find(ext) != std::string::npos)
+      return ParamIssue{"codec", "cannot be written into a " + ext + " file (" + k.codec +
+                                     " does not go in " + k.not_in + ")"};
+    return std::nullopt;
+  }
+  std::string known;
+  for (const Known& k : kKnown) known += std::string(known.empty() ? "" : ", ") + k.codec;
+  return ParamIssue{"codec", "is no codec this build can write; known: " + known};
+}
 
 NodeSpec VideoWriter::spec() {
   return SpecBuilder<VideoWriter>("video_writer", "io")
@@ -15,6 +57,7 @@ NodeSpec VideoWriter::spec() {
             PathRole::output)
       .param(&Params::fps, "fps", "frame rate written into the file", 0.1, 1000)
       .param(&Params::codec, "codec", "FOURCC of the codec, e.g. MJPG, mp4v, XVID")
+      .check([](const Params& p) { return codec_issue(p.codec, p.path); })
       .example(
           "- id: video\n  type: video_writer\n  inputs: { image: render.overlay }\n  params: { "
           "path: overlay.avi }")
@@ -22,8 +65,6 @@ NodeSpec VideoWriter::spec() {
 }
 
 void VideoWriter::open(const NodeEnv& env) {
-  if (p_.codec.size() != 4)
-    throw RuntimeError("codec must be a 4-character FOURCC, got '" + p_.codec + "'");
   file_ = StagedFile(env.output_path(p_.path));
 }
 

@@ -11,12 +11,17 @@
 #pragma once
 
 #include <opencv2/videoio.hpp>
+#include <optional>
 #include <string>
 
 #include "core/mat.hpp"
 #include "nodes/io/staged_file.hpp"
 
 namespace hf::nodes {
+
+// What is wrong with writing `codec` into a file named `path` (a FOURCC of 4 printable
+// characters, one this build's FFmpeg writes, into a container that takes it), or nullopt.
+std::optional<ParamIssue> codec_issue(const std::string& codec, const std::string& path);
 
 struct VideoWriterParams {
   std::string path = "video.avi";

@@ -32,6 +32,24 @@ std::string finger_list_error(const std::string& name, const std::vector<double>
          " per finger: thumb, index, middle, ring, little), got " + std::to_string(v.size());
 }
 
+std::optional<ParamIssue> finger_list_issue(const std::string& name, const std::vector<double>& v,
+                                            size_t expected) {
+  const std::string e = finger_list_error(name, v, expected);
+  if (e.empty()) return std::nullopt;
+  return ParamIssue{name, e.substr(name.size() + 2)};
+}
+
+std::optional<ParamIssue> finger_lists_issue(const FingerModelLists& l) {
+  constexpr size_t kThree = 3 * hf::synth::kFingers;
+  for (const auto& [name, v, n] : {std::tuple<const char*, const std::vector<double>&, size_t>{
+                                       "phalanx_mm", l.phalanx_mm, kThree},
+                                   {"phalanx_radius_mm", l.phalanx_radius_mm, kThree},
+                                   {"base_joint_mm", l.base_joint_mm, kThree},
+                                   {"rest_splay_deg", l.rest_splay_deg, hf::synth::kFingers}})
+    if (auto issue = finger_list_issue(name, v, n)) return issue;
+  return std::nullopt;
+}
+
 hf::synth::HandDimensions finger_model(const FingerModelLists& l) {
   constexpr size_t kThree = 3 * hf::synth::kFingers;
   for (const auto& [name, v, n] : {std::tuple<const char*, const std::vector<double>&, size_t>{

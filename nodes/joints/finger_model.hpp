@@ -14,9 +14,11 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/node.hpp"
 #include "nodes/synth/hand_model.hpp"
 
 namespace hf::lack {
@@ -39,5 +41,10 @@ std::array<double, 3> phalanx_lengths(const std::vector<double>& phalanx_mm, int
 // The ConfigError message for a list of the wrong length, or "" (name: the parameter).
 std::string finger_list_error(const std::string& name, const std::vector<double>& v,
                               size_t expected);
+// The same as a spec check's issue (validation reports it at the list's file:line:col).
+std::optional<ParamIssue> finger_list_issue(const std::string& name, const std::vector<double>& v,
+                                            size_t expected);
+// The first list of the four with the wrong length.
+std::optional<ParamIssue> finger_lists_issue(const FingerModelLists& l);
 
 }  // namespace hf::lack

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/joints/depth_geometry.hpp"
 
@@ -93,6 +94,10 @@ NodeSpec DepthAngles::spec() {
       .example(
           "- id: angles\n  type: lack_depth_angles\n  inputs: { fingers: kalman.fingers, "
           "clusters: clusters.clusters, depth: camera.depth }")
+      .check([](const Params& p) {
+        return rules::not_above("min_points", p.min_points, "max_points", p.max_points);
+      })
+      .check([](const Params& p) { return finger_lists_issue(finger_lists(p)); })
       .build();
 }
 

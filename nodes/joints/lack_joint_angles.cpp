@@ -94,6 +94,9 @@ NodeSpec JointAngles::spec() {
              "middle, ring, little (thumb's third 0); default: the synthetic hand's",
              0, 300)
       .example("- id: angles\n  type: lack_joint_angles\n  inputs: { fingers: kalman.fingers }")
+      .check([](const Params& p) {
+        return finger_list_issue("phalanx_mm", p.phalanx_mm, 3 * hf::synth::kFingers);
+      })
       .build();
 }
 

@@ -4,6 +4,7 @@
 #include <opencv2/photo.hpp>
 
 #include "core/mat.hpp"
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 
 namespace hf::nodes {
@@ -28,13 +29,13 @@ NodeSpec Denoise::spec() {
       .example(
           "- id: denoise\n  type: denoise\n  inputs: { image: vignette.image }\n"
           "  params: { method: bilateral }")
+      .check([](const Params& p) { return rules::odd("ksize", p.ksize); })
+      .check([](const Params& p) { return rules::odd("template_size", p.template_size); })
+      .check([](const Params& p) { return rules::odd("search_size", p.search_size); })
       .build();
 }
 
-Denoise::Denoise(const Params& p) : p_(p) {
-  if (p_.ksize % 2 == 0 || p_.template_size % 2 == 0 || p_.search_size % 2 == 0)
-    throw ConfigError("denoise: ksize, template_size and search_size must be odd");
-}
+Denoise::Denoise(const Params& p) : p_(p) {}
 
 void Denoise::process(ProcessContext& ctx) {
   const cv::Mat& img = require_mat(ctx, "image");

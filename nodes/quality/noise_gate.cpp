@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/mat.hpp"
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/quality/quality_types.hpp"
 
@@ -25,12 +26,11 @@ NodeSpec NoiseGate::spec() {
       .example(
           "- id: noise\n  type: noise_gate\n  inputs: { image: boards.left }\n"
           "  params: { factor: 1.10, reference_glob: \"calibration/*.jpg\" }")
+      .check([](const Params& p) { return rules::odd("blur_ksize", p.blur_ksize); })
       .build();
 }
 
-NoiseGate::NoiseGate(const Params& p) : p_(p) {
-  if (p_.blur_ksize % 2 == 0) throw ConfigError("noise_gate: blur_ksize must be odd");
-}
+NoiseGate::NoiseGate(const Params& p) : p_(p) {}
 
 double high_frequency_residual(const cv::Mat& image, int blur_ksize) {
   cv::Mat grey, smooth, residual;

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/mat.hpp"
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/screen/screen_types.hpp"
 
@@ -31,15 +32,13 @@ NodeSpec CannyEdges::spec() {
       .example(
           "- id: edges\n  type: canny_edges\n  inputs: { image: camera.frame }\n"
           "  params: { blur_ksize: 5, low: 50, high: 150 }")
+      .check([](const Params& p) { return rules::not_above("low", p.low, "high", p.high); })
+      .check([](const Params& p) { return rules::odd("blur_ksize", p.blur_ksize, true); })
+      .check([](const Params& p) { return rules::odd("aperture", p.aperture); })
       .build();
 }
 
-CannyEdges::CannyEdges(const Params& p) : p_(p) {
-  if (p_.blur_ksize > 1 && p_.blur_ksize % 2 == 0)
-    throw ConfigError("canny_edges: blur_ksize must be odd");
-  if (p_.aperture % 2 == 0) throw ConfigError("canny_edges: aperture must be 3, 5 or 7");
-  if (p_.low > p_.high) throw ConfigError("canny_edges: low must not exceed high");
-}
+CannyEdges::CannyEdges(const Params& p) : p_(p) {}
 
 void CannyEdges::process(ProcessContext& ctx) {
   const cv::Mat& img = require_mat(ctx, "image");

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/mat.hpp"
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/screen/display_edges.hpp"
 #include "nodes/screen/screen_types.hpp"
@@ -65,6 +66,9 @@ NodeSpec DisplayQuad::spec() {
       .example(
           "- id: screen\n  type: display_quad\n"
           "  inputs: { lines: segments.lines, image: camera.frame, prior: screen.quad@prev }")
+      .check([](const Params& p) {
+        return rules::not_above("min_aspect", p.min_aspect, "max_aspect", p.max_aspect);
+      })
       .build();
 }
 

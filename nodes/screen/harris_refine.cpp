@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/mat.hpp"
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/screen/screen_types.hpp"
 
@@ -23,12 +24,11 @@ NodeSpec HarrisRefine::spec() {
       .example(
           "- id: refined\n  type: harris_refine\n"
           "  inputs: { image: camera.frame, quad: corners.quad }\n  params: { window_px: 4 }")
+      .check([](const Params& p) { return rules::odd("ksize", p.ksize); })
       .build();
 }
 
-HarrisRefine::HarrisRefine(const Params& p) : p_(p) {
-  if (p_.ksize % 2 == 0) throw ConfigError("harris_refine: ksize must be odd");
-}
+HarrisRefine::HarrisRefine(const Params& p) : p_(p) {}
 
 cv::Point2f harris_refine_point(const cv::Mat& grey, cv::Point2f corner,
                                 const HarrisRefineParams& p) {

@@ -4,6 +4,7 @@
 #include <opencv2/ximgproc/fast_line_detector.hpp>
 
 #include "core/mat.hpp"
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/screen/screen_types.hpp"
 
@@ -31,6 +32,9 @@ NodeSpec LineSegmentsNode::spec() {
       .example(
           "- id: segments\n  type: line_segments\n"
           "  inputs: { image: camera.frame, region: screen.quad@prev }\n  params: { scale: 4 }")
+      .check([](const Params& p) {
+        return rules::not_above("canny_low", p.canny_low, "canny_high", p.canny_high);
+      })
       .build();
 }
 
@@ -38,9 +42,6 @@ void LineSegmentsNode::process(ProcessContext& ctx) {
   const cv::Mat& img = require_mat(ctx, "image");
   if (img.type() != CV_8UC3 && img.type() != CV_8UC1)
     throw RuntimeError("input 'image': expected 8UC3 or 8UC1, got " + describe_mat(img));
-  if (p_.canny_low > p_.canny_high)
-    throw RuntimeError("canny_low (" + std::to_string(p_.canny_low) + ") above canny_high (" +
-                       std::to_string(p_.canny_high) + ")");
   const auto* region = ctx.get<ScreenQuad>("region");
   const cv::Rect box = region ? region->search_box(p_.search_margin_frac, img.size())
                               : cv::Rect(0, 0, img.cols, img.rows);

@@ -3,6 +3,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "core/registry.hpp"
+#include "nodes/calib/calibration_reader.hpp"
 #include "nodes/screen/screen_types.hpp"
 
 namespace hf::nodes {
@@ -33,12 +34,13 @@ NodeSpec ScreenPoseNode::spec() {
 
 void ScreenPoseNode::open(const NodeEnv&) {
   if (p_.calibration.empty()) return;
-  cv::FileStorage fs(p_.calibration, cv::FileStorage::READ);
-  if (!fs.isOpened()) throw RuntimeError("screen_pose: cannot read '" + p_.calibration + "'");
-  fs["camera_matrix"] >> K_;
-  fs["distortion_coefficients"] >> dist_;
-  if (K_.empty()) fs["M1"] >> K_, fs["D1"] >> dist_;
-  if (K_.empty()) throw RuntimeError("screen_pose: no camera matrix in '" + p_.calibration + "'");
+  const calib::CalibrationReader in = calib::CalibrationReader::open(p_.calibration);
+  const bool mono = in.has("camera_matrix");
+  if (!mono && !in.has("M1"))
+    throw RuntimeError("screen_pose: calibration '" + p_.calibration +
+                       "' has no camera matrix (camera_matrix or M1)");
+  K_ = in.camera_matrix(mono ? "camera_matrix" : "M1", true);
+  dist_ = in.distortion(mono ? "distortion_coefficients" : "D1", false);
 }
 
 void ScreenPoseNode::process(ProcessContext& ctx) {

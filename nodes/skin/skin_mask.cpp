@@ -11,6 +11,7 @@
 #endif
 
 #include "core/mat.hpp"
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/skin/bit_image.hpp"
 #include "nodes/skin/skin_adapt.hpp"
@@ -61,15 +62,20 @@ NodeSpec SkinMask::spec() {
       .example(
           "- id: skin_left\n  type: skin_mask\n  inputs: { image: rect_left.image }\n"
           "  params: { cb_min: 77, cb_max: 127, cr_min: 133, cr_max: 173 }")
+      .check(
+          [](const Params& p) { return rules::not_above("cb_min", p.cb_min, "cb_max", p.cb_max); })
+      .check(
+          [](const Params& p) { return rules::not_above("cr_min", p.cr_min, "cr_max", p.cr_max); })
+      .check([](const Params& p) {
+        return rules::not_above("adapt_cb_min", p.adapt_cb_min, "adapt_cb_max", p.adapt_cb_max);
+      })
+      .check([](const Params& p) {
+        return rules::not_above("adapt_cr_min", p.adapt_cr_min, "cr_max", p.cr_max);
+      })
       .build();
 }
 
-SkinMask::SkinMask(const Params& p) : p_(p) {
-  if (p_.cb_min > p_.cb_max || p_.cr_min > p_.cr_max)
-    throw ConfigError("skin_mask: cb_min/cr_min must not exceed cb_max/cr_max");
-  if (p_.adapt_cb_min > p_.adapt_cb_max || p_.adapt_cr_min > p_.cr_max)
-    throw ConfigError("skin_mask: adapt_cb_min/adapt_cr_min must not exceed adapt_cb_max/cr_max");
-}
+SkinMask::SkinMask(const Params& p) : p_(p) {}
 
 namespace {
 

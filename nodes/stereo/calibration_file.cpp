@@ -16,8 +16,16 @@ synth::StereoRig load_calibration(const std::string& path, const NodeEnv& env) {
   const std::string file = resolve_calibration(path, env);
   try {
     synth::StereoRig rig = synth::read_stereo_rig(file);
-    if (rig.R1.empty() || rig.R2.empty() || rig.P1.empty() || rig.P2.empty() || rig.Q.empty())
-      throw RuntimeError("stereo calibration '" + file + "' lacks R1, R2, P1, P2 or Q");
+    std::string missing;
+    for (const auto& [name, m] : {std::pair<const char*, const cv::Mat*>{"R1", &rig.R1},
+                                  {"R2", &rig.R2},
+                                  {"P1", &rig.P1},
+                                  {"P2", &rig.P2},
+                                  {"Q", &rig.Q}})
+      if (m->empty()) missing += std::string(missing.empty() ? "" : ", ") + name;
+    if (!missing.empty())
+      throw RuntimeError("calibration '" + file + "': lacks " + missing +
+                         ", which rectification and triangulation need");
     return rig;
   } catch (const std::runtime_error& e) {
     throw RuntimeError(e.what());

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/mat.hpp"
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/stereo/calibration_file.hpp"
 
@@ -50,6 +51,9 @@ NodeSpec StereoTriangulate::spec() {
           "- id: points\n  type: stereo_triangulate\n  inputs: { left: "
           "features_left.features, right: features_right.features }\n"
           "  params: { calibration: stereo_rig.yml }")
+      .check([](const Params& p) {
+        return rules::not_above("min_hand_mm", p.min_hand_mm, "max_hand_mm", p.max_hand_mm);
+      })
       .build();
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <thread>
 
 #include "core/registry.hpp"
+#include "nodes/capture/image_file.hpp"
 
 namespace hf::synth {
 
@@ -41,44 +43,75 @@ NodeSpec DatasetSource::spec() {
       .build();
 }
 
-void DatasetSource::open(const NodeEnv& env) {
-  id_ = env.node_id;
-  cache_.clear();
-  dir_ = p_.dir;
-  std::ifstream meta_in(dir_ / "meta.json");
-  if (!meta_in) throw RuntimeError("no dataset in '" + p_.dir + "' (meta.json missing)");
-  nlohmann::json meta;
+DatasetIndex parse_dataset_meta(std::istream& in, const std::string& where) {
+  DatasetIndex index;
   try {
-    meta = nlohmann::json::parse(meta_in);
-    fps_ = meta.value("fps", 30.0);
-    folders_ = meta.at("folders").get<std::vector<std::string>>();
+    const nlohmann::json meta = nlohmann::json::parse(in);
+    if (!meta.is_object()) throw RuntimeError("not a JSON object");
+    index.fps = meta.value("fps", 30.0);
+    index.folders = meta.at("folders").get<std::vector<std::string>>();
+    index.truth = meta.value("truth", index.truth);
   } catch (const std::exception& e) {
-    throw RuntimeError("'" + (dir_ / "meta.json").string() + "': " + e.what());
+    throw RuntimeError("'" + where + "': " + e.what());
   }
-  std::ifstream in(dir_ / meta.value("truth", std::string("truth.jsonl")));
-  if (!in) throw RuntimeError("no truth.jsonl in '" + p_.dir + "'");
-  truth_.clear();
+  if (!std::isfinite(index.fps) || index.fps <= 0)
+    throw RuntimeError("'" + where + "': fps must be a number > 0, got " +
+                       std::to_string(index.fps));
+  // Each folder is emitted on the output port of its name; the truth file lies beside meta.json.
+  const NodeSpec spec = DatasetSource::spec();
+  for (const auto& f : index.folders)
+    if (spec.output_index(f) < 0 || f == "truth")
+      throw RuntimeError("'" + where + "': unknown image folder '" + f +
+                         "' (color, depth, left, right, frame, mask)");
+  if (index.truth.empty() || index.truth.find('/') != std::string::npos || index.truth == "." ||
+      index.truth == "..")
+    throw RuntimeError("'" + where + "': truth must be a file name beside meta.json, got '" +
+                       index.truth + "'");
+  return index;
+}
+
+std::vector<GroundTruth> parse_truth(std::istream& in, const std::string& where) {
+  std::vector<GroundTruth> truth;
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
     try {
-      truth_.push_back(nlohmann::json::parse(line).get<GroundTruth>());
+      truth.push_back(nlohmann::json::parse(line).get<GroundTruth>());
     } catch (const std::exception& e) {
-      throw RuntimeError("truth.jsonl:" + std::to_string(line_no) + ": " + e.what());
+      throw RuntimeError(where + ":" + std::to_string(line_no) + ": " + e.what());
     }
   }
+  return truth;
+}
+
+void DatasetSource::open(const NodeEnv& env) {
+  id_ = env.node_id;
+  cache_.clear();
+  dir_ = p_.dir;
+  std::ifstream meta_in(dir_ / "meta.json");
+  if (!meta_in) throw RuntimeError("no dataset in '" + p_.dir + "' (meta.json missing)");
+  const DatasetIndex index = parse_dataset_meta(meta_in, (dir_ / "meta.json").string());
+  fps_ = index.fps;
+  folders_ = index.folders;
+  std::ifstream in(dir_ / index.truth);
+  if (!in) throw RuntimeError("no " + index.truth + " in '" + p_.dir + "'");
+  truth_ = parse_truth(in, index.truth);
   if (truth_.empty()) throw RuntimeError("dataset '" + p_.dir + "' has no frames");
   if (p_.preload) preload_all();
 }
 
-cv::Mat DatasetSource::read(int64_t frame, size_t folder) const {
+cv::Mat DatasetSource::read(int64_t frame, size_t folder, std::string* problem) const {
   char name[32];
   std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(frame));
   const std::filesystem::path p = dir_ / folders_[folder] / name;
-  cv::Mat img = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
-  if (img.empty()) throw RuntimeError("cannot read '" + p.string() + "'");
+  std::string why;
+  cv::Mat img = nodes::read_image_file(p.string(), cv::IMREAD_UNCHANGED, why);
+  if (!why.empty()) {
+    if (!problem) throw RuntimeError("'" + p.string() + "': " + why);
+    *problem = "'" + p.string() + "': " + why;
+  }
   return img;
 }
 
@@ -155,15 +188,26 @@ int64_t DatasetSource::expected_frames() const {
 
 void DatasetSource::process(ProcessContext& ctx) {
   const int64_t n = static_cast<int64_t>(truth_.size());
-  if ((p_.frames >= 0 && next_ >= p_.frames) || (!p_.loop && next_ >= n))
-    return ctx.end_of_stream();
-  const int64_t i = next_ % n;
-  for (size_t f = 0; f < folders_.size(); ++f) {
-    if (!cache_.empty())  // shared, read-only like every packet's value
-      ctx.emit(folders_[f], cache_[static_cast<size_t>(i)][f]);
-    else
-      ctx.emit(folders_[f], read(i, f));
+  std::vector<cv::Mat> images(folders_.size());
+  // A frame with a corrupt image is left out whole (its truth too), reported as a corrupt input
+  // (--strict: an error), and the recording's next frame read instead.
+  for (int64_t corrupt = 0;; ++corrupt, ++skipped_) {
+    if ((p_.frames >= 0 && next_ >= p_.frames) || (!p_.loop && next_ + skipped_ >= n))
+      return ctx.end_of_stream();
+    if (corrupt == n) throw RuntimeError("every frame of dataset '" + p_.dir + "' is corrupt");
+    const int64_t i = (next_ + skipped_) % n;
+    if (!cache_.empty()) {
+      images = cache_[static_cast<size_t>(i)];  // shared, read-only like every packet's value
+      break;
+    }
+    std::string problem;
+    for (size_t f = 0; f < folders_.size() && problem.empty(); ++f)
+      images[f] = read(i, f, &problem);
+    if (problem.empty()) break;
+    ctx.corrupt_input(problem);
   }
+  const int64_t i = (next_ + skipped_) % n;
+  for (size_t f = 0; f < folders_.size(); ++f) ctx.emit(folders_[f], images[f]);
   ctx.set_media_time(next_ / fps_);
   ctx.emit("truth", truth_[static_cast<size_t>(i)]);
   ++next_;

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,19 @@
 #include "nodes/synth/ground_truth.hpp"
 
 namespace hf::synth {
+
+// What meta.json tells a reader: the frame rate, the image folders (each an output port) and the
+// truth file beside it.
+struct DatasetIndex {
+  double fps = 30;
+  std::vector<std::string> folders;
+  std::string truth = "truth.jsonl";
+};
+// Parses meta.json; throws RuntimeError naming `where` and what is wrong (not JSON, no folders,
+// an unknown folder, fps <= 0, a truth path that leaves the folder).
+DatasetIndex parse_dataset_meta(std::istream& in, const std::string& where);
+// One GroundTruth JSON object per non-empty line; throws RuntimeError "where:line: why".
+std::vector<GroundTruth> parse_truth(std::istream& in, const std::string& where);
 
 struct DatasetSourceParams {
   std::string dir;
@@ -43,7 +57,10 @@ class DatasetSource final : public Node {
   explicit DatasetSource(const Params& p) : p_(p) {}
   void open(const NodeEnv& env) override;
   void process(ProcessContext& ctx) override;
-  void reset() override { next_ = 0; }
+  void reset() override {
+    next_ = 0;
+    skipped_ = 0;
+  }
   void close() override { cache_.clear(); }
   int64_t expected_frames() const override;
 
@@ -54,11 +71,13 @@ class DatasetSource final : public Node {
   std::vector<GroundTruth> truth_;
   double fps_ = 30;
   int64_t next_ = 0;
+  int64_t skipped_ = 0;  // corrupt frames left out so far
   std::string id_;
   // preload: cache_[frame][folder index]; empty when decoding frame by frame
   std::vector<std::vector<cv::Mat>> cache_;
 
-  cv::Mat read(int64_t frame, size_t folder) const;
+  // One image of a frame; a problem throws, or with `problem` is returned there (Mat empty).
+  cv::Mat read(int64_t frame, size_t folder, std::string* problem = nullptr) const;
   void preload_all();
 };
 

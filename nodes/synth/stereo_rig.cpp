@@ -35,26 +35,26 @@ void write_stereo_rig(const StereoRig& r, const std::string& path) {
 }
 
 StereoRig read_stereo_rig(const std::string& path) {
-  cv::FileStorage fs(path, cv::FileStorage::READ);
-  if (!fs.isOpened()) throw std::runtime_error("cannot read stereo calibration '" + path + "'");
+  return read_stereo_rig(calib::CalibrationReader::open(path));
+}
+
+StereoRig read_stereo_rig(const calib::CalibrationReader& in) {
   StereoRig r;
-  fs["image_width"] >> r.size.width;
-  fs["image_height"] >> r.size.height;
-  fs["M1"] >> r.M1;
-  fs["D1"] >> r.D1;
-  fs["M2"] >> r.M2;
-  fs["D2"] >> r.D2;
-  fs["R"] >> r.R;
-  fs["T"] >> r.T;
-  fs["E"] >> r.E;
-  fs["F"] >> r.F;
-  fs["R1"] >> r.R1;
-  fs["R2"] >> r.R2;
-  fs["P1"] >> r.P1;
-  fs["P2"] >> r.P2;
-  fs["Q"] >> r.Q;
-  if (r.M1.empty() || r.M2.empty() || r.R.empty() || r.T.empty())
-    throw std::runtime_error("stereo calibration '" + path + "' lacks M1, M2, R or T");
+  r.size.width = in.dimension("image_width", r.size.width, 1 << 16);
+  r.size.height = in.dimension("image_height", r.size.height, 1 << 16);
+  r.M1 = in.camera_matrix("M1", true);
+  r.D1 = in.distortion("D1", false);
+  r.M2 = in.camera_matrix("M2", true);
+  r.D2 = in.distortion("D2", false);
+  r.R = in.rotation("R", true);
+  r.T = in.translation("T", true);
+  r.E = in.matrix("E", 3, 3, false);
+  r.F = in.matrix("F", 3, 3, false);
+  r.R1 = in.rotation("R1", false);
+  r.R2 = in.rotation("R2", false);
+  r.P1 = in.projection("P1", false);
+  r.P2 = in.projection("P2", false);
+  r.Q = in.disparity_to_depth("Q", false);
   return r;
 }
 

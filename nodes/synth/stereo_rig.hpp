@@ -7,6 +7,8 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "nodes/calib/calibration_reader.hpp"
+
 namespace hf::synth {
 
 struct StereoRig {
@@ -18,6 +20,9 @@ struct StereoRig {
 // `distortion`, 0 = none), a fraction of a degree of relative rotation, `baseline_mm` apart.
 StereoRig make_stereo_rig(double baseline_mm, double distortion = 1.0);
 void write_stereo_rig(const StereoRig& rig, const std::string& path);
-StereoRig read_stereo_rig(const std::string& path);  // throws std::runtime_error
+// Reads and checks a rig (calib::CalibrationReader): M1, M2, R and T must be there; D1, D2, E, F,
+// R1, R2, P1, P2 and Q are checked when present. Throws RuntimeError naming the file and matrix.
+StereoRig read_stereo_rig(const std::string& path);
+StereoRig read_stereo_rig(const calib::CalibrationReader& in);
 
 }  // namespace hf::synth

@@ -1,5 +1,6 @@
 #include "nodes/synth/synthetic_rgbd.hpp"
 
+#include "core/param_rules.hpp"
 #include "core/registry.hpp"
 #include "nodes/synth/sensor_params.hpp"
 
@@ -33,6 +34,9 @@ NodeSpec SyntheticRgbd::spec() {
       .example(
           "- id: kinect\n  type: synthetic_rgbd\n  params: { sequence: occlusion_1, repeat: 5, "
           "seed: 3 }")
+      .check([](const Params& p) {
+        return rules::not_above("min_range_mm", p.min_range_mm, "max_range_mm", p.max_range_mm);
+      })
       .build();
 }
 

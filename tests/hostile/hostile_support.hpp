@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 namespace hf::test {
@@ -56,6 +57,27 @@ class Hostile : public ::testing::Test {
   // The CLI with `args` (a shell fragment without single quotes), run in the temp dir.
   Result run(const std::string& args) {
     return sh("cd " + dir_.string() + " && " + kBin + " " + args);
+  }
+  // Every file and folder under the test folder except those under `except` (the run's --out),
+  // with its size and modification time: equal before and after a run = nothing outside --out
+  // changed.
+  std::map<std::string, std::string> outside(const fs::path& except) const {
+    std::map<std::string, std::string> seen;
+    const fs::path skip = dir_ / except;
+    for (auto it = fs::recursive_directory_iterator(dir_); it != fs::recursive_directory_iterator();
+         ++it) {
+      if (it->path() == skip) {
+        it.disable_recursion_pending();
+        continue;
+      }
+      const auto st = it->symlink_status();
+      std::string what = std::to_string(static_cast<int>(st.type()));
+      if (fs::is_regular_file(st))
+        what += " " + std::to_string(fs::file_size(it->path())) + " " +
+                std::to_string(fs::last_write_time(it->path()).time_since_epoch().count());
+      seen[it->path().string()] = what;
+    }
+    return seen;
   }
   fs::path dir_;
 };
