@@ -2,8 +2,8 @@
 //  - a chain of 10 identity nodes per frame: handflow vs the same topology written directly in
 //    tbb::flow (input_node + limiter + function_nodes) vs a sequential loop;
 //  - 4 serial nodes of 1 ms busy work: frames per second on 1 and 2 threads;
-//  - 4 nodes of 1 ms busy work (serial and parallel) with the graph's default settings (no
-//    max_in_flight given): the 2-thread / 1-thread throughput ratio, both measured in each
+//  - 4 nodes of 1 ms busy work or sleep (serial and parallel) with the graph's default settings
+//    (no max_in_flight given): the 2-thread / 1-thread throughput ratio, both measured in each
 //    iteration (issue 25's target: >= 1.9x). Run with repetitions for the median:
 //      engine_bench --benchmark_filter=Speedup --benchmark_repetitions=7 \
 //        --benchmark_report_aggregates_only=true
@@ -12,7 +12,9 @@
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include <chrono>
 #include <opencv2/core.hpp>
+#include <thread>
 
 #include "core/graph_config.hpp"
 #include "core/mat.hpp"
@@ -22,6 +24,45 @@
 #include "nodes/generic/identity.hpp"
 
 namespace {
+
+// 1 ms of sleep per frame: the pipelining figure of a graph whose nodes wait (a camera, a
+// device, I/O) does not depend on how busy the machine's cores are, so it isolates the engine
+// (credits, hand-offs, idle workers) from the other work on a shared VM. Serial and parallel.
+struct SleepParams {
+  int64_t sleep_us = 1000;
+};
+template <class Self, bool kParallel>
+class SleepNode : public hf::Node {
+ public:
+  using Params = SleepParams;
+  explicit SleepNode(const Params& p) : p_(p) {}
+  static hf::NodeSpec spec(const char* name) {
+    hf::SpecBuilder<Self> b(name, "bench");
+    b.summary("sleeps, then passes its input on")
+        .template input<hf::AnyType>("in", "any packet")
+        .output_like("out", "in", "the same packet")
+        .param(&Params::sleep_us, "sleep_us", "sleep this long per frame", 0, 1e6);
+    if (kParallel) b.parallel();
+    return b.build();
+  }
+  void process(hf::ProcessContext& ctx) override {
+    std::this_thread::sleep_for(std::chrono::microseconds(p_.sleep_us));
+    ctx.emit("out", ctx.input("in"));
+  }
+
+ private:
+  Params p_;
+};
+struct BenchSleep final : SleepNode<BenchSleep, true> {
+  using SleepNode::SleepNode;
+  static hf::NodeSpec spec() { return SleepNode::spec("bench_sleep"); }
+};
+struct BenchSerialSleep final : SleepNode<BenchSerialSleep, false> {
+  using SleepNode::SleepNode;
+  static hf::NodeSpec spec() { return SleepNode::spec("bench_serial_sleep"); }
+};
+HF_REGISTER_NODE(BenchSleep)
+HF_REGISTER_NODE(BenchSerialSleep)
 
 constexpr int kChain = 10;
 constexpr int kFrames = 20000;
@@ -45,8 +86,9 @@ std::string chain_yaml(const char* type, int work_us, int64_t frames, int width,
   std::string prev = "src.image";
   for (int i = 0; i < (work_us ? 4 : kChain); ++i) {
     const std::string id = "n" + std::to_string(i);
-    y += "  - { id: " + id + ", type: " + type + ", inputs: { in: " + prev +
-         " }, params: { work_us: " + std::to_string(work_us) + " } }\n";
+    const bool sleeps = std::string(type).find("sleep") != std::string::npos;
+    y += "  - { id: " + id + ", type: " + type + ", inputs: { in: " + prev + " }, params: { " +
+         (sleeps ? "sleep_us: " : "work_us: ") + std::to_string(work_us) + " } }\n";
     prev = id + ".out";
   }
   y += "  - { id: sink, type: null_sink, inputs: { in: " + prev + " } }\n";
@@ -155,11 +197,17 @@ void BM_Handflow_Pipeline4x1ms(benchmark::State& state) {
 // Pipelining at the default settings: per iteration the same graph (4 nodes of 1 ms busy work,
 // serial or parallel, the default max_in_flight) runs on 1 and on 2 threads; `speedup` is the
 // ratio of the two throughputs, `fps_1`/`fps_2` the throughputs themselves.
+// Arguments: parallel (0: serial nodes, 1: parallel ones), sleep (0: busy work, 1: sleeping),
+// in_flight (the source's max_in_flight; 0: the default).
 void BM_Handflow_Pipeline4x1ms_Speedup(benchmark::State& state) {
-  const char* type = state.range(0) ? "identity" : "serial_identity";
+  static const char* const kTypes[2][2] = {{"serial_identity", "bench_serial_sleep"},
+                                           {"identity", "bench_sleep"}};
+  const char* type = kTypes[state.range(0) ? 1 : 0][state.range(1) ? 1 : 0];
   constexpr int64_t kPipeFrames = 100;
   const hf::ValidGraph g = hf::validate(
-      hf::parse_graph(chain_yaml(type, 1000, kPipeFrames, 1, 0), "pipe"), hf::Registry::global());
+      hf::parse_graph(chain_yaml(type, 1000, kPipeFrames, 1, static_cast<int>(state.range(2))),
+                      "pipe"),
+      hf::Registry::global());
   double speedup = 0, fps[2] = {0, 0};
   for (auto _ : state) {
     double seconds[2];
@@ -201,9 +249,9 @@ BENCHMARK(BM_Handflow_Pipeline4x1ms)
     ->UseRealTime();
 
 BENCHMARK(BM_Handflow_Pipeline4x1ms_Speedup)
-    ->Arg(0)
-    ->Arg(1)
-    ->ArgName("parallel")
+    ->ArgsProduct({{0, 1}, {0, 1}, {0}})
+    ->ArgsProduct({{1}, {1}, {2, 3, 4, 6, 8}})
+    ->ArgNames({"parallel", "sleep", "in_flight"})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -42,8 +42,8 @@ struct NodeConfig {
 struct GraphConfig {
   std::string file;  // for messages
   std::string name, description;
-  int threads = 0;  // 0 = all cores
-  int max_in_flight = 4;
+  int threads = 0;                   // 0 = all cores
+  int max_in_flight = 0;             // 0: default_max_in_flight() (core/scheduler.hpp) at run time
   std::vector<std::string> plugins;  // resolved relative to the graph file
   std::vector<NodeConfig> nodes;
   // Output paths (PathRole::output parameters) must stay inside the output folder (--out):

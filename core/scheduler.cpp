@@ -178,6 +178,10 @@ RunReport Scheduler::Impl::report() const {
   return r;
 }
 
+int default_max_in_flight(int threads, bool live) {
+  return live ? 4 : std::max(4, 4 * threads);
+}
+
 Scheduler::Scheduler(const ValidGraph& graph, RunOptions options)
     : impl_(std::make_unique<Impl>(graph, std::move(options))) {
   impl_->build_runtime();
@@ -205,8 +209,16 @@ RunReport Scheduler::run() {
   } else {
     for (auto& n : m.nodes) n->node->reset();
   }
+  const int wanted = m.opts.threads >= 0 ? m.opts.threads : m.graph.threads;
+  m.threads = wanted > 0 ? wanted : tbb::info::default_concurrency();
+  for (int s : m.sources) {
+    RtNode& n = *m.nodes[s];
+    n.live = n.cfg->overflow_set ? n.cfg->overflow == Overflow::drop_oldest : n.node->live();
+    n.max_in_flight =
+        n.cfg->max_in_flight ? n.cfg->max_in_flight : default_max_in_flight(m.threads, n.live);
+  }
   size_t credits = 3;  // 2 to spare, and the flush frame
-  for (int s : m.sources) credits += m.nodes[s]->cfg->max_in_flight;
+  for (int s : m.sources) credits += m.nodes[s]->max_in_flight;
   m.frames.reset(2 * credits);
   m.live_frames = 0;
   for (auto& n :
@@ -227,12 +239,7 @@ RunReport Scheduler::run() {
     n->ended = false;
     n->capture_ended = false;
     n->ring.clear();
-    if (n->source) {
-      n->live = n->cfg->overflow_set ? n->cfg->overflow == Overflow::drop_oldest : n->node->live();
-    }
   }
-  const int wanted = m.opts.threads >= 0 ? m.opts.threads : m.graph.threads;
-  m.threads = wanted > 0 ? wanted : tbb::info::default_concurrency();
   for (auto& n : m.nodes)
     if (!n->source && !n->serial) {
       n->n_slot_calls = m.threads;

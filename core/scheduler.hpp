@@ -30,6 +30,13 @@ struct Progress {
   double seconds = 0;
 };
 
+// A source's credits when neither it nor the graph sets max_in_flight: 4 per thread (at least
+// 4) for a file source, so each thread has a frame running, one finished but waiting for an
+// earlier one at a serial node, and one queued (4 in all on 2 threads left the second thread
+// idle a fifth of the time: core/README.md, "Backpressure"); 4 for a live source, whose frames
+// should wait in its drop_oldest ring rather than in the graph.
+int default_max_in_flight(int threads, bool live);
+
 class Scheduler {
  public:
   Scheduler(const ValidGraph& graph, RunOptions options);

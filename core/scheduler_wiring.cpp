@@ -64,7 +64,6 @@ void Scheduler::Impl::build_runtime() {
     // newer ones run), even from one serial node to the next, so serial nodes reorder themselves.
     rt->serial = !rt->source && rt->cfg->spec->concurrency == Concurrency::serial;
     if (rt->source) {
-      rt->max_in_flight = rt->cfg->max_in_flight;
       rt->queue_capacity = rt->cfg->queue_capacity;
     }
   }

@@ -59,7 +59,7 @@ CalibrationReader CalibrationReader::open(const std::string& path) {
 }
 
 struct CalibrationReader::Doc {
-  YAML::Node yaml;     // YAML or JSON: the top-level map
+  YAML::Node yaml;      // YAML or JSON: the top-level map
   cv::FileStorage xml;  // XML
   bool is_xml = false;
 };
@@ -157,8 +157,8 @@ cv::Mat CalibrationReader::read(const std::string& key, int rows, int cols, bool
   std::vector<double> values;
   if (doc_->is_xml) {
     const cv::FileNode node = doc_->xml[key];
-    if (!node.isMap() || !node["rows"].isInt() || !node["cols"].isInt() ||
-        !node["dt"].isString() || !node["data"].isSeq())
+    if (!node.isMap() || !node["rows"].isInt() || !node["cols"].isInt() || !node["dt"].isString() ||
+        !node["data"].isSeq())
       fail(key, "is not a matrix (an opencv-matrix with rows, cols, dt and data)");
     r = static_cast<int>(node["rows"]);
     c = static_cast<int>(node["cols"]);
@@ -277,8 +277,7 @@ int CalibrationReader::dimension(const std::string& key, int fallback, int max) 
   if (!is_int) fail(key, "must be an integer", "value");
   if (doc_->is_xml) v = static_cast<int>(doc_->xml[key]);
   if (v < 1 || v > max)
-    fail(key, "must be within [1, " + std::to_string(max) + "], got " + std::to_string(v),
-         "value");
+    fail(key, "must be within [1, " + std::to_string(max) + "], got " + std::to_string(v), "value");
   return v;
 }
 

@@ -49,10 +49,14 @@ void pack_row(const uint8_t* s, int n, BitImage& b, int y) {
 // the widest run it contains (the ellipse's runs are nested: one shift per column offset); vertical
 // pass: the AND (OR) of the kernel rows' runs. Built twice, for AVX2 and the baseline (GCC's
 // target_clones picks one when the program loads): the long loops vectorise 4 words a step.
+// Clang 14 (the fuzz build) has no target_clones on templates: there only the baseline.
+#if defined(__clang__)
+#define HF_AVX2_CLONES
+#else
+#define HF_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
 template <bool Dilate>
-__attribute__((target_clones("avx2", "default"))) void morph_bits(const BitImage& src,
-                                                                  BitImage& dst,
-                                                                  const cv::Mat& kernel) {
+HF_AVX2_CLONES void morph_bits(const BitImage& src, BitImage& dst, const cv::Mat& kernel) {
   constexpr uint64_t kFill = Dilate ? 0 : ~uint64_t(0);
   const auto op = [](uint64_t a, uint64_t b) { return Dilate ? a | b : a & b; };
   const int ax = kernel.cols / 2, ay = kernel.rows / 2;

@@ -158,7 +158,8 @@ TEST_F(Hostile, DepthFramesOfTheWrongTypeOrSizeAreCounted) {
   EXPECT_TRUE(contains(r.out, "node 'camera' (depth_png_source) met 3 corrupt inputs")) << r.out;
   EXPECT_TRUE(contains(r.out, "depth frame 'depth/2.png': not a 16-bit depth PNG (64x48 CV_8UC1)"))
       << r.out;
-  EXPECT_TRUE(contains(r.out, "depth frame 'depth/3.png': is 32x24 CV_16UC1, the first frame 64x48"))
+  EXPECT_TRUE(
+      contains(r.out, "depth frame 'depth/3.png': is 32x24 CV_16UC1, the first frame 64x48"))
       << r.out;
   EXPECT_TRUE(contains(r.out, "depth frame 'depth/4.png': truncated PNG")) << r.out;
   EXPECT_EQ(run("run g.yaml --out s --strict").code, 1);
