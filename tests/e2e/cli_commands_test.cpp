@@ -141,12 +141,22 @@ TEST_F(CliCommands, EvalErrorsExitOneOrTwo) {
   EXPECT_NE(r.out.find(" lack2014_hand_pose"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(path("never.json")));
   // A node that cannot open in the evaluated graph: a runtime error, exit 1, naming it.
-  r = run("eval graphs/ng2014_stereo_ar.yaml --quick --set skin_left.cr_min=200 --json " +
-              path("never.json"),
-          kSource);
+  r = run(
+      "eval graphs/ng2014_stereo_ar.yaml --quick --set rect_left.calibration=/nonexistent/r.yml "
+      "--json " +
+          path("never.json"),
+      kSource);
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("node 'skin_left' (skin_mask) cannot open"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("node 'rect_left' (stereo_rectify) cannot open"), std::string::npos)
+      << r.out;
   EXPECT_FALSE(fs::exists(path("never.json")));
+  // Parameters that contradict each other are a graph error: exit 2, the --set named.
+  r = run("eval graphs/ng2014_stereo_ar.yaml --quick --set skin_left.cr_min=200", kSource);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--set skin_left.cr_min=200: parameter 'cr_min' of node 'skin_left' "
+                       "(skin_mask) must not exceed 'cr_max' (173)"),
+            std::string::npos)
+      << r.out;
   // Bad arguments and unknown parameters: exit 2 before anything runs.
   EXPECT_EQ(run("eval graphs/ng2014_stereo_ar.yaml --bogus", kSource).code, 2);
   EXPECT_EQ(run("eval graphs/ng2014_stereo_ar.yaml --set skin_left.no_such=1", kSource).code, 2);
@@ -354,16 +364,18 @@ nodes:
 }
 
 // The joint-angle nodes' finger model lists must have one entry per phalanx (or finger): a list
-// of the wrong length stops the run before any frame, naming the node, the list and the count.
+// of the wrong length is a validation error (the spec's check: exit 2, its --set named), naming
+// the node, the list and the count, before anything runs.
 TEST_F(CliCommands, FingerModelListOfTheWrongLengthNamesTheNodeAndTheList) {
   Result r =
       run("run graphs/lack2014_hand_pose.headless.yaml --frames 2 --set "
           "'angles.phalanx_mm=[30, 20]' --out " +
               path("o"),
           kSource);
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("node 'angles' (lack_depth_angles) cannot open: phalanx_mm: expected 15 "
-                       "values (three per finger: thumb, index, middle, ring, little), got 2"),
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--set angles.phalanx_mm=[30, 20]: parameter 'phalanx_mm' of node 'angles' "
+                       "(lack_depth_angles) expected 15 values (three per finger: thumb, index, "
+                       "middle, ring, little), got 2"),
             std::string::npos)
       << r.out;
   r =
@@ -371,8 +383,10 @@ TEST_F(CliCommands, FingerModelListOfTheWrongLengthNamesTheNodeAndTheList) {
           "'angles.rest_splay_deg=[0, 5, 0, -5]' --out " +
               path("o"),
           kSource);
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("rest_splay_deg: expected 5 values (one per finger"), std::string::npos)
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("parameter 'rest_splay_deg' of node 'angles' (lack_depth_angles) expected 5 "
+                       "values (one per finger"),
+            std::string::npos)
       << r.out;
   // lack_joint_angles in the same synthetic chain (fingers only: its one input).
   std::string text = read_text(fs::path(kSource) / "graphs/lack2014_hand_pose.headless.yaml");
@@ -384,8 +398,8 @@ TEST_F(CliCommands, FingerModelListOfTheWrongLengthNamesTheNodeAndTheList) {
   ASSERT_EQ(run("validate " + joint, kSource).code, 0);
   r = run("run " + joint + " --frames 1 --set 'angles.phalanx_mm=[30]' --out " + path("o"),
           kSource);
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("node 'angles' (lack_joint_angles) cannot open: phalanx_mm: expected 15"),
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("parameter 'phalanx_mm' of node 'angles' (lack_joint_angles) expected 15"),
             std::string::npos)
       << r.out;
   // A value out of range is a validation error (exit 2) like any other parameter's.

@@ -243,10 +243,14 @@ nodes:
     inputs: { in: screen.quad }
     params: { path: corners.jsonl }
 )");
+  // Contradicting parameters: a graph error at the value's location (exit 2), nothing run.
   const Result r = run("run " + g + " --out " + (dir_ / "o").string());
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("screen"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("min_aspect (3"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("screen.yaml:12:27: parameter 'min_aspect' of node 'screen' (display_quad) "
+                       "must not exceed 'max_aspect' (2), got 3"),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "o"));
   const Result ok = run("run " + g + " --set screen.min_aspect=1 --out " + (dir_ / "p").string());
   EXPECT_EQ(ok.code, 0) << ok.out;
 }

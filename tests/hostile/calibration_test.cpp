@@ -99,7 +99,7 @@ TEST_F(Calibration, CorruptStereoMatricesAreRefusedNamingFileAndMatrix) {
        "matrix 'P2' is not a matrix (an opencv-matrix with rows, cols, dt and data)"},
       {"cut_at_matrix", rig.substr(0, rig.find("Q: !!opencv-matrix")),
        "lacks Q, which rectification and triangulation need"},
-      {"not_yaml", "\x01\x02garbage{{{", "cannot parse"},
+      {"not_yaml", "\x01\x02garbage{{{", "the top level is not a map of matrices"},
       {"empty", "", "the file is empty"},
       {"scalar", "%YAML:1.0\nM1: 5\n", "matrix 'M1' is not a matrix"},
   };

@@ -183,7 +183,7 @@ TEST_F(Hostile, DepthAndMaskOfDifferentSizesAreAnErrorNamingBothPorts) {
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_TRUE(contains(r.out, "node 'palm' (lack_palm_center) failed on frame ")) << r.out;
   EXPECT_TRUE(contains(r.out,
-                       "input 'depth' is 32x24 16UC1 but input 'segment' mask is 640x480 "
+                       "input 'depth' is 32x24 CV_16UC1 but input 'segment' mask is 640x480 CV_"
                        "8UC1: they are read pixel for pixel together"))
       << r.out;
 }
@@ -230,9 +230,9 @@ TEST_F(Hostile, ContradictingParametersAreValidationErrorsWithTheirLocation) {
   Result r = run("validate g.yaml");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(contains(r.out,
-                       "g.yaml:7:38: parameter 'codec' of node 'video' (video_writer) "
+                       "g.yaml:7:35: parameter 'codec' of node 'video' (video_writer) "
                        "cannot be written into a .mp4 file (VP80 does not go in .mp4 "
-                       ".mov), got VP80"))
+                       ".mov), got \"VP80\""))
       << r.out;
   for (const auto& [set, message] : std::vector<std::pair<std::string, std::string>>{
            {"video.codec=MJ", "must be a FOURCC of 4 printable characters"},

@@ -116,12 +116,19 @@ TEST_F(DepthPngSourceTest, ReadsInNumericOrderAndConvertsUnits) {
   EXPECT_EQ(got, (std::vector<int>{20, 100, 300}));
 }
 
-TEST_F(DepthPngSourceTest, MissingFolderAndEightBitFilesFail) {
+// A missing folder fails at open; an 8-bit file is a corrupt input: left out and counted (the
+// stream then ends, it being the only file), an error only under --strict.
+TEST_F(DepthPngSourceTest, MissingFolderFailsAndEightBitFilesAreCorruptInputs) {
   NodeRunner missing("type: depth_png_source\nparams: { dir: " + (dir_ / "nope").string() + " }");
   EXPECT_THROW(missing.step(), std::exception);
   cv::imwrite((dir_ / "1.png").string(), cv::Mat(4, 4, CV_8UC1, cv::Scalar(7)));
   NodeRunner eight("type: depth_png_source\nparams: { dir: " + dir_.string() + " }");
-  EXPECT_THROW(eight.step(), std::exception);
+  EXPECT_FALSE(eight.step());
+  EXPECT_EQ(eight.corrupt_inputs().count(), 1u);
+  ASSERT_EQ(eight.corrupt_inputs().examples().size(), 1u);
+  EXPECT_NE(eight.corrupt_inputs().examples()[0].find("not a 16-bit depth PNG (4x4 CV_8UC1)"),
+            std::string::npos)
+      << eight.corrupt_inputs().examples()[0];
 }
 
 }  // namespace
