@@ -39,6 +39,21 @@ if("$ENV{CI}" STREQUAL "true" AND NOT HANDFLOW_BUILD_PYTHON)
   message(FATAL_ERROR "CI=true: the Python module is required (pybind11-dev, python3-dev; "
                       "scripts/install_deps.sh installs them)")
 endif()
+# libFuzzer harnesses (tests/fuzz/) with ASan+UBSan, in their own build folder: clang only, and
+# nothing else is built there (scripts/fuzz.sh: CC=clang-14 CXX=clang++-14, build-fuzz/).
+option(HANDFLOW_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang) instead of the project" OFF)
+if(HANDFLOW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HANDFLOW_FUZZ needs clang (CXX=clang++-14); this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(HANDFLOW_BUILD_TESTS OFF)
+  set(HANDFLOW_BUILD_BENCHMARKS OFF)
+  set(HANDFLOW_BUILD_PYTHON OFF)
+  set(HANDFLOW_SANITIZE "")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 reports a false -Wrestrict inside libstdc++'s char_traits on plain std::string
@@ -70,6 +85,10 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(nodes)
+if(HANDFLOW_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(plugins)
 if(HANDFLOW_BUILD_PYTHON)
   if(NOT pybind11_FOUND)

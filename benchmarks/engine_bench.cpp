@@ -1,13 +1,20 @@
 // Engine overhead and pipelining, each beside its baseline in the same binary:
 //  - a chain of 10 identity nodes per frame: handflow vs the same topology written directly in
 //    tbb::flow (input_node + limiter + function_nodes) vs a sequential loop;
-//  - 4 serial nodes of 1 ms busy work: frames per second on 1 and 2 threads.
-// Counters: `ns_per_node_frame` (time per frame per node), `fps`.
+//  - 4 serial nodes of 1 ms busy work: frames per second on 1 and 2 threads;
+//  - 4 nodes of 1 ms busy work or sleep (serial and parallel) with the graph's default settings
+//    (no max_in_flight given): the 2-thread / 1-thread throughput ratio, both measured in each
+//    iteration (issue 25's target: >= 1.9x). Run with repetitions for the median:
+//      engine_bench --benchmark_filter=Speedup --benchmark_repetitions=7 \
+//        --benchmark_report_aggregates_only=true
+// Counters: `ns_per_node_frame` (time per frame per node), `fps`, `speedup`.
 #include <benchmark/benchmark.h>
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include <chrono>
 #include <opencv2/core.hpp>
+#include <thread>
 
 #include "core/graph_config.hpp"
 #include "core/mat.hpp"
@@ -18,6 +25,45 @@
 
 namespace {
 
+// 1 ms of sleep per frame: the pipelining figure of a graph whose nodes wait (a camera, a
+// device, I/O) does not depend on how busy the machine's cores are, so it isolates the engine
+// (credits, hand-offs, idle workers) from the other work on a shared VM. Serial and parallel.
+struct SleepParams {
+  int64_t sleep_us = 1000;
+};
+template <class Self, bool kParallel>
+class SleepNode : public hf::Node {
+ public:
+  using Params = SleepParams;
+  explicit SleepNode(const Params& p) : p_(p) {}
+  static hf::NodeSpec spec(const char* name) {
+    hf::SpecBuilder<Self> b(name, "bench");
+    b.summary("sleeps, then passes its input on")
+        .template input<hf::AnyType>("in", "any packet")
+        .output_like("out", "in", "the same packet")
+        .param(&Params::sleep_us, "sleep_us", "sleep this long per frame", 0, 1e6);
+    if (kParallel) b.parallel();
+    return b.build();
+  }
+  void process(hf::ProcessContext& ctx) override {
+    std::this_thread::sleep_for(std::chrono::microseconds(p_.sleep_us));
+    ctx.emit("out", ctx.input("in"));
+  }
+
+ private:
+  Params p_;
+};
+struct BenchSleep final : SleepNode<BenchSleep, true> {
+  using SleepNode::SleepNode;
+  static hf::NodeSpec spec() { return SleepNode::spec("bench_sleep"); }
+};
+struct BenchSerialSleep final : SleepNode<BenchSerialSleep, false> {
+  using SleepNode::SleepNode;
+  static hf::NodeSpec spec() { return SleepNode::spec("bench_serial_sleep"); }
+};
+HF_REGISTER_NODE(BenchSleep)
+HF_REGISTER_NODE(BenchSerialSleep)
+
 constexpr int kChain = 10;
 constexpr int kFrames = 20000;
 constexpr int kInFlight = 4;
@@ -27,17 +73,22 @@ cv::Mat tiny_frame(int64_t i) {
   return cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(static_cast<double>(i % 255)));
 }
 
-std::string chain_yaml(const char* type, int work_us, int64_t frames, int width) {
+// `in_flight` 0: the graph's default (no scheduler section).
+std::string chain_yaml(const char* type, int work_us, int64_t frames, int width,
+                       int in_flight = kInFlight) {
   std::string y =
-      "graph: chain\nscheduler: { max_in_flight: " + std::to_string(kInFlight) +
-      " }\nnodes:\n  - { id: src, type: test_source, params: { frames: " + std::to_string(frames) +
+      "graph: chain\n" +
+      (in_flight ? "scheduler: { max_in_flight: " + std::to_string(in_flight) + " }\n"
+                 : std::string()) +
+      "nodes:\n  - { id: src, type: test_source, params: { frames: " + std::to_string(frames) +
       ", width: " + std::to_string(width) + ", height: " + std::to_string(width) +
       ", pattern: black } }\n";
   std::string prev = "src.image";
   for (int i = 0; i < (work_us ? 4 : kChain); ++i) {
     const std::string id = "n" + std::to_string(i);
-    y += "  - { id: " + id + ", type: " + type + ", inputs: { in: " + prev +
-         " }, params: { work_us: " + std::to_string(work_us) + " } }\n";
+    const bool sleeps = std::string(type).find("sleep") != std::string::npos;
+    y += "  - { id: " + id + ", type: " + type + ", inputs: { in: " + prev + " }, params: { " +
+         (sleeps ? "sleep_us: " : "work_us: ") + std::to_string(work_us) + " } }\n";
     prev = id + ".out";
   }
   y += "  - { id: sink, type: null_sink, inputs: { in: " + prev + " } }\n";
@@ -143,6 +194,40 @@ void BM_Handflow_Pipeline4x1ms(benchmark::State& state) {
                                              benchmark::Counter::kIsRate);
 }
 
+// Pipelining at the default settings: per iteration the same graph (4 nodes of 1 ms busy work,
+// serial or parallel, the default max_in_flight) runs on 1 and on 2 threads; `speedup` is the
+// ratio of the two throughputs, `fps_1`/`fps_2` the throughputs themselves.
+// Arguments: parallel (0: serial nodes, 1: parallel ones), sleep (0: busy work, 1: sleeping),
+// in_flight (the source's max_in_flight; 0: the default).
+void BM_Handflow_Pipeline4x1ms_Speedup(benchmark::State& state) {
+  static const char* const kTypes[2][2] = {{"serial_identity", "bench_serial_sleep"},
+                                           {"identity", "bench_sleep"}};
+  const char* type = kTypes[state.range(0) ? 1 : 0][state.range(1) ? 1 : 0];
+  constexpr int64_t kPipeFrames = 100;
+  const hf::ValidGraph g = hf::validate(
+      hf::parse_graph(chain_yaml(type, 1000, kPipeFrames, 1, static_cast<int>(state.range(2))),
+                      "pipe"),
+      hf::Registry::global());
+  double speedup = 0, fps[2] = {0, 0};
+  for (auto _ : state) {
+    double seconds[2];
+    for (int threads = 1; threads <= 2; ++threads) {
+      hf::RunOptions o;
+      o.threads = threads;
+      hf::Scheduler s(g, o);
+      const hf::RunReport r = s.run();
+      if (!r.error.empty()) state.SkipWithError(r.error.c_str());
+      seconds[threads - 1] = r.seconds;
+      fps[threads - 1] += r.frames_total / r.seconds;
+    }
+    speedup += seconds[0] / seconds[1];
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["speedup"] = speedup / n;
+  state.counters["fps_1"] = fps[0] / n;
+  state.counters["fps_2"] = fps[1] / n;
+}
+
 }  // namespace
 
 BENCHMARK(BM_Sequential_IdentityChain)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -160,6 +245,14 @@ BENCHMARK(BM_Handflow_Pipeline4x1ms)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+BENCHMARK(BM_Handflow_Pipeline4x1ms_Speedup)
+    ->ArgsProduct({{0, 1}, {0, 1}, {0}})
+    ->ArgsProduct({{1}, {1}, {2, 3, 4, 6, 8}})
+    ->ArgNames({"parallel", "sleep", "in_flight"})
+    ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -45,8 +45,8 @@ struct GraphConfig {
   // Which `handflow eval` evaluation scores this graph (`evaluation:`; default: its name). A
   // variant of a documented graph (its own name, so its own out/<graph>/) names its base's.
   std::string evaluation;
-  int threads = 0;  // 0 = all cores
-  int max_in_flight = 4;
+  int threads = 0;                   // 0 = all cores
+  int max_in_flight = 0;             // 0: default_max_in_flight() (core/scheduler.hpp) at run time
   std::vector<std::string> plugins;  // resolved relative to the graph file
   std::vector<NodeConfig> nodes;
   // Output paths (PathRole::output parameters) must stay inside the output folder (--out):

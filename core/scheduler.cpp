@@ -61,6 +61,7 @@ void Scheduler::Impl::run_node(RtNode& n, const Msg& st) {
       owned[i] = n.owns[i] ? &st->slots[n.input_slots[i]] : nullptr;
   if (!skip) {
     ProcessContext ctx(*n.cfg->spec, st->ts, ins, outs, n.owns.empty() ? nullptr : owned);
+    ctx.set_corrupt_inputs(n.corrupt.get());
     try {
       n.node->process(ctx);
     } catch (const std::exception& e) {
@@ -162,6 +163,10 @@ RunReport Scheduler::Impl::report() const {
     nr.p99_us = n->proc.percentile(0.99) / 1e3;
     nr.max_us = n->proc.max() / 1e3;
     nr.queue_wait_p50_us = n->wait.percentile(0.5) / 1e3;
+    if (n->corrupt) {
+      nr.corrupt_inputs = n->corrupt->count();
+      nr.corrupt_examples = n->corrupt->examples();
+    }
     if (n->source) {
       nr.drops = n->live_dropped;
       r.sources.push_back(
@@ -173,6 +178,10 @@ RunReport Scheduler::Impl::report() const {
   if (!error_node.empty()) r.error_frame = error_frame.load();
   r.interrupted = stop.load() && error.empty();
   return r;
+}
+
+int default_max_in_flight(int threads, bool live) {
+  return live ? 4 : std::max(4, 4 * threads);
 }
 
 Scheduler::Scheduler(const ValidGraph& graph, RunOptions options)
@@ -202,8 +211,16 @@ RunReport Scheduler::run() {
   } else {
     for (auto& n : m.nodes) n->node->reset();
   }
+  const int wanted = m.opts.threads >= 0 ? m.opts.threads : m.graph.threads;
+  m.threads = wanted > 0 ? wanted : tbb::info::default_concurrency();
+  for (int s : m.sources) {
+    RtNode& n = *m.nodes[s];
+    n.live = n.cfg->overflow_set ? n.cfg->overflow == Overflow::drop_oldest : n.node->live();
+    n.max_in_flight =
+        n.cfg->max_in_flight ? n.cfg->max_in_flight : default_max_in_flight(m.threads, n.live);
+  }
   size_t credits = 3;  // 2 to spare, and the flush frame
-  for (int s : m.sources) credits += m.nodes[s]->cfg->max_in_flight;
+  for (int s : m.sources) credits += m.nodes[s]->max_in_flight;
   m.frames.reset(2 * credits);
   m.live_frames = 0;
   for (auto& n :
@@ -219,17 +236,13 @@ RunReport Scheduler::run() {
   m.tracer = m.opts.trace ? std::make_unique<Tracer>(true) : nullptr;
   for (auto& e : m.prev_edges) e->pending_frame = -1;
   for (auto& n : m.nodes) {
+    n->corrupt = std::make_unique<CorruptInputs>(m.opts.strict);
     n->next = 0;
     n->credits = 0;
     n->ended = false;
     n->capture_ended = false;
     n->ring.clear();
-    if (n->source) {
-      n->live = n->cfg->overflow_set ? n->cfg->overflow == Overflow::drop_oldest : n->node->live();
-    }
   }
-  const int wanted = m.opts.threads >= 0 ? m.opts.threads : m.graph.threads;
-  m.threads = wanted > 0 ? wanted : tbb::info::default_concurrency();
   for (auto& n : m.nodes)
     if (!n->source && !n->serial) {
       n->n_slot_calls = m.threads;

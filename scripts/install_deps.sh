@@ -10,6 +10,7 @@ packages=(
   libxnnpack-dev libpthreadpool-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv
   graphviz
+  clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer harnesses (tests/fuzz/)
 )
 command -v npm >/dev/null 2>&1 || packages+=(npm)
 

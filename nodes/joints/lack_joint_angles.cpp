@@ -109,6 +109,9 @@ NodeSpec JointAngles::spec() {
              "thumb's entry unused, see thumb_rest_deg): theta1 = 0 there",
              -90, 90)
       .example("- id: angles\n  type: lack_joint_angles\n  inputs: { fingers: kalman.fingers }")
+      .check([](const Params& p) {
+        return finger_list_issue("phalanx_mm", p.phalanx_mm, 3 * hf::synth::kFingers);
+      })
       .build();
 }
 
