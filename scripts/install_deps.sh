@@ -8,6 +8,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev libtbb-dev libyaml-cpp-dev libspdlog-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   libxnnpack-dev libpthreadpool-dev
+  libfreenect-dev libfreenect-bin libfreenect0.5
   pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv
   graphviz
 )

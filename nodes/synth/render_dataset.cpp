@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "nodes/synth/desk_world.hpp"
+#include "nodes/synth/fakenect_dump.hpp"
 #include "nodes/synth/sensors.hpp"
 
 namespace hf::synth {
@@ -16,8 +17,9 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: handflow render-dataset SENSOR SEQUENCE DIR [--frames N] [--seed S] [--repeat R] "
-    "[--clutter C] [--display D]\n  SENSOR: rgbd | stereo | egocentric\n  D (egocentric only): "
-    "laptop | monitor | tv | random | none\n";
+    "[--clutter C] [--display D] [--format F]\n  SENSOR: rgbd | stereo | egocentric\n  D "
+    "(egocentric only): laptop | monitor | tv | random | none\n  F: png (default) | fakenect "
+    "(rgbd only: a libfreenect fakenect recording, see nodes/synth/fakenect_dump.hpp)\n";
 
 std::string frame_name(int64_t n) {
   char buf[32];
@@ -45,6 +47,7 @@ int render_dataset(const std::vector<std::string>& args) {
   int repeat = 1;
   double clutter = 0.5;
   std::string display = "laptop";
+  std::string format = "png";
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a.rfind("--", 0) != 0) {
@@ -67,6 +70,8 @@ int render_dataset(const std::vector<std::string>& args) {
         clutter = std::stod(v);
       else if (a == "--display")
         display = v;
+      else if (a == "--format")
+        format = v;
       else {
         std::cerr << "render-dataset: unknown option '" << a << "'\n" << kUsage;
         return 2;
@@ -90,6 +95,15 @@ int render_dataset(const std::vector<std::string>& args) {
                                                : SensorKind::egocentric;
   if (sensor != "rgbd" && sensor != "stereo" && sensor != "egocentric") {
     std::cerr << "render-dataset: unknown sensor '" << sensor << "'\n" << kUsage;
+    return 2;
+  }
+  if (format != "png" && format != "fakenect") {
+    std::cerr << "render-dataset: unknown format '" << format << "'\n" << kUsage;
+    return 2;
+  }
+  if (format == "fakenect" && kind != SensorKind::rgbd) {
+    std::cerr << "render-dataset: --format fakenect records an RGB-D sensor (rgbd), not '" << sensor
+              << "'\n";
     return 2;
   }
   if (!valid_sequence(kind, sequence)) {
@@ -128,6 +142,19 @@ int render_dataset(const std::vector<std::string>& args) {
       fps = c.fps;
     }
     const int64_t n = rgbd ? rgbd->frames() : stereo ? stereo->frames() : ego->frames();
+    if (format == "fakenect") {
+      FakenectDump dump(dir, fps);
+      std::ofstream truth(dir / "truth.jsonl");
+      if (!truth) throw std::runtime_error("cannot write " + (dir / "truth.jsonl").string());
+      for (int64_t i = 0; i < n; ++i) {
+        const SensorFrame f = rgbd->render(i);
+        dump.write(i, f.color, f.depth);
+        truth << nlohmann::json(f.truth).dump() << "\n";
+      }
+      std::cout << "wrote " << n << " frames of " << sensor << "/" << sequence
+                << " as a fakenect recording to " << dir.string() << "\n";
+      return 0;
+    }
     for (const auto& f : folders) std::filesystem::create_directories(dir / f);
     if (stereo) write_stereo_rig(stereo->rig(), (dir / "calibration.yml").string());
     nlohmann::json meta = {{"sensor", sensor},   {"sequence", sequence}, {"fps", fps},

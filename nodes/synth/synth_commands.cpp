@@ -11,9 +11,9 @@ namespace {
 HF_REGISTER_COMMAND(
     "render-dataset",
     "render-dataset SENSOR SEQUENCE DIR [--frames N] [--seed S] [--repeat R] [--clutter C] "
-    "[--display D]",
-    "write a synthetic sequence as PNG frames (16-bit depth) plus one ground-truth JSON line per "
-    "frame",
+    "[--display D] [--format png|fakenect]",
+    "write a synthetic sequence as PNG frames (16-bit depth), or for rgbd a fakenect recording, "
+    "plus one ground-truth JSON line per frame",
     render_dataset)
 
 HF_REGISTER_COMMAND("synth-realism",
