@@ -28,6 +28,11 @@ if(TARGET e2e_tests)
   if(TARGET mediapipe_hands)
     add_dependencies(e2e_tests mediapipe_hands)
   endif()
+  # ... and the Kinect graph through the fakenect replay library when the freenect plugin is.
+  if(TARGET freenect)
+    add_dependencies(e2e_tests freenect)
+  endif()
+  target_compile_definitions(e2e_tests PRIVATE HANDFLOW_FAKENECT_DIR="${HANDFLOW_FAKENECT_DIR}")
 endif()
 # Live inputs: graphs on a local MJPEG-over-HTTP stream (tests/common/mjpeg_server.hpp). Alone
 # (RUN_SERIAL): a stream runs in real time, and a machine busy with other tests would drop its

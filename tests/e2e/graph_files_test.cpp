@@ -132,6 +132,11 @@ TEST_P(GraphFile, ValidatesAndRunsAFewFrames) {
     if (hf::in_ci()) FAIL() << file << " needs the MediaPipe plugin, which is not built";
     GTEST_SKIP() << file << ": the MediaPipe plugin is not built (no XNNPACK)";
   }
+  if (text.find("freenect.so") != std::string::npos &&
+      !fs::exists(fs::path(HANDFLOW_PLUGIN_DIR) / "freenect.so")) {
+    if (hf::in_ci()) FAIL() << file << " needs the freenect plugin, which is not built";
+    GTEST_SKIP() << file << ": the freenect plugin is not built (no libfreenect)";
+  }
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("graph '" + name + "' is valid"), std::string::npos) << r.out;
 
@@ -157,17 +162,28 @@ TEST_P(GraphFile, ValidatesAndRunsAFewFrames) {
   // A live camera graph (its URL from HANDFLOW_CAMERA_URL) runs on a local MJPEG stream of a
   // real clip, served as the ESP32 camera serves it.
   std::unique_ptr<hf::test::MjpegServer> camera;
-  std::string live;
+  std::string live, env_extra;
   if (text.find("HANDFLOW_CAMERA_URL") != std::string::npos) {
     HF_REQUIRE_DATA(clip, "hands/egogestar/testvideo_left_1.mp4");
     camera = std::make_unique<hf::test::MjpegServer>(
         hf::test::MjpegServer::jpegs_of(clip.string(), 30), 30);
     live = " --set camera.uri=" + camera->url();
   }
+  // A Kinect graph plays a fakenect recording of the synthetic world through the fakenect
+  // replay library.
+  if (text.find("freenect.so") != std::string::npos) {
+    const fs::path dump = dir / "fakenect";
+    const Result rd =
+        run("render-dataset rgbd occlusion_1 '" + dump.string() + "' --frames 8 --format fakenect",
+            cwd);
+    ASSERT_EQ(rd.code, 0) << rd.out;
+    env_extra = "LD_LIBRARY_PATH='" + std::string(HANDFLOW_FAKENECT_DIR) + "' FAKENECT_PATH='" +
+                dump.string() + "' ";
+  }
   const int frames = frames_for(file);
   const fs::path out = dir / "out";
-  r = sh("cd '" + cwd + "' && " + env + kBin + " run '" + graph.string() + "' --frames " +
-         std::to_string(frames) + " --out '" + out.string() + "'" + live);
+  r = sh("cd '" + cwd + "' && " + env + env_extra + kBin + " run '" + graph.string() +
+         "' --frames " + std::to_string(frames) + " --out '" + out.string() + "'" + live);
   ASSERT_EQ(r.code, 0) << r.out;
   // A graph whose swipe detector asks for a flush frame reports it beside the N frames.
   const std::string said = "graph '" + name + "': ";

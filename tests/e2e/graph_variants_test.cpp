@@ -69,6 +69,16 @@ TEST(GraphVariants, LiveIsTheRealVideoGraphOnTheCameraStream) {
                          {"camera"}, {"camera"});
 }
 
+// The Kinect graph is the main graph on kinect_source (plugins/freenect) instead of synthetic_rgbd.
+TEST(GraphVariants, KinectIsTheLackGraphOnAKinect) {
+  expect_same_apart_from("lack2014_hand_pose.yaml", "lack2014_hand_pose.kinect.yaml", {"camera"},
+                         {"camera"});
+  // Live, so not scored by the base graph's evaluation: a name of its own and no `evaluation`.
+  const YAML::Node kinect = YAML::LoadFile(kGraphs + "lack2014_hand_pose.kinect.yaml");
+  EXPECT_EQ(kinect["graph"].as<std::string>(), "lack2014_hand_pose_kinect");
+  EXPECT_FALSE(kinect["evaluation"]);
+}
+
 // The headless graph is the main graph without its render and writers (same evaluator: same
 // graph name), so what `handflow eval` measures on it is what the main graph computes.
 TEST(GraphVariants, HeadlessIsTheLackGraphWithoutRenderAndWriters) {
