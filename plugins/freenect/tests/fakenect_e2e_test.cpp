@@ -122,6 +122,22 @@ TEST_F(FakenectTest, PalmCentreAgreesWithDatasetSource) {
   EXPECT_GE(share, 95.0);
 }
 
+// Ctrl-C in the middle of a paced recording: the source sees the stop between two 10 ms event
+// pumps (fakenect sleeps up to a frame period inside one), the run drains and exits 130.
+TEST_F(FakenectTest, CtrlCStopsTheRunWithin100Ms) {
+  ASSERT_TRUE(dump_ok_);
+  const Result r = run(fakenect_env(tmp_ / "fakenect") + "sh -c '" + kHandflow + " run " + kGraph +
+                       " --out " + (tmp_ / "out_sigint").string() +
+                       " & pid=$!; sleep 1.5; a=$(date +%s%N); kill -INT $pid; wait $pid; "
+                       "echo rc=$?; b=$(date +%s%N); echo stop_ns=$((b - a))'");
+  ASSERT_NE(r.output.find("rc=130"), std::string::npos) << r.output;
+  const auto at = r.output.find("stop_ns=");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const double ms = std::atof(r.output.c_str() + at + 8) / 1e6;
+  std::printf("SIGINT to exit: %.1f ms\n", ms);
+  EXPECT_LT(ms, 100.0) << r.output;
+}
+
 TEST_F(FakenectTest, MissingRecordingIsAnErrorNamingIt) {
   const fs::path missing = tmp_ / "no_such_recording";
   const Result r = run(fakenect_env(missing) + kHandflow + " run " + kGraph + " --out " +
