@@ -114,6 +114,11 @@ void KinectSource::open(const NodeEnv& env) {
     const char* path = std::getenv("FAKENECT_PATH");
     check_fakenect_dir(path ? path : "");
   }
+  // fakenect 0.5.3 plays 11-bit depth only (it aborts on an assertion for any other mode).
+  if (fakenect_ && p_.depth == "registered")
+    throw RuntimeError(
+        "depth: registered is not available under fakenect (its recordings hold raw 11-bit "
+        "depth and no registration data): use depth: raw or auto");
   raw_ = p_.depth == "raw" || (p_.depth == "auto" && fakenect_);
   take_log();
   if (freenect_init(&ctx_, nullptr) < 0 || !ctx_) {

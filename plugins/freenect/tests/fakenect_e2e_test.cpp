@@ -45,17 +45,21 @@ std::string fakenect_env(const fs::path& dump) {
          " FAKENECT_PATH=" + dump.string() + " ";
 }
 
-// frame (round(t * 30)) -> palm centre; frames without a palm are absent.
-std::map<long, std::pair<double, double>> palm_centres(const fs::path& jsonl) {
-  std::map<long, std::pair<double, double>> out;
+struct Palm {
+  double x, y, depth_mm;
+};
+
+// frame (round(t * 30)) -> palm centre and depth; frames without a palm are absent.
+std::map<long, Palm> palm_centres(const fs::path& jsonl) {
+  std::map<long, Palm> out;
   std::ifstream in(jsonl);
   std::string line;
   while (std::getline(in, line)) {
     const auto j = nlohmann::json::parse(line);
     const auto& v = j.at("value");
     if (v.is_null() || !v.contains("center")) continue;
-    out[std::lround(j.at("t").get<double>() * 30)] = {v["center"][0].get<double>(),
-                                                      v["center"][1].get<double>()};
+    out[std::lround(j.at("t").get<double>() * 30)] = {
+        v["center"][0].get<double>(), v["center"][1].get<double>(), v["depth_mm"].get<double>()};
   }
   return out;
 }
@@ -106,20 +110,23 @@ TEST_F(FakenectTest, PalmCentreAgreesWithDatasetSource) {
   const auto s = palm_centres(tmp_ / "out_dataset" / "palm.jsonl");
   ASSERT_GE(s.size(), kFrames * 3 / 4) << "the dataset run found too few palms";
   int within = 0;
-  double worst = 0;
+  double worst = 0, worst_mm = 0;
   for (const auto& [frame, c] : s) {
     const auto it = k.find(frame);
     if (it == k.end()) continue;
-    const double e = std::hypot(it->second.first - c.first, it->second.second - c.second);
+    const double e = std::hypot(it->second.x - c.x, it->second.y - c.y);
     worst = std::max(worst, e);
+    // The depth went mm -> raw 11-bit -> mm: within a raw step (~1.6 mm at 750 mm) plus rounding.
+    if (e <= 2.0) worst_mm = std::max(worst_mm, std::abs(it->second.depth_mm - c.depth_mm));
     within += e <= 2.0;
   }
   const double share = 100.0 * within / static_cast<double>(s.size());
   std::printf(
       "fakenect vs dataset_source: palm centre within 2 px in %d of %zu frames (%.1f%%), "
-      "worst %.2f px; kinect run found %zu palms\n",
-      within, s.size(), share, worst, k.size());
+      "worst %.2f px, palm depth within %.1f mm; kinect run found %zu palms\n",
+      within, s.size(), share, worst, worst_mm, k.size());
   EXPECT_GE(share, 95.0);
+  EXPECT_LE(worst_mm, 2.5);
 }
 
 // Ctrl-C in the middle of a paced recording: the source sees the stop between two 10 ms event
@@ -166,6 +173,16 @@ TEST_F(FakenectTest, CorruptRecordingIsAnErrorNamingTheFile) {
                        (tmp_ / "out_corrupt").string());
   EXPECT_NE(m.code, 0);
   EXPECT_NE(m.output.find(first_depth + "': file missing"), std::string::npos) << m.output;
+}
+
+// fakenect aborts on an assertion for registered depth: the node refuses it first.
+TEST_F(FakenectTest, RegisteredDepthUnderFakenectIsAnError) {
+  ASSERT_TRUE(dump_ok_);
+  const Result r = run(fakenect_env(tmp_ / "fakenect") + kHandflow + " run " + kGraph +
+                       " --set camera.depth=registered --out " + (tmp_ / "out_reg").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("depth: registered is not available under fakenect"), std::string::npos)
+      << r.output;
 }
 
 // The real libfreenect on a machine without a Kinect (CI): a clear error, not a hang or a crash.
