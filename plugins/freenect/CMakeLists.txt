@@ -38,7 +38,8 @@ if(HANDFLOW_BUILD_TESTS)
   file(GLOB freenect_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(freenect_tests ${freenect_test_sources})
   target_include_directories(freenect_tests PRIVATE ${HANDFLOW_FREENECT_ROOT})
-  target_link_libraries(freenect_tests PRIVATE handflow_builtin GTest::gtest GTest::gtest_main)
+  target_link_libraries(freenect_tests PRIVATE handflow_builtin opencv_imgcodecs GTest::gtest
+                                               GTest::gtest_main)
   target_compile_definitions(freenect_tests PRIVATE
     HANDFLOW_SOURCE_DIR="${HANDFLOW_FREENECT_ROOT}"
     HANDFLOW_BINARY_DIR="${CMAKE_BINARY_DIR}"

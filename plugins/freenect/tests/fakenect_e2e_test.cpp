@@ -12,6 +12,8 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -127,6 +129,40 @@ TEST_F(FakenectTest, PalmCentreAgreesWithDatasetSource) {
       within, s.size(), share, worst, worst_mm, k.size());
   EXPECT_GE(share, 95.0);
   EXPECT_LE(worst_mm, 2.5);
+}
+
+// The colour and depth images kinect_source emits are the rendered ones: BGR as the PNGs (the
+// recording holds RGB), depth in mm within a raw step of the PNG depth.
+TEST_F(FakenectTest, ImagesAreTheRenderedFrames) {
+  ASSERT_TRUE(png_ok_ && dump_ok_);
+  const fs::path graph = tmp_ / "images.yaml";
+  std::ofstream(graph) << "graph: kinect_images\nplugins: [\"" << HANDFLOW_PLUGIN_DIR
+                       << "/freenect.so\"]\nnodes:\n  - id: camera\n    type: kinect_source\n"
+                       << "    overflow: block\n  - id: c\n    type: image_writer\n"
+                       << "    inputs: { image: camera.color }\n    params: { path: "
+                          "\"color/%06d.png\" }\n  - id: d\n    type: image_writer\n"
+                       << "    inputs: { image: camera.depth }\n    params: { path: "
+                          "\"depth/%06d.png\" }\n";
+  const Result r = run(fakenect_env(tmp_ / "fakenect") + kHandflow + " run " + graph.string() +
+                       " --frames 5 --out " + (tmp_ / "out_images").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"000000.png", "000004.png"}) {
+    const cv::Mat c =
+        cv::imread((tmp_ / "out_images" / "color" / f).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat c0 = cv::imread((tmp_ / "png" / "color" / f).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(c.empty() || c0.empty()) << f;
+    EXPECT_EQ(cv::norm(c, c0, cv::NORM_INF), 0) << f;
+    const cv::Mat d =
+        cv::imread((tmp_ / "out_images" / "depth" / f).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat d0 = cv::imread((tmp_ / "png" / "depth" / f).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(d.type(), CV_16UC1) << f;
+    cv::Mat valid = d0 > 400 & d0 < 1500, diff;
+    cv::absdiff(d, d0, diff);
+    double worst = 0;
+    cv::minMaxLoc(diff, nullptr, &worst, nullptr, nullptr, valid);
+    EXPECT_LE(worst, 3.0) << f;                      // half a raw step is <= 2.6 mm below 1.5 m
+    EXPECT_GT(cv::countNonZero(valid), 50000) << f;  // the hand, arm and desk: ~90,000 px
+  }
 }
 
 // Ctrl-C in the middle of a paced recording: the source sees the stop between two 10 ms event
