@@ -46,6 +46,9 @@ if(HANDFLOW_BUILD_TESTS)
     HANDFLOW_PLUGIN_DIR="${HANDFLOW_PLUGIN_DIR}"
     HANDFLOW_FAKENECT_DIR="${HANDFLOW_FAKENECT_DIR}")
   add_dependencies(freenect_tests freenect handflow)
+  # Alone (RUN_SERIAL), as tests/live: fakenect plays in real time, and the Ctrl-C test times
+  # the stop against 100 ms.
   gtest_discover_tests(freenect_tests DISCOVERY_TIMEOUT 60
-                       WORKING_DIRECTORY ${HANDFLOW_FREENECT_ROOT} PROPERTIES TIMEOUT 900)
+                       WORKING_DIRECTORY ${HANDFLOW_FREENECT_ROOT}
+                       PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
