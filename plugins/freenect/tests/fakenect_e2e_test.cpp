@@ -156,7 +156,7 @@ TEST_F(FakenectTest, ImagesAreTheRenderedFrames) {
         cv::imread((tmp_ / "out_images" / "depth" / f).string(), cv::IMREAD_UNCHANGED);
     const cv::Mat d0 = cv::imread((tmp_ / "png" / "depth" / f).string(), cv::IMREAD_UNCHANGED);
     ASSERT_EQ(d.type(), CV_16UC1) << f;
-    cv::Mat valid = d0 > 400 & d0 < 1500, diff;
+    cv::Mat valid = (d0 > 400) & (d0 < 1500), diff;
     cv::absdiff(d, d0, diff);
     double worst = 0;
     cv::minMaxLoc(diff, nullptr, &worst, nullptr, nullptr, valid);
