@@ -51,13 +51,7 @@ std::optional<ParamIssue> finger_lists_issue(const FingerModelLists& l) {
 }
 
 hf::synth::HandDimensions finger_model(const FingerModelLists& l) {
-  constexpr size_t kThree = 3 * hf::synth::kFingers;
-  for (const auto& [name, v, n] : {std::tuple<const char*, const std::vector<double>&, size_t>{
-                                       "phalanx_mm", l.phalanx_mm, kThree},
-                                   {"phalanx_radius_mm", l.phalanx_radius_mm, kThree},
-                                   {"base_joint_mm", l.base_joint_mm, kThree},
-                                   {"rest_splay_deg", l.rest_splay_deg, hf::synth::kFingers}})
-    if (const std::string e = finger_list_error(name, v, n); !e.empty()) throw ConfigError(e);
+  if (const auto issue = finger_lists_issue(l)) throw ConfigError(issue->param + ": " + issue->why);
   hf::synth::HandDimensions d = hf::synth::default_dimensions();
   for (int f = 0; f < hf::synth::kFingers; ++f) {
     for (int k = 0; k < 3; ++k) {
