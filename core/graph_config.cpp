@@ -81,15 +81,18 @@ void check_duplicate_keys(const YAML::Node& root, const std::string& file) {
     }
     std::map<std::string, YAML::Mark> keys;
     for (auto it = n.begin(); it != n.end(); ++it) {
-      if (it->first.IsScalar()) {
-        const auto [first, fresh] = keys.emplace(it->first.Scalar(), it->first.Mark());
-        if (!fresh)
-          throw ConfigError(loc(file, it->first.Mark()),
-                            "duplicate key '" + it->first.Scalar() + "' (first at line " +
-                                std::to_string(first->second.line + 1) + ", column " +
-                                std::to_string(first->second.column + 1) +
-                                "); each key may appear once in a map");
-      }
+      // Every key of a graph file is a name: a list, a map or an empty key ("? - x", "? : y")
+      // is refused here, once, so that the readers below may take each key as a string.
+      if (!it->first.IsScalar())
+        throw ConfigError(loc(file, it->first.Mark()),
+                          "a key must be a plain name, not a list, a map or empty");
+      const auto [first, fresh] = keys.emplace(it->first.Scalar(), it->first.Mark());
+      if (!fresh)
+        throw ConfigError(loc(file, it->first.Mark()),
+                          "duplicate key '" + it->first.Scalar() + "' (first at line " +
+                              std::to_string(first->second.line + 1) + ", column " +
+                              std::to_string(first->second.column + 1) +
+                              "); each key may appear once in a map");
       todo.push_back(it->first);
       todo.push_back(it->second);
     }

@@ -155,6 +155,30 @@ TEST_F(Hostile, GraphFileMustBeARegularFileUnderTheLimit) {
   EXPECT_EQ(run("validate link.yaml").code, 0);
 }
 
+// Found by graph_fuzz (2026-12-22): a list as a key (`? - id: events`) reached a reader that took
+// every key as a string; yaml-cpp's bad conversion escaped as exit 1 without a location (and
+// aborted the harness). Any key that is not a plain name is now a graph error at the key.
+TEST_F(Hostile, AKeyThatIsNotANameIsAValidationError) {
+  const std::string base = "graph: keys\nnodes:\n  - id: src\n    type: test_source\n";
+  const char* cases[][2] = {
+      {"list_key.yaml", "? - id: events\n: 1\n"},             // a list as a top-level key
+      {"map_key.yaml", "    params: { ? { a: 1 } : 2 }\n"},   // a map as a parameter name
+      {"empty_key.yaml", "    inputs: { ? : src.image }\n"},  // an empty key
+  };
+  for (const auto& [name, extra] : cases) {
+    write(name, base + extra);
+    for (const std::string cmd : {"validate ", "run "}) {
+      const Result r = run(cmd + name + (cmd == "run " ? " --out o" : ""));
+      EXPECT_EQ(r.code, 2) << name << "\n" << r.out;
+      EXPECT_TRUE(contains(r.out, std::string(name) + ":")) << r.out;
+      EXPECT_TRUE(contains(r.out, "a key must be a plain name, not a list, a map or empty"))
+          << name << "\n"
+          << r.out;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "o")) << "nothing may run";
+}
+
 // Before: the last of two equal keys won silently (frames: 7), and a second `nodes:` was ignored.
 TEST_F(Hostile, DuplicateKeysAreValidationErrors) {
   const std::string base =
