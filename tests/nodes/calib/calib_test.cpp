@@ -253,8 +253,7 @@ TEST(CalibrateCamera, TooFewUsableViewsIsAnError) {
   blank.reason = "no chessboard";
   calib.set("corners", blank);
   calib.step();
-  EXPECT_EQ(what_of([&] { calib.close(); }),
-            "calibrate_camera: 0 usable views, need at least 3");
+  EXPECT_EQ(what_of([&] { calib.close(); }), "calibrate_camera: 0 usable views, need at least 3");
   EXPECT_FALSE(fs::exists(out / "c.yml"));
 }
 

@@ -93,8 +93,8 @@ SyntheticViews make_views(double tilt_lo, double tilt_hi, int n, uint64_t seed,
 
 fs::path fresh_dir(const std::string& name) {
   // The pid: two test runs at once (CI and a developer's) must not share a folder.
-  const fs::path d = fs::temp_directory_path() / ("handflow-calibrate-camera-test-" +
-                                                  std::to_string(getpid()) + "-" + name);
+  const fs::path d = fs::temp_directory_path() /
+                     ("handflow-calibrate-camera-test-" + std::to_string(getpid()) + "-" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

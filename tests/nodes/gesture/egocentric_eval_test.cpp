@@ -125,8 +125,7 @@ TEST(EgocentricEval, EgoGestARSplitHasEveryDirectionOnBothSides) {
     const auto a = v.find('_'), b = v.rfind('_');
     const std::string label = v.substr(a + 1, b - a - 1), number = v.substr(b + 1);
     const bool is_swipe = label == "left" || label == "right" || label == "up" || label == "down";
-    const bool tuning =
-        hf::eval::egogestar_tuning(is_swipe, number, is_swipe ? 0 : other_index++);
+    const bool tuning = hf::eval::egogestar_tuning(is_swipe, number, is_swipe ? 0 : other_index++);
     ++side[tuning ? 0 : 1][is_swipe ? label : "other"];
   }
   for (int k = 0; k < 2; ++k)

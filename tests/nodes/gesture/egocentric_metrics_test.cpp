@@ -17,7 +17,9 @@ namespace {
 
 using synth::GroundTruth;
 
-Packet pk(auto value) { return Packet::make(std::move(value), Timestamp{}); }
+Packet pk(auto value) {
+  return Packet::make(std::move(value), Timestamp{});
+}
 
 // A frame at time t of scripted gesture `gesture` (index -1: none).
 std::map<std::string, Packet> frame(double t, const std::string& gesture, int index) {
@@ -58,7 +60,7 @@ TEST(EgocentricMetrics, SwipesMatchTheirSpansAndOthersAreStray) {
     else
       c.push_back(frame(t, "none", -1));
   }
-  add_event(c[18], "left", 1.8);   // 1.5 + 0.3: inside the delay
+  add_event(c[18], "left", 1.8);  // 1.5 + 0.3: inside the delay
   add_event(c[31], "up", 3.1);
   add_event(c[32], "down", 3.2);
   add_event(c[50], "right", 5.0);  // no swipe
@@ -100,7 +102,8 @@ TEST(EgocentricMetrics, CornerAndTipErrorsOfKnownOffsets) {
   g.fingers[1].visible = true;
   g.fingers[1].joints2d[3] = {250, 130};  // inside the screen
   ScreenQuad region;
-  for (int i = 0; i < 4; ++i) region.corners[i] = cv::Point2f(g.screen_corners[i]) + cv::Point2f(3, 4);
+  for (int i = 0; i < 4; ++i)
+    region.corners[i] = cv::Point2f(g.screen_corners[i]) + cv::Point2f(3, 4);
   Fingertip tip;
   tip.point = {256, 138};
 

@@ -45,8 +45,9 @@ std::string list(const std::vector<double>& v) {
 // The finger model parameters of `d`, as a graph file would give them.
 std::string model_params(const HandDimensions& d) {
   const FingerModelLists l = finger_model_lists(d);
-  return ", phalanx_mm: " + list(l.phalanx_mm) + ", phalanx_radius_mm: " +
-         list(l.phalanx_radius_mm) + ", base_joint_mm: " + list(l.base_joint_mm) +
+  return ", phalanx_mm: " + list(l.phalanx_mm) +
+         ", phalanx_radius_mm: " + list(l.phalanx_radius_mm) +
+         ", base_joint_mm: " + list(l.base_joint_mm) +
          ", rest_splay_deg: " + list(l.rest_splay_deg);
 }
 
@@ -118,9 +119,10 @@ TEST(FingerModel, DepthFitMeasuresAHandOfOtherProportionsGivenItsModel) {
       wrong.middle += std::abs(b.finger[f].middle - c[1]);
     }
   }
-  std::printf("depth fit, other hand: mean error base/middle %.2f/%.2f deg with its model, "
-              "%.2f/%.2f with the synthetic hand's\n",
-              own.base / n, own.middle / n, wrong.base / n, wrong.middle / n);
+  std::printf(
+      "depth fit, other hand: mean error base/middle %.2f/%.2f deg with its model, "
+      "%.2f/%.2f with the synthetic hand's\n",
+      own.base / n, own.middle / n, wrong.base / n, wrong.middle / n);
   EXPECT_LE(own.base / n, 2.0);
   EXPECT_LE(own.middle / n, 2.0);
   EXPECT_GT(wrong.base + wrong.middle, 4 * (own.base + own.middle));
@@ -146,9 +148,10 @@ TEST(FingerModel, ChordInversionMeasuresAHandOfOtherProportionsGivenItsLengths) 
       wrong += std::abs(w.finger[f].base - b);
     }
   }
-  std::printf("chord inversion, other hand: mean base error %.2f deg with its lengths, %.2f with "
-              "the synthetic hand's\n",
-              own / n, wrong / n);
+  std::printf(
+      "chord inversion, other hand: mean base error %.2f deg with its lengths, %.2f with "
+      "the synthetic hand's\n",
+      own / n, wrong / n);
   EXPECT_LE(own / n, 2.5);
   EXPECT_GT(wrong, 1.5 * own);
 }

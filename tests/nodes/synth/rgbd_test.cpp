@@ -300,9 +300,10 @@ TEST(GroundTruth, EgocentricJsonWithoutAHand) {
   EXPECT_EQ(h.screen_corners[3], cv::Point2d(103, 50));
   EXPECT_EQ(h.bezel_corners[0], cv::Point2d(90, 40));
   // Lines rendered before display styles: no screen_visible/display, read as a lit laptop.
-  const GroundTruth old = nlohmann::json::parse(
-      R"({"frame":1,"screen_corners":[[0,0],[1,0],[1,1],[0,1]],)"
-      R"("bezel_corners":[[0,0],[1,0],[1,1],[0,1]]})").get<GroundTruth>();
+  const GroundTruth old =
+      nlohmann::json::parse(R"({"frame":1,"screen_corners":[[0,0],[1,0],[1,1],[0,1]],)"
+                            R"("bezel_corners":[[0,0],[1,0],[1,1],[0,1]]})")
+          .get<GroundTruth>();
   EXPECT_TRUE(old.screen_visible);
   EXPECT_EQ(old.display, "laptop");
   EXPECT_EQ(old.gesture, "none");

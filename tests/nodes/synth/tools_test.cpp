@@ -17,7 +17,9 @@
 namespace hf::synth {
 namespace {
 
-std::string data_dir() { return ::hf::data_dir().string(); }
+std::string data_dir() {
+  return ::hf::data_dir().string();
+}
 
 // The data README: hands/skin-masks has 30 images with their masks.
 constexpr int kSkinMaskImages = 30;
