@@ -3,7 +3,9 @@
 add_library(handflow_core SHARED
   catalogue.cpp
   cli.cpp
+  cli_commands.cpp
   graph_config.cpp
+  log.cpp
   mat.cpp
   node.cpp
   node_runner.cpp
@@ -17,8 +19,9 @@ add_library(handflow_core SHARED
 )
 target_include_directories(handflow_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handflow_core
-  PUBLIC TBB::tbb opencv_core nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS})
+  PUBLIC TBB::tbb opencv_core nlohmann_json::nlohmann_json Threads::Threads spdlog::spdlog
+         CLI11::CLI11
+  PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_definitions(handflow_core PRIVATE HANDFLOW_VERSION="${PROJECT_VERSION}")
 # `handflow --version`'s git commit and XNNPACK version, regenerated at every build (the file only
 # changes, and recompiles, when they do).

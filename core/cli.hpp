@@ -1,5 +1,6 @@
-// The `handflow` command line. Built-in commands: run, validate, nodes, dot, bench. Other parts
-// of the project add commands (eval, render-dataset, ...) with HF_REGISTER_COMMAND.
+// The `handflow` command line: what the graph commands share (loading, running). Commands are
+// defined with core/command.hpp; the built-in ones (run, validate, nodes, dot, bench) are in
+// core/cli_commands.cpp, others (eval, render-dataset, ...) next to their code.
 #pragma once
 
 #include <functional>
@@ -12,15 +13,7 @@
 
 namespace hf {
 
-using CommandFn = std::function<int(const std::vector<std::string>& args)>;
-
-struct Command {
-  std::string name, usage, summary;
-  CommandFn run;
-};
-void register_command(Command c);
-
-// The options every graph command shares, parsed from argv.
+// The options the graph commands share (add_graph_options, core/command.hpp, declares them).
 struct GraphArgs {
   std::string graph;
   std::vector<std::string> sets, swaps, plugins;
@@ -31,11 +24,6 @@ struct GraphArgs {
   bool allow_outside_out = false;  // writers may write outside --out (GraphConfig)
   bool strict = false;             // corrupt inputs are errors (RunOptions::strict)
 };
-
-// Parses `args` (after the command name); `allowed` lists the flags this command takes.
-// Throws ConfigError on an unknown flag or a missing/invalid value.
-GraphArgs parse_graph_args(const std::vector<std::string>& args,
-                           const std::vector<std::string>& allowed);
 
 // Loads plugins (HANDFLOW_PLUGIN_PATH, --plugin, the graph's `plugins:`), the graph file, applies
 // --set/--swap (and --show), and validates. Notes (e.g. dropped params) are printed to stderr.
@@ -54,14 +42,4 @@ std::string default_out_dir(const ValidGraph& g);
 
 int cli_main(int argc, char** argv);
 
-namespace detail {
-struct CommandRegistrar {
-  explicit CommandRegistrar(Command c) { register_command(std::move(c)); }
-};
-}  // namespace detail
-
 }  // namespace hf
-
-#define HF_REGISTER_COMMAND(NAME, USAGE, SUMMARY, FN)                \
-  static const ::hf::detail::CommandRegistrar HF_CONCAT(hf_command_, \
-                                                        __LINE__){{NAME, USAGE, SUMMARY, FN}};

@@ -15,6 +15,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/suggest.hpp"
+
 namespace hf {
 namespace {
 
@@ -317,8 +319,8 @@ NodeConfig& node_by_id(GraphConfig& g, const std::string& id, const std::string&
     if (n.id == id) return n;
   std::vector<std::string> ids;
   for (auto& n : g.nodes) ids.push_back(n.id);
-  throw ConfigError(where,
-                    "no node '" + id + "' in graph '" + g.name + "'; its nodes are: " + join(ids));
+  throw ConfigError(where, "no node '" + id + "' in graph '" + g.name + "'" +
+                               did_you_mean(id, ids) + " (its nodes: " + join(ids) + ")");
 }
 }  // namespace
 
@@ -404,7 +406,8 @@ std::vector<ParamValue> check_params(const NodeSpec& s, const NodeConfig& c) {
       for (auto& q : s.params) known.push_back(q.name);
       throw ConfigError(src.location,
                         "unknown parameter '" + name + "' for node '" + c.id + "' (" + c.type +
-                            "); known parameters: " + (known.empty() ? "none" : join(known)));
+                            ")" + did_you_mean(name, known) +
+                            " (its parameters: " + (known.empty() ? "none" : join(known)) + ")");
     }
     ParamValue val;
     try {

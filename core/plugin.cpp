@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/log.hpp"
+
 namespace hf {
 
 namespace {
@@ -120,6 +122,7 @@ void load_plugin(const std::filesystem::path& path, Registry& reg) {
                                          "; rebuild the plugin");
   }
   loaded.insert(canon);  // the handle stays open: registered factories live in it
+  log().info("plugin {} loaded", canon);
 }
 
 std::vector<std::string> load_plugins_from_env(Registry& reg) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "core/suggest.hpp"
+
 namespace hf {
 
 Registry& Registry::global() {
@@ -46,23 +48,38 @@ std::vector<const NodeSpec*> Registry::all() const {
 }
 
 std::vector<std::string> Registry::closest(const std::string& name, size_t n) const {
-  std::vector<std::pair<size_t, std::string>> scored;
+  std::vector<std::string> names;
   {
     std::lock_guard lock(mu_);
-    for (const auto& [k, _] : specs_) {
-      size_t d = edit_distance(name, k);
-      // A name that contains the query (or the reverse) is a good hint whatever its length.
-      if (k.find(name) != std::string::npos || name.find(k) != std::string::npos)
-        d = std::min<size_t>(d, 1);
-      scored.emplace_back(d, k);
-    }
+    for (const auto& [k, _] : specs_) names.push_back(k);
+  }
+  return closest_names(name, names, n);
+}
+
+std::vector<std::string> closest_names(const std::string& word,
+                                       const std::vector<std::string>& candidates, size_t n) {
+  std::vector<std::pair<size_t, std::string>> scored;
+  for (const auto& k : candidates) {
+    size_t d = edit_distance(word, k);
+    // A name that contains the query (or the reverse) is a good hint whatever its length.
+    if (!word.empty() && (k.find(word) != std::string::npos || word.find(k) != std::string::npos))
+      d = std::min<size_t>(d, 1);
+    scored.emplace_back(d, k);
   }
   std::sort(scored.begin(), scored.end());
   std::vector<std::string> out;
-  const size_t limit = std::max<size_t>(3, name.size() / 2);
+  const size_t limit = std::max<size_t>(3, word.size() / 2);
   for (const auto& [d, k] : scored)
-    if (out.size() < n && d <= limit) out.push_back(k);
+    if (out.size() < n && d <= limit && std::find(out.begin(), out.end(), k) == out.end())
+      out.push_back(k);
   return out;
+}
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  const auto near = closest_names(word, candidates);
+  std::string s;
+  for (size_t i = 0; i < near.size(); ++i) s += (i ? ", " : "; did you mean: ") + near[i];
+  return near.empty() ? s : s + "?";
 }
 
 size_t edit_distance(const std::string& a, const std::string& b) {

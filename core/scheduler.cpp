@@ -1,5 +1,6 @@
 // Running a node on a frame, completing frames, and the run itself: opening, running and
 // closing the nodes, stop requests, progress and the report. The pieces: core/scheduler_impl.hpp.
+#include "core/log.hpp"
 #include "core/scheduler_impl.hpp"
 
 namespace hf {
@@ -201,6 +202,7 @@ RunReport Scheduler::run() {
       try {
         n->node = n->cfg->spec->factory(ParamSet(n->cfg->spec, n->cfg->params));
         n->node->open(NodeEnv{n->cfg->id, m.opts.out_dir});
+        log().debug("node '{}' ({}) opened", n->cfg->id, n->cfg->spec->name);
       } catch (const std::exception& e) {
         m.opened = true;  // close what was opened
         throw RuntimeError("node '" + n->cfg->id + "' (" + n->cfg->spec->name +
@@ -290,6 +292,7 @@ std::string Scheduler::close() {
     if (!n->node) continue;
     try {
       n->node->close();
+      log().debug("node '{}' ({}) closed", n->cfg->id, n->cfg->spec->name);
     } catch (const std::exception& e) {
       errors += "node '" + n->cfg->id + "' (" + n->cfg->spec->name +
                 ") failed to close: " + e.what() + "\n";

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   cmake g++ make pkg-config ccache git ca-certificates
-  libopencv-dev libopencv-contrib-dev libtbb-dev libyaml-cpp-dev libspdlog-dev libeigen3-dev nlohmann-json3-dev
+  libopencv-dev libopencv-contrib-dev libtbb-dev libyaml-cpp-dev libspdlog-dev libcli11-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   libxnnpack-dev libpthreadpool-dev
   libfreenect-dev libfreenect-bin libfreenect0.5

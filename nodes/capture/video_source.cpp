@@ -8,6 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "nodes/capture/url_diagnosis.hpp"
+
 namespace hf::nodes {
 namespace {
 bool is_device_index(const std::string& s) {
@@ -87,9 +89,10 @@ void VideoSource::open(const NodeEnv&) {
     const bool opened =
         is_url(p_.uri) ? cap_.open(p_.uri, cv::CAP_FFMPEG, timeouts) : cap_.open(p_.uri);
     if (!opened)
-      throw RuntimeError("cannot open video '" + p_.uri +
-                         (is_url(p_.uri) ? "' (no answer, or not a stream FFmpeg can read)"
-                                         : "' (unknown format or codec)"));
+      throw RuntimeError("cannot open video '" + p_.uri + "': " +
+                         (is_url(p_.uri) && p_.uri.rfind("file://", 0) != 0
+                              ? diagnose_url(p_.uri)
+                              : "unknown format or codec"));
   }
   file_fps_ = cap_.get(cv::CAP_PROP_FPS);
   const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "core/command.hpp"
 #include "core/plugin.hpp"
 #include "core/registry.hpp"
 #include "core/scheduler.hpp"
@@ -59,19 +60,7 @@ class Collect final : public Node {
 };
 HF_REGISTER_NODE(Collect)
 
-int cmd_eval(const std::vector<std::string>& args) {
-  std::vector<std::string> rest;
-  bool quick = false;
-  for (const auto& a : args) {
-    if (a == "--quick")
-      quick = true;
-    else
-      rest.push_back(a);
-  }
-  EvalOptions opts;
-  opts.graph =
-      parse_graph_args(rest, {"--set", "--swap", "--plugin", "--threads", "--json", "--strict"});
-  opts.quick = quick;
+int cmd_eval(EvalOptions opts) {
   opts.log = &std::cerr;
   const GraphConfig g = load_graph_file(opts.graph.graph);
   const Evaluator* e = find_evaluator(g.evaluation);
@@ -104,8 +93,17 @@ int cmd_eval(const std::vector<std::string>& args) {
 }
 
 HF_REGISTER_COMMAND(
-    "eval", "eval GRAPH [--json FILE] [--quick] [--strict] [--set ...] [--swap ...]",
-    "evaluate a documented system's graph against ground truth (synthetic and real data)", cmd_eval)
+    "eval", "evaluate a documented system's graph against ground truth (synthetic and real data)",
+    [](CLI::App& app) {
+      auto opts = std::make_shared<EvalOptions>();
+      add_graph_options(app, opts->graph,
+                        {"--set", "--swap", "--plugin", "--threads", "--json", "--strict"});
+      app.add_flag("--quick", opts->quick, "fewer repetitions and frames (the tests' protocol)");
+      app.footer(
+          "Prints one row per metric with its target and 'ok' or 'MISSED'; --json FILE writes "
+          "{graph, metrics}. The graph's 'evaluation:' key names its evaluator.");
+      return [opts] { return cmd_eval(*opts); };
+    })
 
 }  // namespace
 

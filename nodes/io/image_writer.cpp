@@ -1,4 +1,5 @@
 #include "nodes/io/image_writer.hpp"
+#include "core/log.hpp"
 #include "core/registry.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -113,6 +114,12 @@ void ImageWriter::process(ProcessContext& ctx) {
   }
   if (!ok) throw RuntimeError(f.failure("OpenCV could not write the " + describe_mat(*img)));
   f.commit();
+  ++written_;
+}
+
+void ImageWriter::close() {
+  if (written_ > 0)
+    log().info("wrote {} image file(s) to {}", written_.load(), env_.output_path(p_.path).string());
 }
 
 HF_REGISTER_NODE(ImageWriter)

@@ -12,6 +12,7 @@
 //     params: { path: "overlay/%06d.png", every: 10 }
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <string>
 
@@ -44,11 +45,13 @@ class ImageWriter final : public Node {
   explicit ImageWriter(const Params& p) : p_(p) {}
   void open(const NodeEnv& env) override;
   void process(ProcessContext& ctx) override;
+  void close() override;
 
  private:
   Params p_;
   FramePattern pattern_;
   NodeEnv env_;
+  std::atomic<int64_t> written_{0};
 };
 
 }  // namespace hf::nodes

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "core/log.hpp"
 #include "core/registry.hpp"
 
 namespace hf::nodes {
@@ -60,6 +61,7 @@ void JsonlWriter::close() {
   if (failed_) throw RuntimeError(file_.failure("a line could not be written"));
   if (err != 0) throw RuntimeError(file_.failure(std::strerror(err)));
   file_.commit();
+  log().info("wrote {}", file_.final_path().string());
 }
 
 HF_REGISTER_NODE(JsonlWriter)

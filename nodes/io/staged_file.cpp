@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/error.hpp"
+#include "core/log.hpp"
 
 namespace hf::nodes {
 
@@ -35,6 +36,7 @@ void StagedFile::create_for_library() const {
 void StagedFile::commit() {
   if (staging_.empty() || !std::filesystem::exists(staging_)) return;
   std::filesystem::rename(staging_, final_);
+  log().debug("wrote {}", final_.string());
 }
 
 std::string StagedFile::failure(const std::string& why) const {

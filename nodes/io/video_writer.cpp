@@ -1,6 +1,7 @@
 #include "nodes/io/video_writer.hpp"
 
 #include <opencv2/videoio.hpp>
+#include "core/log.hpp"
 #include "core/registry.hpp"
 
 #include <algorithm>
@@ -108,6 +109,7 @@ void VideoWriter::close() {
         (frames < 0 ? std::string("the file does not open")
                     : std::to_string(static_cast<int64_t>(frames)) + " in the file: disk full?")));
   file_.commit();
+  log().info("wrote {} ({} frames)", file_.final_path().string(), written_);
 }
 
 HF_REGISTER_NODE(VideoWriter)

@@ -139,36 +139,4 @@ void print_realism(const std::vector<RealismRow>& rows, std::ostream& out) {
   }
 }
 
-int realism_report(const std::vector<std::string>& args, std::ostream& out) {
-  RealismOptions opt;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (i + 1 >= args.size()) {
-      out << "synth-realism: '" << a << "' needs a value\n";
-      return 2;
-    }
-    const std::string v = args[++i];
-    try {
-      if (a == "--data") {
-        opt.data_dir = v;
-      } else if (a == "--frames") {
-        opt.frames = std::stoi(v);
-      } else if (a == "--seed") {
-        opt.seed = std::stoll(v);
-      } else if (a == "--clutter") {
-        opt.clutter = std::stod(v);
-      } else {
-        out << "synth-realism: unknown option '" << a
-            << "' (use --data DIR, --frames N, --seed S, --clutter C)\n";
-        return 2;
-      }
-    } catch (const std::exception&) {
-      out << "synth-realism: bad value '" << v << "' for " << a << "\n";
-      return 2;
-    }
-  }
-  print_realism(measure_realism(opt), out);
-  return 0;
-}
-
 }  // namespace hf::synth

@@ -40,7 +40,8 @@ struct RealismOptions {
 
 std::vector<RealismRow> measure_realism(const RealismOptions& opt);
 void print_realism(const std::vector<RealismRow>& rows, std::ostream& out);
-// The CLI entry point; returns an exit code (0 ok, 2 bad arguments).
+// `handflow synth-realism ARGS...` (nodes/synth/synth_commands.cpp defines the arguments): the
+// report on `out`; returns an exit code (0 ok, 2 bad arguments, on stderr).
 int realism_report(const std::vector<std::string>& args, std::ostream& out);
 
 }  // namespace hf::synth

@@ -15,12 +15,6 @@ namespace hf::synth {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: handflow render-dataset SENSOR SEQUENCE DIR [--frames N] [--seed S] [--repeat R] "
-    "[--clutter C] [--display D] [--format F]\n  SENSOR: rgbd | stereo | egocentric\n  D "
-    "(egocentric only): laptop | monitor | tv | random | none\n  F: png (default) | fakenect "
-    "(rgbd only: a libfreenect fakenect recording, see nodes/synth/fakenect_dump.hpp)\n";
-
 std::string frame_name(int64_t n) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%06lld.png", static_cast<long long>(n));
@@ -41,64 +35,24 @@ bool valid_sequence(SensorKind k, const std::string& s) {
 
 }  // namespace
 
-int render_dataset(const std::vector<std::string>& args) {
-  std::vector<std::string> pos;
-  int64_t frames = 0, seed = 1;
-  int repeat = 1;
-  double clutter = 0.5;
-  std::string display = "laptop";
-  std::string format = "png";
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a.rfind("--", 0) != 0) {
-      pos.push_back(a);
-      continue;
-    }
-    if (i + 1 >= args.size()) {
-      std::cerr << "render-dataset: '" << a << "' needs a value\n" << kUsage;
-      return 2;
-    }
-    const std::string v = args[++i];
-    try {
-      if (a == "--frames")
-        frames = std::stoll(v);
-      else if (a == "--seed")
-        seed = std::stoll(v);
-      else if (a == "--repeat")
-        repeat = std::stoi(v);
-      else if (a == "--clutter")
-        clutter = std::stod(v);
-      else if (a == "--display")
-        display = v;
-      else if (a == "--format")
-        format = v;
-      else {
-        std::cerr << "render-dataset: unknown option '" << a << "'\n" << kUsage;
-        return 2;
-      }
-    } catch (const std::exception&) {
-      std::cerr << "render-dataset: bad value '" << v << "' for " << a << "\n";
-      return 2;
-    }
-  }
-  const auto& styles = display_styles();
-  if (pos.size() != 3 || frames < 0 || repeat < 1 || clutter < 0 || clutter > 1 ||
-      std::find(styles.begin(), styles.end(), display) == styles.end()) {
-    std::cerr << kUsage;
-    return 2;
-  }
-  const std::string& sensor = pos[0];
-  const std::string& sequence = pos[1];
-  const std::filesystem::path dir = pos[2];
+int write_dataset(const RenderDatasetOptions& o) {
+  const auto& [sensor, sequence, dir_name, frames, seed, repeat, clutter, display, format] = o;
+  const std::filesystem::path dir = dir_name;
   const SensorKind kind = sensor == "rgbd"     ? SensorKind::rgbd
                           : sensor == "stereo" ? SensorKind::stereo
                                                : SensorKind::egocentric;
-  if (sensor != "rgbd" && sensor != "stereo" && sensor != "egocentric") {
-    std::cerr << "render-dataset: unknown sensor '" << sensor << "'\n" << kUsage;
-    return 2;
-  }
-  if (format != "png" && format != "fakenect") {
-    std::cerr << "render-dataset: unknown format '" << format << "'\n" << kUsage;
+  const auto& styles = display_styles();
+  const char* bad = sensor != "rgbd" && sensor != "stereo" && sensor != "egocentric"
+                        ? "SENSOR is rgbd, stereo or egocentric"
+                    : format != "png" && format != "fakenect" ? "--format is png or fakenect"
+                    : std::find(styles.begin(), styles.end(), display) == styles.end()
+                        ? "--display is not a display style"
+                    : frames < 0                      ? "--frames is negative"
+                    : repeat < 1                      ? "--repeat is below 1"
+                    : !(clutter >= 0 && clutter <= 1) ? "--clutter is outside [0, 1]"
+                                                      : nullptr;
+  if (bad) {
+    std::cerr << "render-dataset: " << bad << " (handflow render-dataset --help)\n";
     return 2;
   }
   if (format == "fakenect" && kind != SensorKind::rgbd) {

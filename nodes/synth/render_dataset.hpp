@@ -12,12 +12,26 @@
 // the freenect plugin's kinect_source.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace hf::synth {
 
+struct RenderDatasetOptions {
+  std::string sensor, sequence, dir;
+  int64_t frames = 0;  // 0: the sequence's own length
+  int64_t seed = 1;
+  int repeat = 1;
+  double clutter = 0.5;
+  std::string display = "laptop";  // egocentric only: display_styles()
+  std::string format = "png";      // or fakenect (rgbd only)
+};
+
 // Returns an exit code: 0 ok, 1 runtime error (cannot write), 2 bad arguments.
+int write_dataset(const RenderDatasetOptions& o);
+// The same from the command's arguments, as `handflow render-dataset ARGS...` parses them
+// (nodes/synth/synth_commands.cpp defines them).
 int render_dataset(const std::vector<std::string>& args);
 
 }  // namespace hf::synth

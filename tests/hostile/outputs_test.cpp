@@ -135,7 +135,7 @@ TEST_F(Hostile, EmptyOutAndPathLikeGraphNamesAreRefused) {
   write("g.yaml", truth_graph("log.jsonl"));
   const Result empty = run("run g.yaml --out \"\"");
   EXPECT_EQ(empty.code, 2) << empty.out;
-  EXPECT_TRUE(contains(empty.out, "--out needs a folder")) << empty.out;
+  EXPECT_TRUE(contains(empty.out, "--out: needs a folder")) << empty.out;
   std::string named = truth_graph("log.jsonl");
   named.replace(named.find("truth_demo"), 10, "../../../x");
   write("named.yaml", named);
