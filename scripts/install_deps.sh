@@ -11,6 +11,7 @@ packages=(
   libfreenect-dev libfreenect-bin libfreenect0.5
   pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv
   graphviz
+  gstreamer1.0-plugins-base  # video_source gst: pipelines (videotestsrc, videoconvert, appsink)
   clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer harnesses (tests/fuzz/)
 )
 command -v npm >/dev/null 2>&1 || packages+=(npm)

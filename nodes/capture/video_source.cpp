@@ -2,12 +2,18 @@
 #include "core/registry.hpp"
 #include "nodes/capture/image_file.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio/registry.hpp>
 
+#include "core/log.hpp"
 #include "nodes/capture/url_diagnosis.hpp"
 
 namespace hf::nodes {
@@ -17,6 +23,21 @@ bool is_device_index(const std::string& s) {
 }
 bool is_url(const std::string& s) {
   return s.find("://") != std::string::npos;
+}
+bool is_gst(const std::string& s) {
+  return s.rfind("gst:", 0) == 0;
+}
+// /dev/video0, /dev/v4l/by-id/...: a V4L2 camera.
+bool is_v4l2_device(const std::string& s) {
+  return s.rfind("/dev/video", 0) == 0 || s.rfind("/dev/v4l/", 0) == 0;
+}
+// A GStreamer pipeline that starts at a live element (a camera, a network stream) is live; one
+// that plays a file or a test pattern is read at the graph's pace like a file.
+bool gst_is_live(const std::string& pipeline) {
+  for (const char* e : {"v4l2src", "libcamerasrc", "rtspsrc", "souphttpsrc", "udpsrc",
+                        "tcpclientsrc", "nvarguscamerasrc", "is-live=true"})
+    if (pipeline.find(e) != std::string::npos) return true;
+  return false;
 }
 constexpr int kUrlOpenTimeoutMs = 10000, kUrlReadTimeoutMs = 5000;
 bool is_glob(const std::string& s) {
@@ -31,22 +52,56 @@ NodeSpec VideoSource::spec() {
           "(cv::VideoCapture); "
           "cameras and URLs are live sources (drop_oldest).")
       .output<cv::Mat>("image", "8UC3 BGR frame")
-      .path(&Params::uri, "uri", "video file, image glob (frames/*.png), device index (0) or URL",
+      .path(&Params::uri, "uri",
+            "video file, image glob (frames/*.png), camera (0, /dev/video0), URL, or "
+            "gst:PIPELINE ending in appsink",
             PathRole::input)
-      .param(&Params::fps, "fps", "media frame rate for image sequences and files that report none",
+      .param(&Params::fps, "fps",
+             "media frame rate for image sequences and files that report none; the rate "
+             "requested from a camera",
              0.001, 1e4)
       .param(&Params::frames, "frames", "stop after this many frames (-1 = all)", -1, 1e12)
       .param(&Params::loop, "loop", "restart a file or sequence at its end (until `frames`)")
       .param(&Params::width, "width", "camera: requested width (0 = default)", 0, 16384)
       .param(&Params::height, "height", "camera: requested height (0 = default)", 0, 16384)
+      .param(&Params::fourcc, "fourcc",
+             "camera: requested pixel format, 4 characters (MJPG, YUYV; \"\" = default)")
+      .choice(&Params::live, "live",
+              "live semantics (drop_oldest, capture-time media clock): auto = cameras, network "
+              "URLs and GStreamer pipelines from a live element",
+              {"auto", "yes", "no"})
       .example(
           "- id: camera\n  type: video_source\n  params: { uri: "
           "\"${HANDFLOW_DATA:-../shared/data}/opencv-samples/tree.avi\" }")
+      .check([](const Params& p) -> std::optional<ParamIssue> {
+        if (!p.fourcc.empty() && p.fourcc.size() != 4)
+          return ParamIssue{"fourcc", "must be 4 characters (e.g. MJPG, YUYV) or empty"};
+        if (is_gst(p.uri) && p.uri.find("appsink") == std::string::npos)
+          return ParamIssue{"uri",
+                            "a gst: pipeline must end in appsink (... ! videoconvert ! "
+                            "appsink)"};
+        return std::nullopt;
+      })
       .build();
 }
 
 VideoSource::VideoSource(const Params& p) : p_(p) {
-  live_ = is_device_index(p_.uri) || (is_url(p_.uri) && p_.uri.rfind("file://", 0) != 0);
+  const bool automatic = is_device_index(p_.uri) || is_v4l2_device(p_.uri) ||
+                         (is_url(p_.uri) && p_.uri.rfind("file://", 0) != 0) ||
+                         (is_gst(p_.uri) && gst_is_live(p_.uri));
+  live_ = p_.live == "yes" || (p_.live == "auto" && automatic);
+}
+
+void VideoSource::request_camera_mode() {
+  if (!p_.fourcc.empty())
+    cap_.set(cv::CAP_PROP_FOURCC,
+             cv::VideoWriter::fourcc(p_.fourcc[0], p_.fourcc[1], p_.fourcc[2], p_.fourcc[3]));
+  if (p_.width) cap_.set(cv::CAP_PROP_FRAME_WIDTH, p_.width);
+  if (p_.height) cap_.set(cv::CAP_PROP_FRAME_HEIGHT, p_.height);
+  cap_.set(cv::CAP_PROP_FPS, p_.fps);
+  log().info("camera '{}': {}x{} at {} fps (asked {}x{} at {})", p_.uri,
+             cap_.get(cv::CAP_PROP_FRAME_WIDTH), cap_.get(cv::CAP_PROP_FRAME_HEIGHT),
+             cap_.get(cv::CAP_PROP_FPS), p_.width, p_.height, p_.fps);
 }
 
 void VideoSource::open(const NodeEnv&) {
@@ -63,11 +118,24 @@ void VideoSource::open(const NodeEnv&) {
     if (files_.empty()) throw RuntimeError("no files match '" + p_.uri + "'");
     return;
   }
-  if (is_device_index(p_.uri)) {
-    if (!cap_.open(std::stoi(p_.uri)))
+  if (is_device_index(p_.uri) || is_v4l2_device(p_.uri)) {
+    if (is_v4l2_device(p_.uri) && !std::filesystem::exists(p_.uri))
+      throw RuntimeError("no camera '" + p_.uri + "' (ls /dev/video* lists the cameras)");
+    if (is_v4l2_device(p_.uri) && ::access(p_.uri.c_str(), R_OK | W_OK) != 0)
+      throw RuntimeError("camera '" + p_.uri + "': " + std::strerror(errno) +
+                         " (is the user in the 'video' group?)");
+    const bool opened =
+        is_v4l2_device(p_.uri) ? cap_.open(p_.uri, cv::CAP_V4L2) : cap_.open(std::stoi(p_.uri));
+    if (!opened)
       throw RuntimeError("cannot open camera " + p_.uri + " (no such device, or it is busy)");
-    if (p_.width) cap_.set(cv::CAP_PROP_FRAME_WIDTH, p_.width);
-    if (p_.height) cap_.set(cv::CAP_PROP_FRAME_HEIGHT, p_.height);
+    request_camera_mode();
+  } else if (is_gst(p_.uri)) {
+    if (!cv::videoio_registry::hasBackend(cv::CAP_GSTREAMER))
+      throw RuntimeError("this OpenCV has no GStreamer backend for '" + p_.uri + "'");
+    if (!cap_.open(p_.uri.substr(4), cv::CAP_GSTREAMER))
+      throw RuntimeError("cannot open GStreamer pipeline '" + p_.uri.substr(4) +
+                         "' (GStreamer says why: gst-launch-1.0 the same pipeline with fakesink "
+                         "for appsink; gst-inspect-1.0 lists the elements installed)");
   } else {
     if (!is_url(p_.uri)) {
       const auto st = std::filesystem::status(p_.uri);
