@@ -1,6 +1,7 @@
 # The engine: packets, node contract, registry, graph files, scheduler, profiler, plugins,
 # NodeRunner and the CLI. A shared library so that plugins link against the same registry.
 add_library(handflow_core SHARED
+  bench_plot.cpp
   catalogue.cpp
   cli.cpp
   cli_commands.cpp

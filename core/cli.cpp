@@ -162,6 +162,9 @@ void add_graph_options(CLI::App& app, GraphArgs& a, const std::vector<std::strin
     else if (f == "--profile")
       app.add_option("--profile", a.profile, "write a Chrome trace (chrome://tracing, Perfetto)")
           ->type_name("TRACE.json");
+    else if (f == "--plot")
+      app.add_option("--plot", a.plot, "draw each node's latency histogram (SVG)")
+          ->type_name("FILE.svg");
     else if (f == "--json")
       app.add_option("--json", a.json, "also write the results as JSON")->type_name("FILE");
     else if (f == "--show")

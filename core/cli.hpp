@@ -19,7 +19,7 @@ struct GraphArgs {
   std::vector<std::string> sets, swaps, plugins;
   int64_t frames = -1, warmup = -1;
   int threads = -1;
-  std::string out, profile, json;
+  std::string out, profile, json, plot;
   bool show = false;
   bool allow_outside_out = false;  // writers may write outside --out (GraphConfig)
   bool strict = false;             // corrupt inputs are errors (RunOptions::strict)

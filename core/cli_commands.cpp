@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/bench_plot.hpp"
 #include "core/catalogue.hpp"
 #include "core/command.hpp"
 #include "core/log.hpp"
@@ -197,10 +198,14 @@ int cmd_bench(const GraphArgs& a) {
     return kExitRuntime;
   }
   std::cout << r.table();
-  if (!a.json.empty()) {
-    const auto parent = std::filesystem::path(a.json).parent_path();
+  for (const auto& [path, text] :
+       {std::pair{a.json, a.json.empty() ? "" : r.to_json().dump(2) + "\n"},
+        std::pair{a.plot, a.plot.empty() ? "" : latency_svg(r)}}) {
+    if (path.empty()) continue;
+    const auto parent = std::filesystem::path(path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
-    write_file_atomic(a.json, r.to_json().dump(2) + "\n");
+    write_file_atomic(path, text);
+    log().info("wrote {}", path);
   }
   return r.interrupted ? interrupted_exit_code(r) : kExitOk;
 }
@@ -235,7 +240,7 @@ HF_REGISTER_COMMAND("dot", "print the graph as Graphviz DOT (handflow dot G | do
 HF_REGISTER_COMMAND(
     "bench", "run a graph and print per-node latency (p50/p90/p99/max), throughput and memory",
     graph_command({"--set", "--swap", "--plugin", "--frames", "--warmup", "--threads", "--out",
-                   "--json", "--profile", "--allow-outside-out", "--strict"},
+                   "--json", "--plot", "--profile", "--allow-outside-out", "--strict"},
                   cmd_bench,
                   "Defaults: 300 frames after 30 warm-up frames, outputs under "
                   "out/<graph>/bench/."))

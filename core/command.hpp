@@ -36,7 +36,7 @@ struct Command {
 void register_command(Command c);
 
 // The GRAPH positional and the graph options in `flags`, bound to `a`. Known flags: --set,
-// --swap, --plugin, --frames, --warmup, --threads, --out, --profile, --json, --show,
+// --swap, --plugin, --frames, --warmup, --threads, --out, --profile, --json, --plot, --show,
 // --allow-outside-out, --strict. An unknown name is a programming error (std::logic_error).
 void add_graph_options(CLI::App& app, GraphArgs& a, const std::vector<std::string>& flags);
 

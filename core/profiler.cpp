@@ -57,6 +57,25 @@ int64_t Histogram::percentile(double q) const {
   return max();
 }
 
+std::vector<Histogram::Bin> Histogram::bins() const {
+  constexpr int kGroup = kSub / 8;  // sub-buckets per bin
+  std::vector<Bin> out;
+  auto add = [&](int64_t lo, int64_t hi, uint64_t n) {
+    if (n) out.push_back({lo, hi, n});
+  };
+  uint64_t small = 0;
+  for (int b = 0; b < kSub; ++b) small += counts_[b].load(std::memory_order_relaxed);
+  add(0, kSub, small);
+  for (int first = kSub; first < kBuckets; first += kGroup) {
+    uint64_t n = 0;
+    for (int b = first; b < first + kGroup; ++b) n += counts_[b].load(std::memory_order_relaxed);
+    const int shift = (first - kSub) / kSub;
+    const int64_t sub = (first - kSub) % kSub + kSub;
+    add(sub << shift, (sub + kGroup) << shift, n);
+  }
+  return out;
+}
+
 namespace {
 
 int64_t steady_ns() {
@@ -169,6 +188,16 @@ void Tracer::write(const std::filesystem::path& path, const std::vector<std::str
   std::filesystem::rename(tmp, path);
 }
 
+namespace {
+// [{lo_us, hi_us, count}, ...]: the bins of a node's call durations.
+nlohmann::json histogram_json(const std::vector<Histogram::Bin>& bins) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& b : bins)
+    j.push_back({{"lo_us", b.lo_ns / 1e3}, {"hi_us", b.hi_ns / 1e3}, {"count", b.count}});
+  return j;
+}
+}  // namespace
+
 nlohmann::json RunReport::to_json() const {
   nlohmann::json nodes_j = nlohmann::json::array();
   for (const auto& n : nodes)
@@ -183,7 +212,8 @@ nlohmann::json RunReport::to_json() const {
                        {"queue_wait_p50_us", n.queue_wait_p50_us},
                        {"drops", n.drops},
                        {"corrupt_inputs", n.corrupt_inputs},
-                       {"corrupt_examples", n.corrupt_examples}});
+                       {"corrupt_examples", n.corrupt_examples},
+                       {"histogram", histogram_json(n.histogram)}});
   nlohmann::json sources_j = nlohmann::json::array();
   for (const auto& s : sources)
     sources_j.push_back(

@@ -30,6 +30,13 @@ class Histogram {
   int64_t max() const { return max_.load(std::memory_order_relaxed); }
   // q in [0, 1]; 0 when empty.
   int64_t percentile(double q) const;
+  // The non-empty bins at 8 per power of two (each 1/8 of an octave wide, below 64 ns one bin),
+  // in increasing order: [lo_ns, hi_ns) and the count. For plots and the bench JSON.
+  struct Bin {
+    int64_t lo_ns, hi_ns;
+    uint64_t count;
+  };
+  std::vector<Bin> bins() const;
 
  private:
   static int bucket(int64_t ns);
@@ -73,6 +80,7 @@ struct NodeReport {
   // Corrupt inputs the node met and went on without (ProcessContext::corrupt_input).
   uint64_t corrupt_inputs = 0;
   std::vector<std::string> corrupt_examples;  // the first few, each naming the file or frame
+  std::vector<Histogram::Bin> histogram;      // the timed calls' durations (Histogram::bins)
 };
 
 struct SourceReport {

@@ -164,6 +164,7 @@ RunReport Scheduler::Impl::report() const {
     nr.p99_us = n->proc.percentile(0.99) / 1e3;
     nr.max_us = n->proc.max() / 1e3;
     nr.queue_wait_p50_us = n->wait.percentile(0.5) / 1e3;
+    nr.histogram = n->proc.bins();
     if (n->corrupt) {
       nr.corrupt_inputs = n->corrupt->count();
       nr.corrupt_examples = n->corrupt->examples();
