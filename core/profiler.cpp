@@ -1,5 +1,6 @@
 #include "core/profiler.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <cstdio>
@@ -155,30 +156,71 @@ void Tracer::record(int track, const TraceEvent& e) {
   events_.emplace_back(track, e);
 }
 
-void Tracer::write(const std::filesystem::path& path, const std::vector<std::string>& names,
-                   int64_t origin_ns) const {
+void Tracer::write(const std::filesystem::path& path, const std::string& graph,
+                   const std::vector<NodeName>& nodes, int64_t origin_ns) const {
   std::lock_guard lock(mu_);
+  constexpr int kCaptureTrack = 1000;  // tracks from 1000 are live capture threads
+  auto us = [&](int64_t ns) { return (ns - origin_ns) / 1000.0; };
   nlohmann::json events = nlohmann::json::array();
+  events.push_back({{"name", "process_name"},
+                    {"ph", "M"},
+                    {"pid", 1},
+                    {"args", {{"name", "handflow: " + graph}}}});
   std::map<int, bool> tracks;
+  // frame -> its slices (track, event) on the worker tracks, for the flows and the counter
+  std::map<int64_t, std::vector<std::pair<int, const TraceEvent*>>> frames;
   for (const auto& [track, e] : events_) {
     tracks[track] = true;
-    events.push_back({{"name", names[e.node]},
-                      {"cat", "node"},
+    events.push_back({{"name", nodes[e.node].id},
+                      {"cat", nodes[e.node].type},
                       {"ph", "X"},
                       {"pid", 1},
                       {"tid", track},
-                      {"ts", (e.start_ns - origin_ns) / 1000.0},
+                      {"ts", us(e.start_ns)},
                       {"dur", (e.end_ns - e.start_ns) / 1000.0},
-                      {"args", {{"frame", e.frame}}}});
+                      {"args", {{"frame", e.frame}, {"type", nodes[e.node].type}}}});
+    if (track < kCaptureTrack) frames[e.frame].emplace_back(track, &e);
   }
   for (const auto& [track, _] : tracks)
-    events.push_back({{"name", "thread_name"},
-                      {"ph", "M"},
+    events.push_back(
+        {{"name", "thread_name"},
+         {"ph", "M"},
+         {"pid", 1},
+         {"tid", track},
+         {"args",
+          {{"name", track < kCaptureTrack ? "worker " + std::to_string(track)
+                                          : "capture " + std::to_string(track - kCaptureTrack)}}}});
+  // Flow arrows: start at the frame's first slice, a step at each later one, finish at the last.
+  std::vector<std::pair<int64_t, int>> changes;  // (time, +1 | -1) for the in-flight counter
+  for (auto& [frame, slices] : frames) {
+    std::sort(slices.begin(), slices.end(),
+              [](const auto& a, const auto& b) { return a.second->start_ns < b.second->start_ns; });
+    int64_t last_end = 0;
+    for (size_t i = 0; i < slices.size(); ++i) {
+      const auto& [track, e] = slices[i];
+      last_end = std::max(last_end, e->end_ns);
+      if (slices.size() < 2) break;
+      const char* ph = i == 0 ? "s" : i + 1 == slices.size() ? "f" : "t";
+      nlohmann::json f = {{"name", "frame"},      {"cat", "frame"}, {"ph", ph},
+                          {"id", frame},          {"pid", 1},       {"tid", track},
+                          {"ts", us(e->start_ns)}};
+      if (i > 0) f["bp"] = "e";  // bind to the enclosing slice
+      events.push_back(std::move(f));
+    }
+    changes.emplace_back(slices.front().second->start_ns, +1);
+    changes.emplace_back(last_end, -1);
+  }
+  std::sort(changes.begin(), changes.end());
+  int in_flight = 0;
+  for (size_t i = 0; i < changes.size(); ++i) {
+    in_flight += changes[i].second;
+    if (i + 1 < changes.size() && changes[i + 1].first == changes[i].first) continue;
+    events.push_back({{"name", "frames in flight"},
+                      {"ph", "C"},
                       {"pid", 1},
-                      {"tid", track},
-                      {"args",
-                       {{"name", track < 1000 ? "worker " + std::to_string(track)
-                                              : "capture " + std::to_string(track - 1000)}}}});
+                      {"ts", us(changes[i].first)},
+                      {"args", {{"frames", in_flight}}}});
+  }
   const auto tmp = path.string() + ".partial";
   {
     std::ofstream out(tmp);

@@ -56,15 +56,22 @@ struct TraceEvent {
   int64_t start_ns, end_ns;
 };
 
-// Records one slice per node call per thread when enabled; writes the Chrome trace format.
+// Records one slice per node call per thread when enabled; writes the Chrome trace format
+// (chrome://tracing, ui.perfetto.dev): the process named after the graph, one track per worker or
+// capture thread, each slice named after its node with the node's type and the frame in its
+// args, flow arrows linking one frame's slices from its source to its last node, and a "frames in
+// flight" counter (a frame is in flight from its first slice's start to its last slice's end).
 class Tracer {
  public:
   explicit Tracer(bool enabled) : enabled_(enabled) {}
   bool enabled() const { return enabled_; }
   // `track`: the worker slot (0..threads-1) or another stable id for non-worker threads.
   void record(int track, const TraceEvent& e);
-  void write(const std::filesystem::path& path, const std::vector<std::string>& node_names,
-             int64_t origin_ns) const;
+  struct NodeName {
+    std::string id, type;
+  };
+  void write(const std::filesystem::path& path, const std::string& graph,
+             const std::vector<NodeName>& nodes, int64_t origin_ns) const;
 
  private:
   bool enabled_;

@@ -322,9 +322,9 @@ Progress Scheduler::progress() const {
 
 void Scheduler::write_trace(const std::filesystem::path& path) const {
   if (!impl_->tracer) throw RuntimeError("no trace was recorded (RunOptions::trace is off)");
-  std::vector<std::string> names;
-  for (const auto& n : impl_->nodes) names.push_back(n->cfg->id);
-  impl_->tracer->write(path, names, impl_->start_ns);
+  std::vector<Tracer::NodeName> names;
+  for (const auto& n : impl_->nodes) names.push_back({n->cfg->id, n->cfg->spec->name});
+  impl_->tracer->write(path, impl_->graph.name, names, impl_->start_ns);
 }
 
 Node* Scheduler::node(const std::string& id) {

@@ -355,6 +355,51 @@ TEST_F(CliCommands, ProfileTraceHasOneSlicePerNodeAndFrameAndThreadsBoundTheWork
   EXPECT_EQ(run("run " + g + " --profile").code, 2);
 }
 
+// The trace names the process after the graph and each slice's node type, links each frame's
+// slices by a flow (start, steps, finish, each inside a slice of its thread) and counts the frames
+// in flight.
+TEST_F(CliCommands, ProfileTraceHasNamesFlowsAndAFramesInFlightCounter) {
+  const std::string g = write("g.yaml", kGraph);
+  const std::string t = path("trace.json");
+  const Result r =
+      run("run " + g + " --frames 12 --threads 2 --profile " + t + " --out " + path("o"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(read_text(t));
+  bool process_named = false;
+  std::map<int, std::vector<std::pair<double, double>>> slices;  // tid -> [ts, ts + dur]
+  std::map<int, std::string> flow;                               // frame -> phases in order
+  std::vector<int> counter;
+  for (const auto& e : j["traceEvents"]) {
+    const std::string ph = e["ph"];
+    if (ph == "M" && e["name"] == "process_name")
+      process_named = e["args"]["name"] == "handflow: cmd_demo";
+    if (ph == "X") {
+      EXPECT_EQ(e["args"]["type"], e["cat"]);
+      const std::map<std::string, std::string> types = {
+          {"src", "test_source"}, {"work", "identity"}, {"video", "video_writer"}};
+      EXPECT_EQ(e["args"]["type"], types.at(e["name"]));
+      slices[e["tid"]].emplace_back(e["ts"].get<double>(),
+                                    e["ts"].get<double>() + e["dur"].get<double>());
+    }
+    if (ph == "C") counter.push_back(e["args"]["frames"]);
+  }
+  EXPECT_TRUE(process_named);
+  for (const auto& e : j["traceEvents"]) {
+    const std::string ph = e["ph"];
+    if (ph != "s" && ph != "t" && ph != "f") continue;
+    flow[e["id"].get<int>()] += ph;
+    bool inside = false;
+    for (const auto& [a, b] : slices[e["tid"]])
+      inside |= e["ts"].get<double>() >= a && e["ts"].get<double>() <= b;
+    EXPECT_TRUE(inside) << e.dump();
+  }
+  ASSERT_EQ(flow.size(), 12u);
+  for (const auto& [frame, phases] : flow) EXPECT_EQ(phases, "stf") << "frame " << frame;
+  ASSERT_FALSE(counter.empty());
+  EXPECT_EQ(counter.back(), 0);
+  EXPECT_GE(*std::max_element(counter.begin(), counter.end()), 1);
+}
+
 TEST_F(CliCommands, NodesOutWritesTheCatalogueItPrints) {
   const Result printed = run("nodes --markdown");
   ASSERT_EQ(printed.code, 0);
