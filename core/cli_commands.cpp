@@ -172,7 +172,12 @@ int cmd_nodes(const NodesArgs& a) {
   load_plugins_from_env();
   for (const auto& p : a.plugins) load_plugin(p);
   std::vector<const NodeSpec*> specs = Registry::global().all();
-  if (!a.name.empty()) specs = {&Registry::global().get(a.name)};
+  if (!a.name.empty()) {
+    if (!Registry::global().find(a.name))
+      throw ConfigError("unknown node type '" + a.name + "'" + unknown_type_hint(a.name) +
+                        " ('handflow nodes' lists all)");
+    specs = {&Registry::global().get(a.name)};
+  }
   const std::string text = a.json       ? catalogue_json(specs).dump(2) + "\n"
                            : a.markdown ? catalogue_markdown(specs)
                                         : catalogue_text(specs, !a.name.empty());

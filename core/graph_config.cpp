@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/plugin.hpp"
 #include "core/suggest.hpp"
 
 namespace hf {
@@ -352,9 +353,7 @@ void apply_swap(GraphConfig& g, const std::string& a, std::vector<std::string>* 
   const NodeSpec* spec = Registry::global().find(type);
   if (!spec) {
     std::string msg = "unknown node type '" + type + "'";
-    const auto near = Registry::global().closest(type);
-    if (!near.empty()) msg += "; did you mean: " + join(near) + "?";
-    throw ConfigError(where, msg);
+    throw ConfigError(where, msg + unknown_type_hint(type));
   }
   n.type = type;
   n.type_location = where;
@@ -508,9 +507,7 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
     specs[i] = reg.find(c.type);
     if (!specs[i]) {
       std::string msg = "unknown node type '" + c.type + "'";
-      const auto near = reg.closest(c.type);
-      if (!near.empty()) msg += "; did you mean: " + join(near) + "?";
-      msg += " ('handflow nodes' lists all)";
+      msg += unknown_type_hint(c.type, reg) + " ('handflow nodes' lists all)";
       throw ConfigError(c.type_location, msg);
     }
   }

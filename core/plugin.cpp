@@ -6,11 +6,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <sstream>
 
 #include "core/log.hpp"
+#include "core/suggest.hpp"
 
 namespace hf {
 
@@ -91,12 +94,12 @@ void check_elf(const std::filesystem::path& path) {
 }  // namespace
 
 void load_plugin(const std::filesystem::path& path, Registry& reg) {
-  static std::mutex mu;
-  static std::set<std::string> loaded;
+  static std::recursive_mutex mu;
+  static std::set<std::pair<const Registry*, std::string>> loaded;  // per registry
   std::lock_guard lock(mu);
   std::error_code ec;
   const auto canon = std::filesystem::weakly_canonical(path, ec).string();
-  if (loaded.count(canon)) return;
+  if (loaded.count({&reg, canon})) return;
   if (!std::filesystem::exists(path)) throw ConfigError(path.string(), "plugin file not found");
   check_elf(path);
   void* handle = dlopen(canon.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -121,28 +124,109 @@ void load_plugin(const std::filesystem::path& path, Registry& reg) {
                                          std::to_string(kPluginAbiVersion) +
                                          "; rebuild the plugin");
   }
-  loaded.insert(canon);  // the handle stays open: registered factories live in it
+  loaded.insert({&reg, canon});  // the handle stays open: registered factories live in it
   log().info("plugin {} loaded", canon);
+}
+
+namespace {
+
+std::vector<std::filesystem::path> so_files(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".so") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::filesystem::path binary_dir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path() : exe.parent_path();
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> plugin_folders() {
+  std::vector<std::filesystem::path> dirs;
+  if (const char* env = std::getenv("HANDFLOW_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    for (std::string dir; std::getline(ss, dir, ':');)
+      if (!dir.empty()) dirs.emplace_back(dir);
+    return dirs;
+  }
+  const auto bin = binary_dir();
+  if (!bin.empty() && bin.filename() == "bin") {
+    const auto installed = bin.parent_path() / "lib" / "handflow" / "plugins";
+    std::error_code ec;
+    if (std::filesystem::is_directory(installed, ec)) dirs.push_back(installed);
+  }
+  return dirs;
 }
 
 std::vector<std::string> load_plugins_from_env(Registry& reg) {
   std::vector<std::string> out;
-  const char* env = std::getenv("HANDFLOW_PLUGIN_PATH");
-  if (!env || !*env) return out;
-  std::stringstream ss(env);
-  std::string dir;
-  while (std::getline(ss, dir, ':')) {
-    if (dir.empty() || !std::filesystem::is_directory(dir)) continue;
-    std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(dir))
-      if (e.path().extension() == ".so") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files) {
+  for (const auto& dir : plugin_folders())
+    for (const auto& f : so_files(dir)) {
       load_plugin(f, reg);
       out.push_back(f.string());
     }
-  }
   return out;
+}
+
+namespace {
+
+// Every plugin file in plugin_folders() and the build tree's plugins/, with the node types it
+// registers (loaded once each into a registry of its own).
+const std::map<std::string, std::vector<std::string>>& plugin_index() {
+  static std::mutex mu;
+  static std::map<std::string, std::vector<std::string>> index;  // plugin file -> its node types
+  static std::vector<std::unique_ptr<Registry>> scratch;         // kept: factories live in them
+  std::lock_guard lock(mu);
+  std::vector<std::filesystem::path> dirs = plugin_folders();
+  if (const auto bin = binary_dir(); !bin.empty()) dirs.push_back(bin / "plugins");
+  for (const auto& dir : dirs)
+    for (const auto& f : so_files(dir)) {
+      const std::string key = f.lexically_normal().string();
+      if (index.count(key)) continue;
+      auto& names = index[key];
+      scratch.push_back(std::make_unique<Registry>());
+      try {
+        load_plugin(f, *scratch.back());
+        for (const NodeSpec* s : scratch.back()->all()) names.push_back(s->name);
+      } catch (const std::exception&) {  // not a loadable plugin: it provides nothing
+      }
+    }
+  return index;
+}
+
+}  // namespace
+
+std::vector<std::string> plugins_providing(const std::string& type) {
+  std::vector<std::string> found;
+  for (const auto& [file, names] : plugin_index())
+    if (std::find(names.begin(), names.end(), type) != names.end()) found.push_back(file);
+  return found;
+}
+
+std::string unknown_type_hint(const std::string& type, const Registry& reg) {
+  if (const auto found = plugins_providing(type); !found.empty())
+    return " (plugin " + found.front() + " provides it: --plugin " + found.front() +
+           ", or plugins: [" + found.front() + "] in the graph)";
+  std::vector<std::string> names;
+  std::map<std::string, std::string> from;  // a plugin's type -> the plugin
+  for (const NodeSpec* s : reg.all()) names.push_back(s->name);
+  for (const auto& [file, types] : plugin_index())
+    for (const auto& t : types)
+      if (!reg.find(t) && from.emplace(t, file).second) names.push_back(t);
+  const auto near = closest_names(type, names);
+  std::string hint;
+  for (size_t i = 0; i < near.size(); ++i) {
+    hint += (i ? ", " : "; did you mean: ") + near[i];
+    if (from.count(near[i])) hint += " (plugin " + from[near[i]] + ")";
+  }
+  return near.empty() ? hint : hint + "?";
 }
 
 }  // namespace hf

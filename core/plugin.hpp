@@ -29,8 +29,23 @@ struct PluginHost {
 // Loads one plugin by path; throws ConfigError (missing file, missing symbol, ABI mismatch,
 // registration failure). Loading the same path twice is a no-op.
 void load_plugin(const std::filesystem::path& path, Registry& reg = Registry::global());
-// Loads every *.so in the folders of HANDFLOW_PLUGIN_PATH (':'-separated).
+// Loads every *.so in plugin_folders().
 std::vector<std::string> load_plugins_from_env(Registry& reg = Registry::global());
+
+// The folders plugins load from by default: those of HANDFLOW_PLUGIN_PATH (':'-separated) when
+// it is set, else the installed layout's <prefix>/lib/handflow/plugins beside the running
+// binary's <prefix>/bin (when it exists).
+std::vector<std::filesystem::path> plugin_folders();
+
+// The plugin files that provide node type `type`, among plugin_folders() and the build tree's
+// plugins/ folder beside the binary: each is loaded once, into a registry of its own (the
+// global one is not touched), and its node types remembered. For "unknown node type" messages.
+std::vector<std::string> plugins_providing(const std::string& type);
+
+// What to tell a user who named node type `type` that is not registered in `reg`: " (plugin P
+// provides it: --plugin P, or plugins: [P] in the graph)" when a plugin does, else "; did you
+// mean: a, b (plugin P)?" over the registered and the plugins' types, else "".
+std::string unknown_type_hint(const std::string& type, const Registry& reg = Registry::global());
 
 }  // namespace hf
 

@@ -24,7 +24,7 @@ endfunction()
 handflow_test_binary(core_tests ${CMAKE_CURRENT_SOURCE_DIR}/core)
 handflow_test_binary(e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
 if(TARGET e2e_tests)
-  add_dependencies(e2e_tests handflow fail_plugin)
+  add_dependencies(e2e_tests handflow fail_plugin example_plugin)
   # graph_files_test runs the MediaPipe graphs through the binary when the plugin is built.
   if(TARGET mediapipe_hands)
     add_dependencies(e2e_tests mediapipe_hands)

@@ -4,6 +4,7 @@
 // open.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -113,6 +114,36 @@ TEST(CliSuggest, MistypedCommandOptionNodeAndParameter) {
   r = run("run " + kPreview + " stray");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("unexpected argument 'stray'"), std::string::npos) << r.out;
+}
+
+// A node type that only a plugin in the plugin folders (or the build's plugins/) provides: the
+// message names the plugin and how to load it, for `nodes NAME`, a graph file and a near miss.
+TEST(CliSuggest, ANodeOfAnUnloadedPluginNamesThePlugin) {
+  const std::string plugins = std::string(HANDFLOW_BINARY_DIR) + "/plugins";
+  const std::string env = "HANDFLOW_PLUGIN_PATH=/nonexistent ";
+  Result r = sh(env + hf::e2e::kBin + " nodes example_invert");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(
+      r.out.find("unknown node type 'example_invert' (plugin " + plugins +
+                 "/example_plugin.so provides it: --plugin " + plugins + "/example_plugin.so"),
+      std::string::npos)
+      << r.out;
+  r = sh(env + hf::e2e::kBin + " nodes example_invrt");
+  EXPECT_NE(r.out.find("did you mean: example_invert (plugin " + plugins + "/example_plugin.so)"),
+            std::string::npos)
+      << r.out;
+  const auto dir = hf::e2e::fresh_test_dir("handflow-plugin-hint");
+  std::ofstream(dir / "g.yaml") << "graph: hint\nnodes:\n  - id: src\n    type: test_source\n"
+                                   "  - id: inv\n    type: example_invert\n"
+                                   "    inputs: { image: src.image }\n";
+  r = run("validate " + (dir / "g.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("g.yaml:6:11: unknown node type 'example_invert' (plugin "),
+            std::string::npos)
+      << r.out;
+  // Loaded, it is known.
+  EXPECT_EQ(run("nodes example_invert --plugin " + plugins + "/example_plugin.so").code, 0);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CliLog, LevelsFromFlagsAndEnvironment) {
