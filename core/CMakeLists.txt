@@ -18,7 +18,10 @@ add_library(handflow_core SHARED
   scheduler_sources.cpp
   scheduler_wiring.cpp
 )
-target_include_directories(handflow_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(handflow_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include/handflow>)
+set_target_properties(handflow_core PROPERTIES EXPORT_NAME core)
+add_library(handflow::core ALIAS handflow_core)
 target_link_libraries(handflow_core
   PUBLIC TBB::tbb opencv_core nlohmann_json::nlohmann_json Threads::Threads spdlog::spdlog
          CLI11::CLI11

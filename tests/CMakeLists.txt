@@ -62,3 +62,10 @@ foreach(dir ${extra_dirs})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The install and the plugin SDK (tests/install/install_test.sh): install this build into a fresh
+# prefix, run it from there, and build plugins/example alone against it.
+add_test(NAME Install.PrefixRunsAndAnOutOfTreePluginBuildsAgainstIt
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.PrefixRunsAndAnOutOfTreePluginBuildsAgainstIt PROPERTIES TIMEOUT 600)
