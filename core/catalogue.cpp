@@ -6,11 +6,19 @@
 namespace hf {
 namespace {
 
+// "Mat[8UC3|8UC1]" for a port with declared image formats, else its type.
+std::string typed(const PortSpec& p, const std::string& type) {
+  if (p.formats.empty()) return type;
+  std::string s = type + "[";
+  for (size_t i = 0; i < p.formats.size(); ++i) s += (i ? "|" : "") + p.formats[i];
+  return s + "]";
+}
+
 std::string ports_line(const std::vector<PortSpec>& ports) {
   std::string s;
   for (size_t i = 0; i < ports.size(); ++i) {
     s += (i ? ", " : "") + ports[i].name + ":" +
-         (ports[i].like.empty() ? ports[i].type : "like " + ports[i].like);
+         (ports[i].like.empty() ? typed(ports[i], ports[i].type) : "like " + ports[i].like);
     if (ports[i].optional) s += "?";
   }
   return s.empty() ? "-" : s;
@@ -44,14 +52,15 @@ std::string catalogue_text(const std::vector<const NodeSpec*>& specs, bool detai
     o << "\nInputs:\n";
     if (s->inputs.empty()) o << "  (none: a source)\n";
     for (const auto& p : s->inputs)
-      o << "  " << p.name << " : " << p.type << (p.optional ? " (optional)" : "")
+      o << "  " << p.name << " : " << typed(p, p.type) << (p.optional ? " (optional)" : "")
         << (p.takes ? " (taken, not copied, when this node is its last reader)" : "") << "  "
         << p.doc << "\n";
     o << "Outputs:\n";
     if (s->outputs.empty()) o << "  (none: a sink)\n";
     for (const auto& p : s->outputs)
-      o << "  " << p.name << " : " << (p.like.empty() ? p.type : "same as input '" + p.like + "'")
-        << "  " << p.doc << "\n";
+      o << "  " << p.name << " : "
+        << (p.like.empty() ? typed(p, p.type) : "same as input '" + p.like + "'") << "  " << p.doc
+        << "\n";
     o << "Parameters:\n";
     if (s->params.empty()) o << "  (none)\n";
     for (const auto& p : s->params) {
@@ -88,11 +97,12 @@ std::string catalogue_markdown(const std::vector<const NodeSpec*>& specs) {
       o << "| port | direction | type | description |\n|---|---|---|---|\n";
       for (const auto& p : s->inputs)
         o << "| `" << p.name << "` | in" << (p.optional ? " (optional)" : "")
-          << (p.takes ? " (taken when last reader)" : "") << " | " << p.type << " | " << p.doc
-          << " |\n";
+          << (p.takes ? " (taken when last reader)" : "") << " | " << typed(p, p.type) << " | "
+          << p.doc << " |\n";
       for (const auto& p : s->outputs)
-        o << "| `" << p.name << "` | out | " << (p.like.empty() ? p.type : "as `" + p.like + "`")
-          << " | " << p.doc << " |\n";
+        o << "| `" << p.name << "` | out | "
+          << (p.like.empty() ? typed(p, p.type) : "as `" + p.like + "`") << " | " << p.doc
+          << " |\n";
       if (!s->params.empty()) {
         o << "\n| parameter | type | default | range | description |\n|---|---|---|---|---|\n";
         for (const auto& p : s->params)
@@ -123,11 +133,14 @@ nlohmann::json catalogue_json(const std::vector<const NodeSpec*>& specs) {
                              {"type", p.type},
                              {"doc", p.doc},
                              {"optional", p.optional},
-                             {"takes", p.takes}});
+                             {"takes", p.takes},
+                             {"formats", p.formats}});
     n["outputs"] = nlohmann::json::array();
     for (const auto& p : s->outputs)
-      n["outputs"].push_back(
-          {{"name", p.name}, {"type", p.like.empty() ? p.type : "like:" + p.like}, {"doc", p.doc}});
+      n["outputs"].push_back({{"name", p.name},
+                              {"type", p.like.empty() ? p.type : "like:" + p.like},
+                              {"doc", p.doc},
+                              {"formats", p.formats}});
     n["params"] = nlohmann::json::array();
     for (const auto& p : s->params) {
       nlohmann::json pj{{"name", p.name},

@@ -632,16 +632,22 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
                                  "; mark the feedback input as 'node.port@prev'");
   }
 
-  // Output types, resolving `output_like` in topological order.
+  // Output types and image formats, resolving `output_like` in topological order.
+  std::vector<std::vector<std::vector<std::string>>> formats(n);  // [node][output]
   for (size_t i = 0; i < n; ++i)
-    for (const auto& o : specs[i]->outputs) out[i].output_types.push_back(o.type);
+    for (const auto& o : specs[i]->outputs) {
+      out[i].output_types.push_back(o.type);
+      formats[i].push_back(o.formats);
+    }
   for (size_t i : order) {
     const NodeSpec& s = *specs[i];
     for (size_t o = 0; o < s.outputs.size(); ++o)
       if (!s.outputs[o].like.empty()) {
         const ValidInput& vi = out[i].inputs[s.input_index(s.outputs[o].like)];
-        if (vi.from_node >= 0 && !vi.prev)
+        if (vi.from_node >= 0 && !vi.prev) {
           out[i].output_types[o] = out[vi.from_node].output_types[vi.from_output];
+          formats[i][o] = formats[vi.from_node][vi.from_output];
+        }
       }
   }
   for (size_t i = 0; i < n; ++i) {
@@ -659,6 +665,21 @@ ValidGraph validate(const GraphConfig& g, const Registry& reg) {
                                      g.nodes[vi.from_node].id + "." +
                                      specs[vi.from_node]->outputs[vi.from_output].name +
                                      "' gives " + given);
+      }
+      const auto& gives = formats[vi.from_node][vi.from_output];
+      const auto& takes = s.inputs[p].formats;
+      if (!gives.empty() && !takes.empty() &&
+          std::none_of(gives.begin(), gives.end(), [&](const std::string& f) {
+            return std::find(takes.begin(), takes.end(), f) != takes.end();
+          })) {
+        std::string where = g.nodes[i].location;
+        for (const auto& in : g.nodes[i].inputs)
+          if (in.port == s.inputs[p].name) where = in.location;
+        throw ConfigError(where, "image format mismatch: input '" + s.inputs[p].name +
+                                     "' of node '" + g.nodes[i].id + "' (" + s.name + ") accepts " +
+                                     join(takes) + ", but '" + g.nodes[vi.from_node].id + "." +
+                                     specs[vi.from_node]->outputs[vi.from_output].name +
+                                     "' gives " + join(gives));
       }
     }
   }

@@ -57,6 +57,10 @@ struct PortSpec {
   // The type has a JSON form (TypeOps::to_json), i.e. jsonl_writer writes its value; each such
   // type has a section in docs/outputs.md (tests/e2e/outputs_doc_test.cpp checks). False for "any".
   bool json = false;
+  // Mat ports only: the image formats (cv::Mat types as "8UC3", "16UC1") an input accepts or an
+  // output emits; empty = any, or not declared. `validate` refuses an edge whose two ends both
+  // declare formats and share none (an output_like output emits what its input is given).
+  std::vector<std::string> formats;
 };
 
 class Node;
@@ -273,23 +277,26 @@ class SpecBuilder {
     spec_.flush = true;
     return *this;
   }
+  // `formats`: for a Mat port, the image formats it accepts (PortSpec::formats; {} = any).
   template <class T>
-  SpecBuilder& input(std::string name, std::string doc) {
+  SpecBuilder& input(std::string name, std::string doc, std::vector<std::string> formats = {}) {
     spec_.inputs.push_back({std::move(name), type_name<T>(), std::move(doc), "", false, false,
-                            type_ops<T>().to_json != nullptr});
+                            type_ops<T>().to_json != nullptr, std::move(formats)});
     return *this;
   }
   // An input that may be left unconnected in the graph file; it is then always empty.
   template <class T>
-  SpecBuilder& optional_input(std::string name, std::string doc) {
+  SpecBuilder& optional_input(std::string name, std::string doc,
+                              std::vector<std::string> formats = {}) {
     spec_.inputs.push_back({std::move(name), type_name<T>(), std::move(doc), "", true, false,
-                            type_ops<T>().to_json != nullptr});
+                            type_ops<T>().to_json != nullptr, std::move(formats)});
     return *this;
   }
+  // `formats`: for a Mat port, the image formats it emits ({} = not declared).
   template <class T>
-  SpecBuilder& output(std::string name, std::string doc) {
+  SpecBuilder& output(std::string name, std::string doc, std::vector<std::string> formats = {}) {
     spec_.outputs.push_back({std::move(name), type_name<T>(), std::move(doc), "", false, false,
-                             type_ops<T>().to_json != nullptr});
+                             type_ops<T>().to_json != nullptr, std::move(formats)});
     return *this;
   }
   // Input `name` (declared before) may be taken: process() may move its value out, e.g. to draw

@@ -18,7 +18,7 @@
 namespace hf {
 
 // Bump when Node, NodeSpec, Packet or Registry change layout.
-inline constexpr int kPluginAbiVersion = 4;
+inline constexpr int kPluginAbiVersion = 5;
 
 struct PluginHost {
   Registry* registry;

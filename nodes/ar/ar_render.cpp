@@ -14,10 +14,10 @@ NodeSpec ArRender::spec() {
           "Draws the 5 cm cube and 10 cm axes at the hand pose (and the hand features) into "
           "the rectified left image.")
       .reference("Ng, Tan, Wong, Sec. IV, Fig. 6")
-      .input<cv::Mat>("image", "8UC3 rectified left image")
+      .input<cv::Mat>("image", "8UC3 rectified left image", {"8UC3"})
       .optional_input<HandFramePose>("pose", "hand pose with projected cube and axes")
       .optional_input<HandFeatures2D>("features", "left-view features to mark")
-      .output<cv::Mat>("image", "8UC3 augmented image")
+      .output<cv::Mat>("image", "8UC3 augmented image", {"8UC3"})
       .takes("image")
       .param(&Params::thickness, "thickness", "line thickness (px)", 1, 20)
       .parallel()

@@ -13,8 +13,9 @@ NodeSpec ChessboardCornersNode::spec() {
   return SpecBuilder<ChessboardCornersNode>("chessboard_corners", "calib")
       .summary("Sub-pixel chessboard inner corners in a mono view or a stereo pair.")
       .reference("Ng, Tan, Wong, Sec. III-A (calibration with a planar chessboard)")
-      .input<cv::Mat>("left", "8UC3 or 8UC1 left (or only) view")
-      .optional_input<cv::Mat>("right", "8UC3 or 8UC1 right view (mono when empty)")
+      .input<cv::Mat>("left", "8UC3 or 8UC1 left (or only) view", {"8UC3", "8UC1"})
+      .optional_input<cv::Mat>("right", "8UC3 or 8UC1 right view (mono when empty)",
+                               {"8UC3", "8UC1"})
       .optional_input<std::string>("name", "name of the view, kept for the report")
       .output<ChessboardCorners>("corners", "corners of both views, or the reason for rejection")
       .param(&Params::cols, "cols", "inner corners per row", 2, 100)

@@ -16,8 +16,8 @@ NodeSpec ChessboardSource::spec() {
           "Chessboard views for calibration, mono or stereo pairs, from an OpenCV image list "
           "(stereo_calib.xml) or two glob patterns.")
       .reference("Ng, Tan, Wong, Sec. III-A (offline stereo calibration)")
-      .output<cv::Mat>("left", "8UC3 left (or only) view")
-      .output<cv::Mat>("right", "8UC3 right view; empty in mono")
+      .output<cv::Mat>("left", "8UC3 left (or only) view", {"8UC3"})
+      .output<cv::Mat>("right", "8UC3 right view; empty in mono", {"8UC3"})
       .output<std::string>("name", "the file names, \"left|right\"")
       .path(&Params::list, "list",
             "OpenCV image list (imagelist: left, right, ...); \"\" = use the globs",

@@ -51,7 +51,7 @@ NodeSpec VideoSource::spec() {
           "Frames from a video file, an image-sequence glob, a camera index or a URL "
           "(cv::VideoCapture); "
           "cameras and URLs are live sources (drop_oldest).")
-      .output<cv::Mat>("image", "8UC3 BGR frame")
+      .output<cv::Mat>("image", "8UC3 BGR frame", {"8UC3"})
       .path(&Params::uri, "uri",
             "video file, image glob (frames/*.png), camera (0, /dev/video0), URL, or "
             "gst:PIPELINE ending in appsink",

@@ -13,8 +13,8 @@ namespace hf::lack {
 NodeSpec DepthPngSource::spec() {
   return SpecBuilder<DepthPngSource>("depth_png_source", "depth")
       .summary("Replays a folder of 16-bit depth PNGs (numeric order) as depth in mm.")
-      .output<cv::Mat>("depth", "16UC1 depth in mm, 0 = no reading")
-      .output<cv::Mat>("color", "8UC3 grey-level view of the depth (near = bright)")
+      .output<cv::Mat>("depth", "16UC1 depth in mm, 0 = no reading", {"16UC1"})
+      .output<cv::Mat>("color", "8UC3 grey-level view of the depth (near = bright)", {"8UC3"})
       .path(&Params::dir, "dir", "folder of 16-bit PNG depth frames", PathRole::input)
       .param(&Params::depth_unit_mm, "depth_unit_mm", "millimetres per depth count (SR305: 0.125)",
              1e-6, 1000)

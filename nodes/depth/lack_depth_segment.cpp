@@ -14,7 +14,7 @@ NodeSpec DepthSegment::spec() {
           "Depth segmentation around the palm seed (55 px, 10 cm) with flood-fill hole "
           "repair.")
       .reference("Lack 2014, Sec. 3.2, Fig. 3.6; Sec. 3.6.3 (negative flood-fill mask)")
-      .input<cv::Mat>("depth", "16UC1 depth in mm, 0 = no reading")
+      .input<cv::Mat>("depth", "16UC1 depth in mm, 0 = no reading", {"16UC1"})
       .input<HandSeed>("seed", "a point inside the hand (previous palm centre)")
       .output<HandSegment>("segment", "8UC1 hand mask (255 = hand) and its disc")
       .param(&Params::radius_px, "radius_px", "x/y distance from the seed, at most", 1, 2000)

@@ -17,7 +17,7 @@ NodeSpec ContourFingerCount::spec() {
           "Extended fingers of each hand box's silhouette: narrow protrusions past a circle "
           "around the palm (distance-transform centre); thumb by its angle off the hand axis.")
       .reference("palm by distance transform: Lack 2014, Sec. 4.3; issue 23")
-      .input<cv::Mat>("mask", "8UC1 hand mask")
+      .input<cv::Mat>("mask", "8UC1 hand mask", {"8UC1"})
       .input<HandBoxes>("boxes", "one box per hand (empty = no hand)")
       .output<FingerCounts>("counts", "per hand: count, which fingers, tips; empty = no hand")
       .param(&Params::min_area_px, "min_area_px", "smallest hand contour (px^2)", 0, 1e8)

@@ -18,8 +18,8 @@ NodeSpec HandSkinMask::spec() {
           "Skin mask for real first-person views: eq. (1)'s YCbCr box, the brighter Otsu class "
           "of its luminance, clipped highlights touching the skin, opening and closing.")
       .reference("002_... (ESP32 first-person system), Sec. II-F; Ng, Tan, Wong, eq. (1)")
-      .input<cv::Mat>("image", "8UC3 BGR image")
-      .output<cv::Mat>("mask", "8UC1 skin mask (255 = skin)")
+      .input<cv::Mat>("image", "8UC3 BGR image", {"8UC3"})
+      .output<cv::Mat>("mask", "8UC1 skin mask (255 = skin)", {"8UC1"})
       .param(&Params::cb_min, "cb_min", "lowest skin Cb", 0, 255)
       .param(&Params::cb_max, "cb_max", "highest skin Cb", 0, 255)
       .param(&Params::cr_min, "cr_min", "lowest skin Cr", 0, 255)

@@ -28,8 +28,8 @@ NodeSpec MotionMask::spec() {
           "Where the image changed: |grey(t) - grey(t - frame_gap)| > diff_thr, dilated; for "
           "picking the moving hand out of a skin-coloured background.")
       .reference("frame differencing")
-      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 image")
-      .output<cv::Mat>("mask", "8UC1 motion mask (255 = moving)")
+      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 image", {"8UC3", "8UC1"})
+      .output<cv::Mat>("mask", "8UC1 motion mask (255 = moving)", {"8UC1"})
       .param(&Params::frame_gap, "frame_gap", "frames between the two compared", 1, 100)
       .param(&Params::diff_thr, "diff_thr", "grey difference that counts as motion", 0, 255)
       .param(&Params::blur_px, "blur_px", "Gaussian blur of the grey frames (odd; <= 1 = none)", 0,

@@ -12,9 +12,9 @@ NodeSpec RegionMask::spec() {
   return SpecBuilder<RegionMask>("region_mask", "fingertip")
       .summary("Restricts a mask to the inside of the screen region.")
       .reference("002_... (ESP32 first-person system), Sec. II-F")
-      .input<cv::Mat>("mask", "8UC1 mask (e.g. skin)")
+      .input<cv::Mat>("mask", "8UC1 mask (e.g. skin)", {"8UC1"})
       .optional_input<ScreenQuad>("region", "the region of interest")
-      .output<cv::Mat>("mask", "8UC1 mask inside the region")
+      .output<cv::Mat>("mask", "8UC1 mask inside the region", {"8UC1"})
       .param(&Params::inset_px, "inset_px", "shrink the region by this much (px)", 0, 100)
       .param(&Params::require_region, "require_region",
              "an empty region leaves nothing of the mask (else the whole mask passes)")

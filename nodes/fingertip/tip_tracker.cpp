@@ -14,7 +14,7 @@ NodeSpec TipTracker::spec() {
       .summary(
           "Fingertip detection bridged by Lucas-Kanade tracking through missed or jumped frames.")
       .reference("002_... (ESP32 first-person system), Sec. II-F, III-D")
-      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 frame the detection came from")
+      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 frame the detection came from", {"8UC3", "8UC1"})
       .optional_input<Fingertip>("tip", "the detected fingertip; empty = none this frame")
       .output<Fingertip>("tip", "the fingertip: detected, or tracked (lower confidence)")
       .param(&Params::gate_px, "gate_px",

@@ -14,7 +14,7 @@ NodeSpec TestSource::spec() {
       .summary(
           "A synthetic image stream for tests and benchmarks: a moving gradient, a checkerboard, "
           "seeded noise or black frames.")
-      .output<cv::Mat>("image", "8UC3 frame of width x height")
+      .output<cv::Mat>("image", "8UC3 frame of width x height", {"8UC3"})
       .param(&Params::frames, "frames", "number of frames before the stream ends", 0, 1e12)
       .param(&Params::width, "width", "frame width in pixels", 1, 16384)
       .param(&Params::height, "height", "frame height in pixels", 1, 16384)

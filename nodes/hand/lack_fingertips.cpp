@@ -16,7 +16,7 @@ NodeSpec Fingertips::spec() {
       .reference("Lack 2014, Sec. 3.4.1, Fig. 3.10")
       .input<HandSegment>("segment", "the repaired hand mask")
       .input<PalmCircle>("palm", "the palm")
-      .optional_input<cv::Mat>("depth", "16UC1 depth in mm")
+      .optional_input<cv::Mat>("depth", "16UC1 depth in mm", {"16UC1"})
       .output<FingertipSet>("tips", "fingertips in hull order with their depth")
       .param(&Params::min_tip_factor, "min_tip_factor",
              "tips are at least this many palm radii from the centre (thesis: 1)", 0, 10)

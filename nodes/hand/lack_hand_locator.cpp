@@ -14,7 +14,7 @@ NodeSpec HandLocate::spec() {
           "Hand locating: the previous palm centre when tracking holds, else the nearest "
           "hand-sized connected depth region in the working volume.")
       .reference("Lack 2014, Sec. 3.2 (replaces the OpenNI hand tracker), Sec. 3.6.3")
-      .input<cv::Mat>("depth", "16UC1 depth in mm, 0 = no reading")
+      .input<cv::Mat>("depth", "16UC1 depth in mm, 0 = no reading", {"16UC1"})
       .optional_input<PalmCircle>("palm", "the previous frame's palm (connect with @prev)")
       .output<HandSeed>("seed", "a point inside the hand and its depth; empty = no hand")
       .param(&Params::min_depth_mm, "min_depth_mm", "near end of the working volume", 0, 10000)

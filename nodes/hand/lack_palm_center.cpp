@@ -15,7 +15,7 @@ NodeSpec PalmCenter::spec() {
           "the wrist; palm depth.")
       .reference("Lack 2014, Sec. 3.3 (Figs. 3.8, 3.9), Sec. 3.5.1, Sec. 3.6.3")
       .input<HandSegment>("segment", "the repaired hand mask")
-      .optional_input<cv::Mat>("depth", "16UC1 depth in mm, for the palm depth")
+      .optional_input<cv::Mat>("depth", "16UC1 depth in mm, for the palm depth", {"16UC1"})
       .output<PalmCircle>("palm", "centre, radius and depth of the palm; empty = undefined")
       .param(&Params::blur_px, "blur_px", "Gaussian kernel size (odd)", 1, 99)
       .param(&Params::candidate_ratio, "candidate_ratio",

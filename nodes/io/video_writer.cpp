@@ -53,7 +53,7 @@ std::optional<ParamIssue> codec_issue(const std::string& codec, const std::strin
 NodeSpec VideoWriter::spec() {
   return SpecBuilder<VideoWriter>("video_writer", "io")
       .summary("Writes images to a video file; it appears under its name when the stream ends.")
-      .input<cv::Mat>("image", "8UC3 or 8UC1 frame; empty packets are skipped")
+      .input<cv::Mat>("image", "8UC3 or 8UC1 frame; empty packets are skipped", {"8UC3", "8UC1"})
       .path(&Params::path, "path", "output video (.avi with MJPG; .mp4 with mp4v)",
             PathRole::output)
       .param(&Params::fps, "fps", "frame rate written into the file", 0.1, 1000)

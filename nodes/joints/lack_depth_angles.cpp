@@ -19,7 +19,8 @@ NodeSpec DepthAngles::spec() {
       .input<NumberedFingers>("fingers", "numbered fingers with the palm")
       .optional_input<FingerClusters>("clusters",
                                       "the pixels of each finger (matched by the fingertip)")
-      .optional_input<cv::Mat>("depth", "16UC1 depth in mm (without it: Algorithms 8-10)")
+      .optional_input<cv::Mat>("depth", "16UC1 depth in mm (without it: Algorithms 8-10)",
+                               {"16UC1"})
       .output<hf::synth::HandAngles>("angles",
                                      "joint angles (degrees) for hand_model_render; the last "
                                      "estimate (at first the open hand) while there is no hand")

@@ -15,7 +15,7 @@ NodeSpec Denoise::spec() {
           "Edge-preserving denoising: non-local means (the paper's, slow), bilateral or "
           "median (fast), or none.")
       .reference("002_... (ESP32 first-person system), Sec. II-A, Pre-Processing")
-      .input<cv::Mat>("image", "8UC3 or 8UC1 image")
+      .input<cv::Mat>("image", "8UC3 or 8UC1 image", {"8UC3", "8UC1"})
       .output<cv::Mat>("image", "denoised image")
       .choice(&Params::method, "method", "the filter", {"nlm", "bilateral", "median", "none"})
       .param(&Params::h, "h", "nlm: filter strength", 0, 100)

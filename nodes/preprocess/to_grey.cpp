@@ -11,8 +11,8 @@ NodeSpec ToGrey::spec() {
   return SpecBuilder<ToGrey>("to_grey", "preprocess")
       .summary("BGR to grey (0.299 R + 0.587 G + 0.114 B).")
       .reference("002_... (ESP32 first-person system), Sec. II-A, Pre-Processing")
-      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 image")
-      .output<cv::Mat>("image", "8UC1 grey image")
+      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 image", {"8UC3", "8UC1"})
+      .output<cv::Mat>("image", "8UC1 grey image", {"8UC1"})
       .parallel()
       .example("- id: grey\n  type: to_grey\n  inputs: { image: sharpen.image }")
       .build();

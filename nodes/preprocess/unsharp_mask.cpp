@@ -11,7 +11,7 @@ NodeSpec UnsharpMask::spec() {
   return SpecBuilder<UnsharpMask>("unsharp_mask", "preprocess")
       .summary("Unsharp-mask sharpening: amount x I - (amount - 1) x Gaussian(I).")
       .reference("002_... (ESP32 first-person system), Sec. II-A, Pre-Processing")
-      .input<cv::Mat>("image", "8UC3 or 8UC1 image")
+      .input<cv::Mat>("image", "8UC3 or 8UC1 image", {"8UC3", "8UC1"})
       .output<cv::Mat>("image", "sharpened image")
       .param(&Params::amount, "amount", "weight of the image (1 = unchanged)", 1, 20)
       .param(&Params::sigma, "sigma", "Gaussian sigma (px)", 0.1, 50)

@@ -11,7 +11,7 @@ NodeSpec VignetteCorrect::spec() {
           "Vignette correction: gain 1 + k d^2 with d the normalised distance from the "
           "centre.")
       .reference("002_... (ESP32 first-person system), Sec. II-A, Pre-Processing")
-      .input<cv::Mat>("image", "8UC3 or 8UC1 image")
+      .input<cv::Mat>("image", "8UC3 or 8UC1 image", {"8UC3", "8UC1"})
       .output<cv::Mat>("image", "corrected image")
       .param(&Params::k, "k", "gain at the corners minus one", 0, 10)
       .parallel()

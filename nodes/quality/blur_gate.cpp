@@ -13,7 +13,7 @@ NodeSpec BlurGate::spec() {
   return SpecBuilder<BlurGate>("blur_gate", "quality")
       .summary("Rejects blurred frames: variance of the Laplacian below a threshold.")
       .reference("002_... (ESP32 first-person system), Sec. II-A")
-      .input<cv::Mat>("image", "8UC3 or 8UC1 frame")
+      .input<cv::Mat>("image", "8UC3 or 8UC1 frame", {"8UC3", "8UC1"})
       .output<cv::Mat>("image", "the frame, only when sharp enough")
       .output<FrameQuality>("quality", "score, threshold and verdict")
       .param(&Params::min_variance, "min_variance", "smallest Laplacian variance of a sharp frame",

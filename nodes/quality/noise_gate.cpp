@@ -15,7 +15,7 @@ NodeSpec NoiseGate::spec() {
   return SpecBuilder<NoiseGate>("noise_gate", "quality")
       .summary("Rejects noisy frames: high-frequency residual above factor x the reference mean.")
       .reference("002_... (ESP32 first-person system), Sec. II-A")
-      .input<cv::Mat>("image", "8UC3 or 8UC1 frame")
+      .input<cv::Mat>("image", "8UC3 or 8UC1 frame", {"8UC3", "8UC1"})
       .output<cv::Mat>("image", "the frame, only when not too noisy")
       .output<FrameQuality>("quality", "score, threshold and verdict")
       .param(&Params::factor, "factor", "noisy above this multiple of the reference mean", 0, 100)

@@ -14,7 +14,7 @@ NodeSpec FingerCountOverlay::spec() {
   return SpecBuilder<FingerCountOverlay>("finger_count_overlay", "render")
       .summary("Counted hands drawn on the image: box, tips, count and which fingers.")
       .reference("issue 23")
-      .input<cv::Mat>("image", "8UC3 BGR image")
+      .input<cv::Mat>("image", "8UC3 BGR image", {"8UC3"})
       .optional_input<FingerCounts>("counts", "the counted hands (empty = no hand)")
       .output<cv::Mat>("image", "a copy with the hands drawn")
       .parallel()

@@ -19,11 +19,13 @@ NodeSpec Overlay::spec() {
           "Overlay of palm circle, clusters, base joints and numbered fingertips, beside the "
           "3D model render.")
       .reference("Lack 2014, Fig. 1.2(b), Fig. 3.17, Sec. 3.1.2")
-      .input<cv::Mat>("image", "8UC3 colour image, or 16UC1 depth in mm")
+      .input<cv::Mat>("image", "8UC3 colour image, or 16UC1 depth in mm", {"8UC3", "16UC1"})
       .optional_input<NumberedFingers>("fingers", "numbered fingers with the palm")
       .optional_input<FingerClusters>("clusters", "finger clusters")
-      .optional_input<cv::Mat>("model", "8UC3 render of the 3D model, placed on the right")
-      .output<cv::Mat>("image", "8UC3 overlay (with the model on the right when connected)")
+      .optional_input<cv::Mat>("model", "8UC3 render of the 3D model, placed on the right",
+                               {"8UC3"})
+      .output<cv::Mat>("image", "8UC3 overlay (with the model on the right when connected)",
+                       {"8UC3"})
       .takes("image")
       .param(&Params::depth_max_mm, "depth_max_mm", "depth mapped to the end of the colour map", 1,
              100000)

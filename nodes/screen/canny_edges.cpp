@@ -14,10 +14,10 @@ NodeSpec CannyEdges::spec() {
   return SpecBuilder<CannyEdges>("canny_edges", "screen")
       .summary("Grey, Gaussian blur, then Canny: the edge map the Hough transform votes on.")
       .reference("002_... (ESP32 first-person system), Sec. II-C, Canny Edge Detection")
-      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 image")
+      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 image", {"8UC3", "8UC1"})
       .optional_input<ScreenQuad>(
           "region", "the last frame's region (roi.region@prev): only hough_lines' search box")
-      .output<cv::Mat>("edges", "8UC1 edge map (255 = edge; 0 outside the search box)")
+      .output<cv::Mat>("edges", "8UC1 edge map (255 = edge; 0 outside the search box)", {"8UC1"})
       .param(&Params::blur_ksize, "blur_ksize", "Gaussian kernel size (odd; 0 or 1 = no blur)", 0,
              31)
       .param(&Params::low, "low", "hysteresis low threshold", 0, 10000)

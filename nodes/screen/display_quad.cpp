@@ -22,7 +22,7 @@ NodeSpec DisplayQuad::spec() {
           "nothing convinces.")
       .reference("002_... (ESP32 first-person system), Sec. II-C..E: the screen region")
       .input<LineSegments>("lines", "segments of the frame (line_segments)")
-      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 frame the segments came from")
+      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 frame the segments came from", {"8UC3", "8UC1"})
       .optional_input<ScreenQuad>("prior", "last frame's quad (feedback @prev): tried first")
       .output<ScreenQuad>("quad", "TL, TR, BR, BL of the lit area; empty = no screen")
       .param(&Params::merge_px, "merge_px",

@@ -13,7 +13,7 @@ NodeSpec HarrisRefine::spec() {
   return SpecBuilder<HarrisRefine>("harris_refine", "screen")
       .summary("Refines each corner to the Harris response maximum in a small window.")
       .reference("002_... (ESP32 first-person system), Sec. II-D, Harris-Based Corner Refinement")
-      .input<cv::Mat>("image", "8UC3 or 8UC1 frame")
+      .input<cv::Mat>("image", "8UC3 or 8UC1 frame", {"8UC3", "8UC1"})
       .input<ScreenQuad>("quad", "corners to refine")
       .output<ScreenQuad>("quad", "refined corners")
       .param(&Params::window_px, "window_px", "search half-width around each corner (px)", 0, 100)

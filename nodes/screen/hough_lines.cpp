@@ -13,7 +13,7 @@ NodeSpec HoughLines::spec() {
   return SpecBuilder<HoughLines>("hough_lines", "screen")
       .summary("Probabilistic Hough transform: line segments with a minimum length and gap.")
       .reference("002_... (ESP32 first-person system), Sec. II-C, Hough Transformation")
-      .input<cv::Mat>("edges", "8UC1 edge map")
+      .input<cv::Mat>("edges", "8UC1 edge map", {"8UC1"})
       .optional_input<ScreenQuad>("region",
                                   "last frame's region (feedback roi.region@prev): search near it")
       .output<LineSegments>("lines", "the segments found")

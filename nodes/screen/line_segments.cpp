@@ -17,7 +17,7 @@ NodeSpec LineSegmentsNode::spec() {
           "coordinates; with a region, only near it.")
       .reference(
           "replaces 002_... Sec. II-C (Canny + probabilistic Hough) for speed on real frames")
-      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 frame")
+      .input<cv::Mat>("image", "8UC3 BGR or 8UC1 frame", {"8UC3", "8UC1"})
       .optional_input<ScreenQuad>("region",
                                   "last frame's screen (feedback @prev): search only near it")
       .output<LineSegments>("lines", "the segments found")

@@ -18,8 +18,8 @@ NodeSpec ScreenCorners::spec() {
           "points, or the quadrilateral with the strongest bright-inside edges).")
       .reference("002_... (ESP32 first-person system), Sec. II-D, Corner Extraction")
       .input<LineIntersections>("points", "the intersection grid")
-      .optional_input<cv::Mat>("image", "8UC3 or 8UC1 frame (select: contrast)")
-      .optional_input<cv::Mat>("edges", "8UC1 edge map (select: support)")
+      .optional_input<cv::Mat>("image", "8UC3 or 8UC1 frame (select: contrast)", {"8UC3", "8UC1"})
+      .optional_input<cv::Mat>("edges", "8UC1 edge map (select: support)", {"8UC1"})
       .output<ScreenQuad>("quad", "the four corners; empty = no plausible screen")
       .choice(&Params::select, "select", "extreme (the paper), contrast or support",
               {"extreme", "contrast", "support"})

@@ -17,9 +17,9 @@ NodeSpec BoxSkinMask::spec() {
           "Hand pixels inside each hand box: the box's colours minus its surroundings' "
           "(a per-hand mixture model in Y/Cr/Cb), refined by GrabCut.")
       .reference("per-hand adaptive colour model (issue 23); GrabCut: Rother et al. 2004")
-      .input<cv::Mat>("image", "8UC3 BGR image")
+      .input<cv::Mat>("image", "8UC3 BGR image", {"8UC3"})
       .input<HandBoxes>("boxes", "hand boxes (empty or no box = an all-0 mask)")
-      .output<cv::Mat>("mask", "8UC1 hand mask (255 = hand), the image's size")
+      .output<cv::Mat>("mask", "8UC1 hand mask (255 = hand), the image's size", {"8UC1"})
       .param(&Params::luma_bins, "luma_bins", "histogram bins in Y", 1, 64)
       .param(&Params::chroma_bins, "chroma_bins", "histogram bins in Cr and in Cb", 2, 64)
       .param(&Params::ring_frac, "ring_frac",

@@ -15,7 +15,7 @@ NodeSpec HandContourNode::spec() {
           "The hand contour of a skin mask: largest perimeter (or most finger-like defects) "
           "among contours with perimeter > 100 px and area > 300 px^2; else no hand.")
       .reference("Ng, Tan, Wong, Sec. III-B")
-      .input<cv::Mat>("mask", "8UC1 skin mask")
+      .input<cv::Mat>("mask", "8UC1 skin mask", {"8UC1"})
       .optional_input<HandContour>(
           "track", "the previous frame's hand (this node's contour@prev): search only around it")
       .output<HandContour>("contour", "the hand candidate; empty = no hand")

@@ -16,7 +16,7 @@ NodeSpec SkinHandBoxes::spec() {
           "Hand boxes from a coarse skin mask: the largest connected components, grown a "
           "little; none large enough = no hand.")
       .reference("issue 23 (boxes for box_skin_mask)")
-      .input<cv::Mat>("mask", "8UC1 coarse skin mask")
+      .input<cv::Mat>("mask", "8UC1 coarse skin mask", {"8UC1"})
       .output<HandBoxes>("boxes", "largest first; empty = no hand")
       .param(&Params::min_area_frac, "min_area_frac",
              "smallest component, as a fraction of the image", 0, 1)

@@ -25,10 +25,11 @@ NodeSpec SkinMask::spec() {
       .summary("YCbCr skin threshold (eq. (1)) with morphological opening and closing.")
       .reference("Ng, Tan, Wong, Sec. III-B, eq. (1)")
       .input<cv::Mat>("image",
-                      "8UC3 BGR image, or an 8UC1 mask thresholded already (clean-up only)")
+                      "8UC3 BGR image, or an 8UC1 mask thresholded already (clean-up only)",
+                      {"8UC3", "8UC1"})
       .optional_input<HandContour>(
           "track", "the previous frame's hand (hand_contour.contour@prev): segment only around it")
-      .output<cv::Mat>("mask", "8UC1 skin mask (255 = skin; 0 outside the track window)")
+      .output<cv::Mat>("mask", "8UC1 skin mask (255 = skin; 0 outside the track window)", {"8UC1"})
       .param(&Params::cb_min, "cb_min", "lowest skin Cb", 0, 255)
       .param(&Params::cb_max, "cb_max", "highest skin Cb", 0, 255)
       .param(&Params::cr_min, "cr_min", "lowest skin Cr", 0, 255)

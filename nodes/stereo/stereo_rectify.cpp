@@ -198,7 +198,7 @@ NodeSpec StereoRectify::spec() {
   return SpecBuilder<StereoRectify>("stereo_rectify", "stereo")
       .summary("Undistorts and rectifies one view of a calibrated stereo pair (maps built once).")
       .reference("Ng, Tan, Wong, Sec. III-A (undistortion and rectification, Fig. 2)")
-      .input<cv::Mat>("image", "8UC3 (or 8UC1) raw view of the calibrated size")
+      .input<cv::Mat>("image", "8UC3 (or 8UC1) raw view of the calibrated size", {"8UC3", "8UC1"})
       .optional_input<HandContour>(
           "track",
           "the previous frame's hand (contour_<view>.contour@prev): rectify only around it")

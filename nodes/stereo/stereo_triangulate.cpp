@@ -22,10 +22,11 @@ NodeSpec StereoTriangulate::spec() {
       .reference("Ng, Tan, Wong, Sec. III-D, eq. (2)")
       .input<HandFeatures2D>("left", "features of the rectified left view")
       .input<HandFeatures2D>("right", "features of the rectified right view")
-      .optional_input<cv::Mat>("left_image", "8UC3 rectified left image (for refinement)")
-      .optional_input<cv::Mat>("right_image", "8UC3 rectified right image (for refinement)")
-      .optional_input<cv::Mat>("right_raw",
-                               "8UC3 raw right view: rectified here in the rows refinement uses")
+      .optional_input<cv::Mat>("left_image", "8UC3 rectified left image (for refinement)", {"8UC3"})
+      .optional_input<cv::Mat>("right_image", "8UC3 rectified right image (for refinement)",
+                               {"8UC3"})
+      .optional_input<cv::Mat>(
+          "right_raw", "8UC3 raw right view: rectified here in the rows refinement uses", {"8UC3"})
       .output<HandFeatures3D>("points", "the three points in the rectified left camera frame (mm)")
       .param(&Params::calibration, "calibration",
              "stereo calibration YAML (Q); relative: first under the run's output folder")

@@ -22,12 +22,12 @@ NodeSpec DatasetSource::spec() {
       .summary(
           "Replays a folder written by `handflow render-dataset` (PNG frames, 16-bit depth, "
           "masks, one ground-truth JSON line per frame) into a graph.")
-      .output<cv::Mat>("color", "rgbd: 8UC3 colour")
-      .output<cv::Mat>("depth", "rgbd: 16UC1 depth in mm, 0 = no reading")
-      .output<cv::Mat>("left", "stereo: 8UC3 left image")
-      .output<cv::Mat>("right", "stereo: 8UC3 right image")
-      .output<cv::Mat>("frame", "egocentric: 8UC3 frame")
-      .output<cv::Mat>("mask", "8UC1 true hand silhouette")
+      .output<cv::Mat>("color", "rgbd: 8UC3 colour", {"8UC3"})
+      .output<cv::Mat>("depth", "rgbd: 16UC1 depth in mm, 0 = no reading", {"16UC1"})
+      .output<cv::Mat>("left", "stereo: 8UC3 left image", {"8UC3"})
+      .output<cv::Mat>("right", "stereo: 8UC3 right image", {"8UC3"})
+      .output<cv::Mat>("frame", "egocentric: 8UC3 frame", {"8UC3"})
+      .output<cv::Mat>("mask", "8UC1 true hand silhouette", {"8UC1"})
       .output<GroundTruth>("truth", "the recorded ground truth")
       .path(&Params::dir, "dir", "dataset folder (with meta.json and truth.jsonl)", PathRole::input)
       .param(&Params::frames, "frames", "stop after this many frames (-1 = all)", -1, 1e12)

@@ -17,7 +17,7 @@ NodeSpec HandModelRender::spec() {
       .reference("001_... (Lack 2014) Sec. 3.1.2, Fig. 3.3, Table 3.1; angles as Sec. 3.5.2")
       .input<HandAngles>("angles", "joint angles in degrees (hand_model.hpp conventions)")
       .optional_input<HandPose>("pose", "hand pose in the camera frame (view: camera)")
-      .output<cv::Mat>("image", "8UC3 BGR rendering of the model")
+      .output<cv::Mat>("image", "8UC3 BGR rendering of the model", {"8UC3"})
       .choice(&Params::view, "view",
               "front / side: fixed palm (thesis Fig. 3.3); camera: at the pose",
               {"front", "side", "camera"})

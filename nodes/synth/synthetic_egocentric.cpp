@@ -15,8 +15,8 @@ NodeSpec SyntheticEgocentric::spec() {
       .reference(
           "002_... (spatial constraint-based hand detection in first-person view), "
           "Secs. II-C..F, III-D")
-      .output<cv::Mat>("frame", "8UC3 BGR frame")
-      .output<cv::Mat>("mask", "8UC1 true hand silhouette (255 = hand or forearm)")
+      .output<cv::Mat>("frame", "8UC3 BGR frame", {"8UC3"})
+      .output<cv::Mat>("mask", "8UC1 true hand silhouette (255 = hand or forearm)", {"8UC1"})
       .output<GroundTruth>(
           "truth",
           "ground truth: lit display and bezel corners (or no screen), gesture, hand "

@@ -15,9 +15,10 @@ NodeSpec SyntheticRgbd::spec() {
       .reference(
           "001_... (Lack 2014) Sec. 3.1.2, Table 3.1 (hand model), Sec. 4 (Kinect), "
           "Figs. 5.5-5.8 and Table 5.1 (sequences); 000_... Fig. 6 (palm_pose)")
-      .output<cv::Mat>("color", "8UC3 BGR colour image")
-      .output<cv::Mat>("depth", "16UC1 depth in millimetres registered to colour, 0 = no reading")
-      .output<cv::Mat>("mask", "8UC1 true hand silhouette (255 = hand or forearm)")
+      .output<cv::Mat>("color", "8UC3 BGR colour image", {"8UC3"})
+      .output<cv::Mat>("depth", "16UC1 depth in millimetres registered to colour, 0 = no reading",
+                       {"16UC1"})
+      .output<cv::Mat>("mask", "8UC1 true hand silhouette (255 = hand or forearm)", {"8UC1"})
       .output<GroundTruth>("truth", "ground truth: joints, angles, visibility, pose");
   add_sensor_params<SpecBuilder<SyntheticRgbd>, Params>(b, SensorKind::rgbd, 3);
   return b.param(&Params::user, "user", "render the person (torso, head) behind the hand")

@@ -14,10 +14,10 @@ NodeSpec SyntheticStereo::spec() {
       .reference(
           "000_... (Ng, Tan, Wong) Sec. III-A (calibration, rectification), Fig. 6 "
           "(palm at 300/400 mm); hand model: 001_... Sec. 3.1.2")
-      .output<cv::Mat>("left", "8UC3 BGR left image (distorted)")
-      .output<cv::Mat>("right", "8UC3 BGR right image (distorted)")
-      .output<cv::Mat>("mask", "8UC1 true hand silhouette in the left image")
-      .output<cv::Mat>("mask_right", "8UC1 true hand silhouette in the right image")
+      .output<cv::Mat>("left", "8UC3 BGR left image (distorted)", {"8UC3"})
+      .output<cv::Mat>("right", "8UC3 BGR right image (distorted)", {"8UC3"})
+      .output<cv::Mat>("mask", "8UC1 true hand silhouette in the left image", {"8UC1"})
+      .output<cv::Mat>("mask_right", "8UC1 true hand silhouette in the right image", {"8UC1"})
       .output<GroundTruth>("truth", "ground truth, 3D in the left camera frame, 2D in both views");
   add_sensor_params<SpecBuilder<SyntheticStereo>, Params>(b, SensorKind::stereo, 3);
   return b

@@ -72,8 +72,8 @@ NodeSpec KinectSource::spec() {
           "mm registered to it; a live source (drop_oldest), media time = device timestamp.")
       .reference(
           "libfreenect 0.5 (OpenKinect); depth formula: OpenKinect wiki, Imaging Information")
-      .output<cv::Mat>("color", "8UC3 BGR 640x480")
-      .output<cv::Mat>("depth", "16UC1 depth in mm registered to color, 0 = no reading")
+      .output<cv::Mat>("color", "8UC3 BGR 640x480", {"8UC3"})
+      .output<cv::Mat>("depth", "16UC1 depth in mm registered to color, 0 = no reading", {"16UC1"})
       .param(&Params::device, "device", "device index (0 = the first Kinect)", 0, 63)
       .choice(&Params::depth, "depth",
               "registered: the device's registered mm; raw: 11-bit converted by the tangent "
