@@ -214,6 +214,22 @@ QuadEvidence DisplayEdges::evidence(const RefinedQuad& r) const {
     start[k] = support(a, b, r.bow[k], 0.01, 0.09, 8);
     end[k] = support(a, b, r.bow[k], 0.91, 0.99, 8);
   }
+  // The bezel's level: the darkest of the samples 2, 3 and 4 px outside every side (a bezel may
+  // be 2 px wide, with the lid beyond it; 1 px out is blurred with the picture's edge), at 16
+  // places per side.
+  std::vector<double> ring;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d a(q[k]), b(q[(k + 1) % 4]);
+    const cv::Point2d nn = inward(unit(b - a));
+    constexpr int kProbes = 16;
+    for (int i = 0; i < kProbes; ++i) {
+      const double t = 0.05 + 0.9 * i / (kProbes - 1);
+      const cv::Point2d c = a + t * (b - a) + 4 * t * (1 - t) * r.bow[k] * nn;
+      ring.push_back(
+          std::min({sample(c.x - 2 * nn.x, c.y - 2 * nn.y), sample(c.x - 3 * nn.x, c.y - 3 * nn.y),
+                    sample(c.x - 4 * nn.x, c.y - 4 * nn.y)}));
+    }
+  }
   // Corner k is the start of side k and the end of side k-1: both sides must reach it.
   for (int k = 0; k < 4; ++k) e.corner[k] = std::min(start[k], end[(k + 3) % 4]);
   // The picture area's spread: a grid of samples over the quadrilateral shrunk by 10 %.
@@ -221,6 +237,7 @@ QuadEvidence DisplayEdges::evidence(const RefinedQuad& r) const {
   for (const auto& c : q) centre += cv::Point2d(c) / 4;
   double sum = 0, sum2 = 0;
   int n = 0;
+  std::vector<double> inside;
   constexpr int kGrid = 16;
   for (int i = 0; i < kGrid; ++i)
     for (int j = 0; j < kGrid; ++j) {
@@ -230,9 +247,16 @@ QuadEvidence DisplayEdges::evidence(const RefinedQuad& r) const {
       const cv::Point2d p = centre + 0.9 * (top * (1 - v) + bottom * v - centre);
       const double g = sample(p.x, p.y);
       sum += g, sum2 += g * g, ++n;
+      inside.push_back(g);
     }
   const double mean = sum / n;
   e.interior_std = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+  auto quantile = [](std::vector<double>& v, double f) {
+    const auto at = v.begin() + static_cast<std::ptrdiff_t>(f * (v.size() - 1));
+    std::nth_element(v.begin(), at, v.end());
+    return *at;
+  };
+  e.lit_contrast = quantile(inside, 0.75) - quantile(ring, 0.5);
   return e;
 }
 

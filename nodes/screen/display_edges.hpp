@@ -43,6 +43,10 @@ struct QuadEvidence {
   std::array<double, 4>
       corner{};             // weakest supported fraction of the 9 % of a side next to a corner
   double interior_std = 0;  // grey-level spread of the picture area (a display shows something)
+  // The picture's brightness against its bezel's: the 75th percentile of the picture area's
+  // samples minus the median of the bezel just outside the sides (a lit display's picture is
+  // brighter than its bezel over much of it; a switched-off one's is not, reflections aside).
+  double lit_contrast = 0;
   double weakest_side() const;
   double weakest_corner() const;
 };

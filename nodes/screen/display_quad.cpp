@@ -61,6 +61,11 @@ NodeSpec DisplayQuad::spec() {
              "min_mean_support for the last frame's screen (then two corners suffice)", 0, 1)
       .param(&Params::min_interior_std, "min_interior_std",
              "smallest grey-level spread of the picture area", 0, 255)
+      .param(&Params::min_lit_contrast, "min_lit_contrast",
+             "smallest grey-level excess of the picture area's 75th percentile over the median "
+             "of the band just outside its sides (a switched-off display's reflections are "
+             "less)",
+             0, 255)
       .param(&Params::debug, "debug", "print every judged candidate and why it failed (stderr)")
       .parallel()
       .example(
@@ -236,9 +241,12 @@ void DisplayQuad::process(ProcessContext& ctx) {
                       p_.min_corner_support);
     if (e.interior_std < p_.min_interior_std)
       return rejected(out, "uniform interior (std)", e.interior_std);
+    if (e.lit_contrast < p_.min_lit_contrast)
+      return rejected(out, "picture not brighter than its bezel (p75 - bezel)", e.lit_contrast);
     score = e.weakest_side();
     rank = quad_area(out) * score * score;
-    if (p_.debug) rejected(out, "passes (side, corner)", e.weakest_side(), e.weakest_corner());
+    if (p_.debug)
+      rejected(out, "passes (weakest side, picture over bezel)", e.weakest_side(), e.lit_contrast);
     return true;
   };
   auto emit = [&](const Quad& q, double score) {

@@ -12,7 +12,9 @@
 //   3. Each candidate's sides are moved onto the lit picture's edge and checked on grey-level
 //      profiles (display_edges.hpp): every side supported along `min_side_support` of it, both
 //      sides at every corner near the corner (`min_corner_support`: a display's sides meet at
-//      its corners, where a wrong quadrilateral's cross), the picture not uniform.
+//      its corners, where a wrong quadrilateral's cross), the picture not uniform and brighter
+//      than its bezel (`min_lit_contrast`: a switched-off display's reflections and a hand in
+//      front of it give spread, not light).
 //   4. Of those that pass, the largest weighted by its weakest side's support squared.
 // With a prior (the last frame's quad, feedback @prev) the prior is refined and checked first,
 // with less support asked of it (a hand over the display hides parts of it), and the candidates
@@ -23,7 +25,7 @@
 // Outputs: quad (ScreenQuad; empty = no screen; score = weakest side's support)
 // Parameters: merge_px, max_tilt_deg, min_coverage, min_width_frac, min_aspect, max_aspect,
 //   candidates, step, dark_frac, min_side_support, min_mean_support, min_corner_support,
-//   track_side_support, track_mean_support, min_interior_std, debug
+//   track_side_support, track_mean_support, min_interior_std, min_lit_contrast, debug
 //
 //   - id: screen
 //     type: display_quad
@@ -50,6 +52,7 @@ struct DisplayQuadParams {
   double min_corner_support = 0.5;
   double track_mean_support = 0.4;
   double min_interior_std = 8;
+  double min_lit_contrast = 25;
   bool debug = false;
 };
 

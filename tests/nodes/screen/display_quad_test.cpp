@@ -112,6 +112,29 @@ TEST(DisplayQuad, NoLitDisplayGivesNothing) {
   EXPECT_TRUE(quad_of(img, segments_of(img)).empty());
 }
 
+TEST(DisplayQuad, ASwitchedOffDisplayIsNoScreen) {
+  // The laptop of laptop_scene switched off: its display area a little lighter than the bezel,
+  // a reflection band across it, a hand in front of it (the spread a picture would have).
+  Canvas c(cv::Size(800, 600), cv::Scalar(175, 180, 185));
+  c.rect({0, 430, 800, 170}, cv::Scalar(120, 125, 130));
+  c.poly(screen_test::grown(kLit, 9), cv::Scalar(70, 70, 72));
+  c.poly(screen_test::grown(kLit, 3), cv::Scalar(12, 12, 12));
+  c.poly(kLit, cv::Scalar(30, 30, 32));
+  c.rect({230, 200, 300, 40}, cv::Scalar(40, 40, 42));
+  c.disc({400, 300}, 45, cv::Scalar(120, 150, 200));
+  c.rect({360, 300, 80, 300}, cv::Scalar(120, 150, 200));
+  const cv::Mat img = c.image(11);
+  const hf::Packet lines = segments_of(img);
+  // The same frame passes every other check (its sides are the display's, with a dark bezel):
+  // only the picture's brightness over the bezel tells that nothing is lit.
+  const hf::Packet unlit = quad_of(img, lines, nullptr, "{ min_lit_contrast: 0 }");
+  ASSERT_FALSE(unlit.empty()) << "the constructed frame no longer tests the lit check";
+  EXPECT_TRUE(quad_of(img, lines).empty());
+  // Lit, the same display is found.
+  const cv::Mat lit = laptop_scene(kLit);
+  EXPECT_FALSE(quad_of(lit, segments_of(lit)).empty());
+}
+
 TEST(DisplayQuad, TrackedThroughAHandOverACorner) {
   const cv::Mat clear = laptop_scene(kLit);
   Canvas c(cv::Size(800, 600), cv::Scalar(0, 0, 0));
