@@ -30,6 +30,10 @@ nodes:
   - id: refined
     type: display_quad
     inputs: { lines: segments.lines, image: grey.image, prior: roi.region@prev }
+    # Tracked in video, fitting whole sides first gives fewer wrong quads in the hover runs
+    # (67 vs 83 of 240 frames) and meets the corner target (1.89 px vs 3.14 px); on still
+    # frames the default (corners) gives fewer (benchmarks/README, issue 21).
+    params: { fit: sides_then_corners }
   - id: pose
     type: screen_pose
     inputs: { quad: refined.quad }

@@ -107,8 +107,9 @@ double DisplayEdges::support(cv::Point2d a, cv::Point2d b, double bow, double t0
 }
 
 bool DisplayEdges::edge_offset(cv::Point2d a, cv::Point2d b, double t0, double t1, double inward_px,
-                               double& offset) const {
-  constexpr int kSamples = 16;
+                               double& offset, int samples) const {
+  constexpr int kMaxSamples = 16;
+  const int kSamples = std::clamp(samples, 3, kMaxSamples);
   constexpr double kStep = 1.0;
   const cv::Point2d nn = inward(unit(b - a));
   const double o0 = -p_.search_out_px;
@@ -124,7 +125,7 @@ bool DisplayEdges::edge_offset(cv::Point2d a, cv::Point2d b, double t0, double t
   const double lo_x = std::min({c0.x, c1.x, c2.x, c3.x}), hi_x = std::max({c0.x, c1.x, c2.x, c3.x});
   const double lo_y = std::min({c0.y, c1.y, c2.y, c3.y}), hi_y = std::max({c0.y, c1.y, c2.y, c3.y});
   const bool inside = lo_x >= 0 && lo_y >= 0 && hi_x < grey_.cols - 1 && hi_y < grey_.rows - 1;
-  float column[kSamples];
+  float column[kMaxSamples];
   for (int j = 0; j < n_off; ++j) {
     for (int i = 0; i < kSamples; ++i) {
       const cv::Point2d c = c0 + i * along + j * across;
@@ -168,6 +169,76 @@ bool DisplayEdges::refine(const Quad& q, RefinedQuad& out, int may_miss) const {
     double mid = 0;
     const double limit = 0.02 * cv::norm(b - a) + 2;
     out.bow[k] = edge_offset(a, b, 0.4, 0.6, limit + 3, mid) && std::abs(mid) <= limit ? mid : 0;
+  }
+  return true;
+}
+
+bool DisplayEdges::refine_sides(const Quad& q, RefinedQuad& out, int may_miss) const {
+  // Per side k (q[k] -> q[k+1]): the lit edge's offset at the middle of each of kStretches
+  // stretches, then the offset curve c0 + c1 (t - 1/2) + c2 4t(1-t) that most of them agree with
+  // (within kTol px), from every triple of them; the chord c0 + c1 (t - 1/2) gives the corners,
+  // c2 the bow.
+  constexpr int kStretches = 8;
+  const double kTol = p_.fit_tol_px;
+  cv::Point2d dir[4];
+  double c0[4], c1[4];
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d a(q[k]), b(q[(k + 1) % 4]);
+    dir[k] = unit(b - a);
+    const double other = cv::norm(cv::Point2d(q[(k + 2) % 4]) - b);
+    const double reach = p_.search_in_frac * other + 3;
+    double t[kStretches], o[kStretches];
+    int n = 0;
+    for (int i = 0; i < kStretches; ++i) {
+      // Half the stretches must show the edge: stop when too few are left (a fast no).
+      if (n + kStretches - i < kStretches / 2 && may_miss <= 0) return false;
+      const double t0 = 0.04 + 0.92 * i / kStretches, t1 = 0.04 + 0.92 * (i + 1) / kStretches;
+      if (edge_offset(a, b, t0, t1, reach, o[n], 8)) t[n++] = 0.5 * (t0 + t1);
+    }
+    const double bow_limit = 0.02 * cv::norm(b - a) + 2;
+    int best_in = 0;
+    double best_err = 1e9, f0 = 0, f1 = 0, f2 = 0;
+    // The curve through three stretches (i < j < l), its bow within bow_limit.
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        for (int l = j + 1; l < n; ++l) {
+          const cv::Matx33d A(1, t[i] - 0.5, 4 * t[i] * (1 - t[i]), 1, t[j] - 0.5,
+                              4 * t[j] * (1 - t[j]), 1, t[l] - 0.5, 4 * t[l] * (1 - t[l]));
+          cv::Vec3d x;
+          if (!cv::solve(A, cv::Vec3d(o[i], o[j], o[l]), x, cv::DECOMP_LU)) continue;
+          if (std::abs(x[2]) > bow_limit) continue;
+          int in = 0;
+          double err = 0;
+          for (int m = 0; m < n; ++m) {
+            const double r = o[m] - (x[0] + x[1] * (t[m] - 0.5) + x[2] * 4 * t[m] * (1 - t[m]));
+            if (std::abs(r) <= kTol) ++in, err += std::abs(r);
+          }
+          if (in > best_in || (in == best_in && err < best_err))
+            best_in = in, best_err = err, f0 = x[0], f1 = x[1], f2 = x[2];
+        }
+    // Half the stretches on one edge, some of them in each half of the side.
+    int lo = 0, hi = 0;
+    for (int m = 0; m < n; ++m) {
+      const double r = o[m] - (f0 + f1 * (t[m] - 0.5) + f2 * 4 * t[m] * (1 - t[m]));
+      if (std::abs(r) <= kTol) (t[m] < 0.5 ? lo : hi)++;
+    }
+    if (best_in < kStretches / 2 || lo == 0 || hi == 0) {
+      if (may_miss-- <= 0) return false;
+      f0 = f1 = f2 = 0;  // keep q's own side (something in front of the edge)
+    }
+    c0[k] = f0, c1[k] = f1, out.bow[k] = f2;
+  }
+  // Side k's chord: base + t (b - a) + (c0 + c1 (t - 1/2)) n, a line through two of its points.
+  for (int k = 0; k < 4; ++k) {
+    const int prev = (k + 3) % 4;  // corner k joins the end of side k-1 and the start of side k
+    auto chord = [&](int s, double t) {
+      const cv::Point2d a(q[s]), b(q[(s + 1) % 4]);
+      return a + t * (b - a) + (c0[s] + c1[s] * (t - 0.5)) * inward(dir[s]);
+    };
+    const cv::Point2d p0 = chord(prev, 0), p1 = chord(prev, 1), r0 = chord(k, 0), r1 = chord(k, 1);
+    cv::Point2d c;
+    if (!cross_lines(p0, unit(p1 - p0), r0, unit(r1 - r0), c)) return false;
+    out.corners[k] = cv::Point2f(static_cast<float>(c.x), static_cast<float>(c.y));
   }
   return true;
 }

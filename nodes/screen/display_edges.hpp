@@ -28,6 +28,7 @@ struct DisplayEdgeParams {
   double corner_frac = 0.35;  // refine: the part of each side next to a corner that gives its line
   double search_in_frac = 0.06;  // refine: search this fraction of the other side inwards (chins)
   double search_out_px = 5;      // refine: and this far outwards
+  double fit_tol_px = 1.2;       // refine_sides: a stretch on the fitted edge is this close to it
 };
 
 // A refined quadrilateral: the corners and each side's bow (px towards the inside at the
@@ -64,6 +65,14 @@ class DisplayEdges {
   // q's own line stays) or the lines do not cross. The middle fifth of each side, measured the
   // same way, gives its bow (0 where it shows no step).
   bool refine(const Quad& q, RefinedQuad& out, int may_miss = 0) const;
+  // The same from whole sides: the lit edge's offset measured the same way on each of 8
+  // stretches of a side (median profiles), and the gently bowed curve (offset linear along the
+  // side plus a bow, the bow at most 2 % of the side + 2 px) that most of them lie on within
+  // `fit_tol_px`, tried through every three of them. A side is found when half its stretches,
+  // some in each half, lie on one curve: dark content or a hand over parts of the edge, or a
+  // window's edge crossing it, then do not move it. The corners are where the curves' chords
+  // cross. False when more than `may_miss` sides are not found (q's own side is kept there).
+  bool refine_sides(const Quad& q, RefinedQuad& out, int may_miss = 0) const;
   // Support along each side follows its bow.
   QuadEvidence evidence(const RefinedQuad& q) const;
   // A cheap first look before refine: on every side, at least `min_fraction` of 10 positions
@@ -89,9 +98,10 @@ class DisplayEdges {
   // Fraction of n positions t in [t0, t1] along a->b whose profile supports a display side.
   double support(cv::Point2d a, cv::Point2d b, double bow, double t0, double t1, int n) const;
   // The lit edge's offset (px along the inward normal of a->b) across the part [t0, t1] of the
-  // side; false when there is no step.
+  // side (the median of `samples` positions along it at each offset); false when there is no
+  // step.
   bool edge_offset(cv::Point2d a, cv::Point2d b, double t0, double t1, double inward_px,
-                   double& offset) const;
+                   double& offset, int samples = 16) const;
   const cv::Mat& grey_;
   DisplayEdgeParams p_;
   double dark_level_ = 0;

@@ -42,6 +42,14 @@ NodeSpec DisplayQuad::spec() {
              0, 90)
       .param(&Params::candidates, "candidates", "candidates checked per frame, largest first", 1,
              10000)
+      .choice(&Params::fit, "fit",
+              "how a candidate is moved onto the lit edge: corners (a line near each corner), "
+              "sides (one bowed curve per side through most of 8 stretches), or "
+              "sides_then_corners (corners when sides fails)",
+              {"corners", "sides", "sides_then_corners"})
+      .param(&Params::fit_tol_px, "fit_tol_px",
+             "fit sides: a stretch's edge within this many px of the side's curve is on it", 0.1,
+             20)
       .param(&Params::step, "step", "grey levels of an edge step (display_edges.hpp)", 1, 255)
       .param(&Params::dark_frac, "dark_frac",
              "a bezel is darker than this fraction of the way from the frame's 5th percentile "
@@ -187,6 +195,7 @@ void DisplayQuad::process(ProcessContext& ctx) {
   screen::DisplayEdgeParams ep;
   ep.step = p_.step;
   ep.dark_frac = p_.dark_frac;
+  ep.fit_tol_px = p_.fit_tol_px;
   const screen::DisplayEdges edges(grey, ep);
   const double W = img.cols, H = img.rows;
 
@@ -204,13 +213,14 @@ void DisplayQuad::process(ProcessContext& ctx) {
   // its weakest side's support. tracking: q is the last frame's screen; that it was there is
   // evidence too, so a hand over part of the display costs less support (track_mean_support,
   // two corners).
-  auto judge = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank, double& score,
-                   bool tracking) {
+  auto judge_one = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank,
+                       double& score, bool tracking, bool sides) {
     Quad& out = refined_quad.corners;
     if (!tracking && !edges.worth_refining(q, 0.3))
       return rejected(q, "no dark-bezel steps along a side");
     // Tracking, a hand over one corner may hide both of its sides there.
-    if (!edges.refine(q, refined_quad, tracking ? 2 : 0))
+    if (!(sides ? edges.refine_sides(q, refined_quad, tracking ? 1 : 0)
+                : edges.refine(q, refined_quad, tracking ? 2 : 0)))
       return rejected(q, "no lit edge near a corner");
     const double reach = 0.08 * cv::norm(q[2] - q[0]);
     for (int k = 0; k < 4; ++k)
@@ -248,6 +258,14 @@ void DisplayQuad::process(ProcessContext& ctx) {
     if (p_.debug)
       rejected(out, "passes (weakest side, picture over bezel)", e.weakest_side(), e.lit_contrast);
     return true;
+  };
+  // fit: sides (refine_sides), corners (refine), or sides and, when that fails, corners.
+  auto judge = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank, double& score,
+                   bool tracking) {
+    if (p_.fit == "corners") return judge_one(q, refined_quad, rank, score, tracking, false);
+    if (judge_one(q, refined_quad, rank, score, tracking, true)) return true;
+    return p_.fit == "sides_then_corners" &&
+           judge_one(q, refined_quad, rank, score, tracking, false);
   };
   auto emit = [&](const Quad& q, double score) {
     ScreenQuad out;

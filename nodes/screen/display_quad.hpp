@@ -9,12 +9,17 @@
 //      `min_width_frac` of the frame wide, with a width/height ratio in [min_aspect, max_aspect]
 //      and every side covered by segments along at least `min_coverage` of it; the `candidates`
 //      largest (weighted by closeness to the frame's centre: the wearer looks at the screen).
-//   3. Each candidate's sides are moved onto the lit picture's edge and checked on grey-level
-//      profiles (display_edges.hpp): every side supported along `min_side_support` of it, both
-//      sides at every corner near the corner (`min_corner_support`: a display's sides meet at
-//      its corners, where a wrong quadrilateral's cross), the picture not uniform and brighter
-//      than its bezel (`min_lit_contrast`: a switched-off display's reflections and a hand in
-//      front of it give spread, not light).
+//   3. Each candidate's sides are moved onto the lit picture's edge (`fit`, display_edges.hpp:
+//      `sides` fits one gently bowed curve per side to the lit edge measured on 8 stretches of
+//      it, through most of them, so that dark content or a window's edge over part of a side
+//      does not bend it; `corners`, the default, a line near each corner; sides_then_corners
+//      tries sides, then corners) and checked on grey-level profiles: the width/height ratio
+//      (`max_aspect`; a 16:9 picture is 1.78, a quad cut short by a video's dark control bar is
+//      wider: 2 rejects those, but see benchmarks/README), every side supported along
+//      `min_side_support` of it, both sides at every corner near the corner (`min_corner_support`:
+//      a display's sides meet at its corners, where a wrong quadrilateral's cross), the picture not
+//      uniform and brighter than its bezel (`min_lit_contrast`: a switched-off display's
+//      reflections and a hand in front of it give spread, not light).
 //   4. Of those that pass, the largest weighted by its weakest side's support squared.
 // With a prior (the last frame's quad, feedback @prev) the prior is refined and checked first,
 // with less support asked of it (a hand over the display hides parts of it), and the candidates
@@ -24,13 +29,16 @@
 //   prior (optional ScreenQuad)
 // Outputs: quad (ScreenQuad; empty = no screen; score = weakest side's support)
 // Parameters: merge_px, max_tilt_deg, min_coverage, min_width_frac, min_aspect, max_aspect,
-//   candidates, step, dark_frac, min_side_support, min_mean_support, min_corner_support,
-//   track_side_support, track_mean_support, min_interior_std, min_lit_contrast, debug
+//   candidates, fit, fit_tol_px, step, dark_frac, min_side_support, min_mean_support,
+//   min_corner_support, track_side_support, track_mean_support, min_interior_std, min_lit_contrast,
+//   debug
 //
 //   - id: screen
 //     type: display_quad
 //     inputs: { lines: segments.lines, image: camera.frame, prior: screen.quad@prev }
 #pragma once
+
+#include <string>
 
 #include "core/node.hpp"
 
@@ -44,6 +52,8 @@ struct DisplayQuadParams {
   double min_aspect = 1.0, max_aspect = 2.6;
   double max_opposite_deg = 8;
   int candidates = 60;
+  std::string fit = "corners";
+  double fit_tol_px = 1.2;
   double step = 6;
   double dark_frac = 0.5;
   double min_side_support = 0.5;

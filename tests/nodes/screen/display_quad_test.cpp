@@ -98,6 +98,46 @@ TEST(DisplayQuad, FindsTheLitAreaBesideASecondDisplayWithGlareAndDarkEdges) {
   for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(got.corners[k] - kLit[k]), 2.0) << k;
 }
 
+TEST(DisplayQuad, EveryFitFindsTheLitArea) {
+  // Each way of moving a candidate onto the lit edge (a line near each corner; one bowed curve
+  // per side through most of its stretches) finds the same corners on the same frame.
+  const cv::Mat img = laptop_scene(kLit);
+  const hf::Packet lines = segments_of(img);
+  for (const char* fit : {"corners", "sides", "sides_then_corners"}) {
+    const hf::Packet q = quad_of(img, lines, nullptr, std::string("{ fit: ") + fit + " }");
+    ASSERT_FALSE(q.empty()) << fit;
+    const auto& got = q.get<hf::ScreenQuad>();
+    for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(got.corners[k] - kLit[k]), 2.0) << fit << k;
+  }
+}
+
+TEST(DisplayQuad, AVideosDarkBarDoesNotCutThePicture) {
+  // A TV (16:9) whose video has a dark control bar with a bright progress line along its bottom:
+  // the bar is nearly as dark as the bezel, so the line above it looks like the picture's
+  // bottom edge. The quad then stops 12 % of the picture short; a display's proportions
+  // (max_aspect 2) leave no quad or the whole picture, never the cut one.
+  const Quad tv = {cv::Point2f(200.4f, 150.3f), cv::Point2f(600.2f, 148.6f),
+                   cv::Point2f(601.5f, 374.1f), cv::Point2f(199.1f, 375.8f)};
+  Canvas c(cv::Size(800, 600), cv::Scalar(150, 160, 170));
+  c.rect({0, 470, 800, 130}, cv::Scalar(90, 120, 150));
+  c.poly(screen_test::grown(tv, 6), cv::Scalar(14, 14, 14));
+  c.poly(tv, cv::Scalar(170, 150, 120));                  // sky
+  c.rect({200, 260, 402, 120}, cv::Scalar(60, 130, 70));  // hills
+  c.rect({198, 348, 406, 30}, cv::Scalar(22, 22, 22));    // the control bar
+  c.rect({215, 361, 300, 2}, cv::Scalar(200, 200, 200));  // its progress line
+  c.disc({300, 200}, 25, cv::Scalar(250, 250, 250));      // glare
+  const cv::Mat img = c.image(13);
+  const hf::Packet lines = segments_of(img);
+  const hf::Packet loose = quad_of(img, lines, nullptr, "{ max_aspect: 2.6 }");
+  ASSERT_FALSE(loose.empty()) << "the constructed frame no longer tests the cut";
+  EXPECT_GT(cv::norm(loose.get<hf::ScreenQuad>().corners[2] - tv[2]), 15.0)
+      << "without the proportions the cut quad is found";
+  const hf::Packet q = quad_of(img, lines, nullptr, "{ max_aspect: 2 }");
+  if (!q.empty())
+    for (int k = 0; k < 4; ++k)
+      EXPECT_LT(cv::norm(q.get<hf::ScreenQuad>().corners[k] - tv[k]), 3.0) << k;
+}
+
 TEST(DisplayQuad, NoLitDisplayGivesNothing) {
   // The same room without the laptop: the second display is cut by the border, a book and a
   // window frame are quadrilaterals without a lit picture in a dark bezel.
@@ -159,6 +199,18 @@ TEST(DisplayQuad, TrackedThroughAHandOverACorner) {
 TEST(DisplayQuad, BadInputsAreClearErrors) {
   const cv::Mat img = laptop_scene(kLit);
   const hf::Packet lines = segments_of(img);
+  try {
+    quad_of(cv::Mat(), lines);
+    FAIL() << "an empty image was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("image"), std::string::npos) << e.what();
+  }
+  try {
+    quad_of(img, lines, nullptr, "{ fit: lines }");
+    FAIL() << "an unknown fit was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("fit"), std::string::npos) << e.what();
+  }
   try {
     quad_of(cv::Mat(600, 800, CV_16UC1, cv::Scalar(0)), lines);
     FAIL() << "a 16-bit image was accepted";
