@@ -42,6 +42,14 @@ NodeSpec DisplayQuad::spec() {
              0, 90)
       .param(&Params::candidates, "candidates", "candidates checked per frame, largest first", 1,
              10000)
+      .choice(&Params::fit, "fit",
+              "how a candidate is moved onto the lit edge: corners (a line near each corner), "
+              "sides (one bowed curve per side through most of 8 stretches), or "
+              "sides_then_corners (corners when sides fails)",
+              {"corners", "sides", "sides_then_corners"})
+      .param(&Params::fit_tol_px, "fit_tol_px",
+             "fit sides: a stretch's edge within this many px of the side's curve is on it", 0.1,
+             20)
       .param(&Params::step, "step", "grey levels of an edge step (display_edges.hpp)", 1, 255)
       .param(&Params::dark_frac, "dark_frac",
              "a bezel is darker than this fraction of the way from the frame's 5th percentile "
@@ -61,6 +69,11 @@ NodeSpec DisplayQuad::spec() {
              "min_mean_support for the last frame's screen (then two corners suffice)", 0, 1)
       .param(&Params::min_interior_std, "min_interior_std",
              "smallest grey-level spread of the picture area", 0, 255)
+      .param(&Params::min_lit_contrast, "min_lit_contrast",
+             "smallest grey-level excess of the picture area's 75th percentile over the median "
+             "of the band just outside its sides (a switched-off display's reflections are "
+             "less)",
+             0, 255)
       .param(&Params::debug, "debug", "print every judged candidate and why it failed (stderr)")
       .parallel()
       .example(
@@ -182,6 +195,7 @@ void DisplayQuad::process(ProcessContext& ctx) {
   screen::DisplayEdgeParams ep;
   ep.step = p_.step;
   ep.dark_frac = p_.dark_frac;
+  ep.fit_tol_px = p_.fit_tol_px;
   const screen::DisplayEdges edges(grey, ep);
   const double W = img.cols, H = img.rows;
 
@@ -199,13 +213,14 @@ void DisplayQuad::process(ProcessContext& ctx) {
   // its weakest side's support. tracking: q is the last frame's screen; that it was there is
   // evidence too, so a hand over part of the display costs less support (track_mean_support,
   // two corners).
-  auto judge = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank, double& score,
-                   bool tracking) {
+  auto judge_one = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank,
+                       double& score, bool tracking, bool sides) {
     Quad& out = refined_quad.corners;
     if (!tracking && !edges.worth_refining(q, 0.3))
       return rejected(q, "no dark-bezel steps along a side");
     // Tracking, a hand over one corner may hide both of its sides there.
-    if (!edges.refine(q, refined_quad, tracking ? 2 : 0))
+    if (!(sides ? edges.refine_sides(q, refined_quad, tracking ? 1 : 0)
+                : edges.refine(q, refined_quad, tracking ? 2 : 0)))
       return rejected(q, "no lit edge near a corner");
     const double reach = 0.08 * cv::norm(q[2] - q[0]);
     for (int k = 0; k < 4; ++k)
@@ -236,10 +251,21 @@ void DisplayQuad::process(ProcessContext& ctx) {
                       p_.min_corner_support);
     if (e.interior_std < p_.min_interior_std)
       return rejected(out, "uniform interior (std)", e.interior_std);
+    if (e.lit_contrast < p_.min_lit_contrast)
+      return rejected(out, "picture not brighter than its bezel (p75 - bezel)", e.lit_contrast);
     score = e.weakest_side();
     rank = quad_area(out) * score * score;
-    if (p_.debug) rejected(out, "passes (side, corner)", e.weakest_side(), e.weakest_corner());
+    if (p_.debug)
+      rejected(out, "passes (weakest side, picture over bezel)", e.weakest_side(), e.lit_contrast);
     return true;
+  };
+  // fit: sides (refine_sides), corners (refine), or sides and, when that fails, corners.
+  auto judge = [&](const Quad& q, screen::RefinedQuad& refined_quad, double& rank, double& score,
+                   bool tracking) {
+    if (p_.fit == "corners") return judge_one(q, refined_quad, rank, score, tracking, false);
+    if (judge_one(q, refined_quad, rank, score, tracking, true)) return true;
+    return p_.fit == "sides_then_corners" &&
+           judge_one(q, refined_quad, rank, score, tracking, false);
   };
   auto emit = [&](const Quad& q, double score) {
     ScreenQuad out;
