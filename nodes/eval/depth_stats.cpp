@@ -58,26 +58,40 @@ std::optional<DepthStats> measure_hand_depth(const cv::Mat& depth_mm, const lack
   DepthStats st;
   st.rim_holes = static_cast<double>(cv::countNonZero(rim & none)) / n_rim;
   st.inner_holes = static_cast<double>(cv::countNonZero(inner & none)) / n_inner;
-  // Background: the readings well behind the palm in the ring 6-12 px out.
+  // Background: the readings well behind the palm in the ring 6-12 px out, near each ring pixel
+  // (within kLocalPx): a background that is not one plane (a wall and a body, a slanted desk) is
+  // judged where it is, so that a reading on it is not taken for a mixed one; the median of the
+  // whole ring where none is near.
   std::vector<double> bg;
   for (int y = 0; y < d.rows; ++y)
     for (int x = 0; x < d.cols; ++x)
       if (bg_ring.at<uint8_t>(y, x) && d.at<uint16_t>(y, x) > palm.depth_mm + 30)
         bg.push_back(d.at<uint16_t>(y, x));
   const double z_bg = bg.empty() ? 1e9 : median(bg);
-  int flying = 0;
+  constexpr int kLocalPx = 6;
+  int flying = 0, gap_ring = 0, gap_missing = 0;
+  std::vector<double> in, local;
   for (int y = 0; y < d.rows; ++y)
     for (int x = 0; x < d.cols; ++x) {
+      if (!ring.at<uint8_t>(y, x)) continue;
+      local.clear();
+      for (int ny = std::max(0, y - kLocalPx); ny <= std::min(d.rows - 1, y + kLocalPx); ++ny)
+        for (int nx = std::max(0, x - kLocalPx); nx <= std::min(d.cols - 1, x + kLocalPx); ++nx)
+          if (bg_ring.at<uint8_t>(ny, nx) && d.at<uint16_t>(ny, nx) > palm.depth_mm + 30)
+            local.push_back(d.at<uint16_t>(ny, nx));
       const uint16_t v = d.at<uint16_t>(y, x);
-      if (!ring.at<uint8_t>(y, x) || !v || v >= z_bg - 30) continue;
+      if (!local.empty()) ++gap_ring, gap_missing += !v;
+      const double z_far = local.empty() ? z_bg : median(local);
+      if (!v || v >= z_far - 30) continue;
       // The hand's reading next to it (the median of the silhouette's readings within 3 px): a
       // reading that continues the surface there (the forearm going on) is not a mixed one.
-      std::vector<double> in;
+      in.clear();
       for (int ny = std::max(0, y - 3); ny <= std::min(d.rows - 1, y + 3); ++ny)
         for (int nx = std::max(0, x - 3); nx <= std::min(d.cols - 1, x + 3); ++nx)
           if (s.at<uint8_t>(ny, nx) && d.at<uint16_t>(ny, nx)) in.push_back(d.at<uint16_t>(ny, nx));
       flying += !in.empty() && v > median(in) + 30;
     }
+  st.edge_gap = gap_ring ? static_cast<double>(gap_missing) / gap_ring : 0;
   st.flying = static_cast<double>(flying) / n_ring;
   // The palm disc: plane fit and the steps between distinct readings.
   std::vector<cv::Vec3d> pts;
@@ -121,6 +135,7 @@ DepthStats median_stats(const std::vector<DepthStats>& frames) {
   out.palm_noise_mm = med(&DepthStats::palm_noise_mm);
   out.flying = med(&DepthStats::flying);
   out.step_mm = med(&DepthStats::step_mm);
+  out.edge_gap = med(&DepthStats::edge_gap);
   return out;
 }
 

@@ -8,8 +8,12 @@
 //                after a least-squares plane fit (mm)
 //   flying       pixels in the three-pixel ring outside S whose reading lies between the hand and
 //                the background (more than 30 mm behind the silhouette's readings within 3 px,
-//                more than 30 mm in front of the median background 6-12 px outside S), fraction
-//                of the ring
+//                more than 30 mm in front of the background: the median of the readings more
+//                than 30 mm behind the palm in the ring 6-12 px outside S within 6 px, or of the
+//                whole ring where none is that near), fraction of the ring
+//   edge_gap     missing readings in that three-pixel ring where the background next to it (the
+//                same 6 px) has readings, fraction: the band a sensor leaves empty beside an
+//                occluding edge (where the background is out of range, nothing is judged)
 //   step_mm      mean step between the distinct readings in that palm disc (mm; the depth's
 //                quantisation as the chain sees it)
 #pragma once
@@ -23,7 +27,7 @@
 namespace hf::eval {
 
 struct DepthStats {
-  double rim_holes = 0, inner_holes = 0, palm_noise_mm = 0, flying = 0, step_mm = 0;
+  double rim_holes = 0, inner_holes = 0, palm_noise_mm = 0, flying = 0, step_mm = 0, edge_gap = 0;
 };
 
 // One frame; nothing when the palm has no depth or the silhouette is too small to measure.

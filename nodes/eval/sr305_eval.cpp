@@ -131,7 +131,8 @@ void compare_depth(const EvalOptions& opts, const std::vector<DepthStats>& real,
                {"inner_holes", &DepthStats::inner_holes},
                {"palm_noise_mm", &DepthStats::palm_noise_mm},
                {"flying", &DepthStats::flying},
-               {"step_mm", &DepthStats::step_mm}};
+               {"step_mm", &DepthStats::step_mm},
+               {"edge_gap", &DepthStats::edge_gap}};
   for (const auto& st : stats) {
     const std::string base = std::string("sr305.depth.") + st.name;
     const double rv = r.*st.field, pv = p.*st.field, kv = k.*st.field;

@@ -22,7 +22,8 @@ cv::Mat sr305_depth(const Buffers& buf, const DepthModel& range, const Sr305Mode
                     const NoiseTable& noise, uint64_t key) {
   const int W = buf.depth.cols, H = buf.depth.rows;
   const float fb = static_cast<float>(range.focal_px * range.projector_baseline_mm);
-  const float zmin = static_cast<float>(range.min_mm), zmax = static_cast<float>(range.max_mm);
+  const float zmin = static_cast<float>(range.min_mm),
+              zmax = static_cast<float>(std::min(range.max_mm, model.max_mm));
   // Occluding edges: a step to a neighbour. `edge` holds the near side's depth for pixels on the
   // far side of a step (where mixed readings come from) and marks both sides.
   cv::Mat near_side(H, W, CV_32F, cv::Scalar(0));
@@ -56,6 +57,13 @@ cv::Mat sr305_depth(const Buffers& buf, const DepthModel& range, const Sr305Mode
     for (int u = 0; u + 1 < W; ++u)
       if (uniform(mix64(hole_key + static_cast<uint64_t>(v) * W + u)) < model.hole_rate)
         holes(cv::Rect(u, v, 2, 2)).setTo(1);
+  // The nearest surface within far_edge_px: a reading far behind it is on the far side of an
+  // occluding edge, where the SR305's filter leaves the band empty.
+  cv::Mat nearest;
+  if (model.far_edge_px > 0 && model.far_drop > 0)
+    cv::erode(buf.depth, nearest,
+              cv::getStructuringElement(
+                  cv::MORPH_RECT, cv::Size(2 * model.far_edge_px + 1, 2 * model.far_edge_px + 1)));
   const cv::Mat g = noise.gaussian(key);
   cv::Mat out(H, W, CV_16U, cv::Scalar(0));
   const float k = static_cast<float>(model.noise_mm / (600.0 * 600.0));
@@ -79,6 +87,12 @@ cv::Mat sr305_depth(const Buffers& buf, const DepthModel& range, const Sr305Mode
         reading = zn + (zz - zn) * (0.2f + 0.6f * uniform(h >> 40));  // a mixed return
       else if (edge_band.at<uint8_t>(v, u) && uniform(h) < model.edge_drop)
         continue;
+      else if (!nearest.empty()) {
+        const float zn_near = nearest.at<float>(v, u);
+        if (zz - zn_near > std::max(static_cast<float>(model.jump_mm), 0.03f * zn_near) &&
+            uniform(h >> 12) < model.far_drop)
+          continue;
+      }
       o[u] = cv::saturate_cast<uint16_t>(reading + k * reading * reading * gn[u]);
     }
   }
