@@ -100,6 +100,9 @@ double width_behind(const cv::Mat& mask, cv::Point2f tip, const PalmCircle& palm
   if (len <= 0) return 0;
   u *= 1.0f / len;
   const cv::Point2f b = tip + u * static_cast<float>(probe_factor * palm.radius);
+  // Behind a tip close to the palm (a bent thumb's) the probe lands on the palm, which is wide
+  // for every finger: no width to judge there (the forearm's end lies far out).
+  if (std::hypot(b.x - palm.center.x, b.y - palm.center.y) < palm.radius) return 0;
   const cv::Point2f v(-u.y, u.x);
   const cv::Rect frame(0, 0, mask.cols, mask.rows);
   const auto on = [&](cv::Point2f q) {

@@ -48,7 +48,8 @@ struct FingertipsParams {
 double contour_dip(const std::vector<cv::Point>& contour, int from, int to, int dir);
 
 // The mask's width across the line from `tip` to the palm centre, `probe_factor` palm radii
-// behind the tip (px; 0 when that point is off the mask).
+// behind the tip (px; 0 when that point is off the mask, or on the palm disc: behind a tip that
+// close to the palm, a bent thumb's, the mask is the palm's width, not the finger's).
 double width_behind(const cv::Mat& mask, cv::Point2f tip, const PalmCircle& palm,
                     double probe_factor);
 

@@ -120,5 +120,23 @@ TEST(LackFingertipsReal, AnEndWiderThanAFingerIsNoTip) {
   EXPECT_EQ(width_behind(seg.mask, cv::Point2f(5, 5), kPalm, 0.5), 0);
 }
 
+TEST(LackFingertipsReal, AShortThumbNearThePalmIsNotJudgedByThePalmsWidth) {
+  // A bent thumb on the real SR305 frames: its tip 1.15-1.45 palm radii from the centre. Half a
+  // radius behind it the probe lands on the palm disc (66 px wide), which says nothing about the
+  // thumb: with a min_tip_factor that admits it, the width test must not drop it.
+  Scene s;
+  s.finger(-90, 85);
+  s.finger(0, 34, 12);  // the round end reaches 40 px: 1.33 radii
+  const HandSegment seg = s.segment();
+  EXPECT_EQ(width_behind(seg.mask, along(0, 40), kPalm, 0.5), 0);
+  FingertipsParams p;
+  p.min_tip_factor = 1.1;
+  const auto tips = find_fingertips(seg, kPalm, p);
+  EXPECT_EQ(tips_near(tips, along(0, 40), 5), 1);
+  EXPECT_EQ(tips_near(tips, along(-90, 85), 8), 1);
+  // Further out the probe is off the palm and the width is the finger's.
+  EXPECT_NEAR(width_behind(seg.mask, along(-90, 85), kPalm, 0.5), 10, 2);
+}
+
 }  // namespace
 }  // namespace hf::lack

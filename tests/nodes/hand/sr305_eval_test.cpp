@@ -96,7 +96,8 @@ TEST(Sr305Eval, RealFramesMeetTheFloorAndTheDepthMatches) {
   EXPECT_GE(m.at("sr305.numbered_fingers_rate").value, 0.35);
   EXPECT_LE(m.at("sr305.wrong_names").value, 12);
   EXPECT_LE(m.at("sr305.fingertip_error_px.median").value, 6);
-  for (const char* s : {"rim_holes", "inner_holes", "palm_noise_mm", "step_mm"})
+  for (const char* s :
+       {"rim_holes", "inner_holes", "palm_noise_mm", "step_mm", "flying", "edge_gap"})
     EXPECT_LE(m.at(std::string("sr305.depth.") + s + ".rel_diff").value, 0.3) << s;
   EXPECT_NE(log.str().find("20210326-230536/30.png"), std::string::npos);
 }
