@@ -14,6 +14,7 @@ add_library(handflow_core SHARED
   scheduler.cpp
   scheduler_sources.cpp
   scheduler_wiring.cpp
+  split.cpp
 )
 target_include_directories(handflow_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handflow_core

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   libxnnpack-dev libpthreadpool-dev
   libfreenect-dev libfreenect-bin libfreenect0.5
+  cyclonedds-dev cyclonedds-tools  # plugins/dds: Cyclone DDS's C API and idlc
   pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv
   graphviz
   clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer harnesses (tests/fuzz/)
