@@ -38,21 +38,13 @@ std::string message_for(const std::string& type, const std::string& reader_type)
   return "json";
 }
 
-void emit_value(YAML::Emitter& e, const YAML::Node& n) {
-  if (n.IsMap() || n.IsSequence()) {
-    e << YAML::Flow << n;
-  } else {
-    e << n;
-  }
-}
-
-void emit_node(YAML::Emitter& e, const YAML::Node& node) {
-  e << YAML::BeginMap;
-  for (const auto& kv : node) {
-    e << YAML::Key << kv.first.as<std::string>() << YAML::Value;
-    emit_value(e, kv.second);
-  }
-  e << YAML::EndMap;
+// A value on one line: maps and lists in flow style ({a: 1}, [1, 2]), as graph files write them.
+std::string flow(const YAML::Node& n) {
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << n;
+  return e.c_str();
 }
 
 YAML::Node dds_node(const std::string& id, const std::string& type, const YAML::Node& inputs,
@@ -60,7 +52,7 @@ YAML::Node dds_node(const std::string& id, const std::string& type, const YAML::
   YAML::Node n;
   n["id"] = id;
   n["type"] = type;
-  if (inputs) n["inputs"] = inputs;
+  if (inputs.IsMap()) n["inputs"] = inputs;
   YAML::Node p;
   p["topic"] = c.topic;
   if (!domain.empty()) p["domain"] = std::stoi(domain);
@@ -73,22 +65,22 @@ YAML::Node dds_node(const std::string& id, const std::string& type, const YAML::
 }
 
 void write_file(const fs::path& path, const std::string& header, const YAML::Node& root) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
+  std::string text = header;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
-    e << YAML::Key << key << YAML::Value;
-    if (key == "nodes") {
-      e << YAML::BeginSeq;
-      for (const auto& n : kv.second) emit_node(e, n);
-      e << YAML::EndSeq;
-    } else {
-      emit_value(e, kv.second);
+    if (key == "nodes") continue;
+    text += key + ": " + flow(kv.second) + "\n";
+  }
+  text += "nodes:\n";
+  for (const auto& n : root["nodes"]) {
+    bool first = true;
+    for (const auto& kv : n) {
+      text += (first ? "  - " : "    ") + kv.first.as<std::string>() + ": " + flow(kv.second) + "\n";
+      first = false;
     }
   }
-  e << YAML::EndMap;
   std::ofstream out(path);
-  out << header << e.c_str() << "\n";
+  out << text;
   if (!out) throw RuntimeError("cannot write " + path.string());
 }
 
@@ -246,7 +238,8 @@ int split_command(const std::vector<std::string>& args) {
   a["nodes"] = nodes_a;
   b["nodes"] = nodes_b;
   const std::string header = "# Split from " + src.string() + " by `handflow split --at " + at +
-                             "` (plugins/dds): run both, with the same CYCLONEDDS_URI and domain.\n";
+                             "` (plugins/dds).\n# Run both, with the same CYCLONEDDS_URI and " +
+                             "domain (ROS_DOMAIN_ID or --domain).\n";
   write_file(out_a, header + "# First part: " + at + " and what it needs, publishing.\n", a);
   write_file(out_b, header + "# Second part: subscribing, the rest of the graph.\n", b);
   std::printf("split '%s' at '%s': %s (%zu nodes), %s (%zu nodes), %zu topics\n", g.name.c_str(),

@@ -31,7 +31,10 @@ set_target_properties(dds_messages PROPERTIES POSITION_INDEPENDENT_CODE ON LINKE
 target_include_directories(dds_messages PUBLIC ${dds_idl_out})
 target_link_libraries(dds_messages PUBLIC CycloneDDS::ddsc)
 
-handflow_add_plugin(dds plugin.cpp dds_common.cpp dds_publish.cpp dds_subscribe.cpp)
+# stereo_types.cpp: the JSON form of HandFramePose and HandFeatures3D, which `message: pose` and
+# `point` read (the engine's copy is in the handflow binary's static node library, not exported).
+handflow_add_plugin(dds plugin.cpp dds_common.cpp dds_publish.cpp dds_subscribe.cpp
+                    ${HANDFLOW_DDS_ROOT}/nodes/stereo/stereo_types.cpp)
 target_include_directories(dds PRIVATE ${HANDFLOW_DDS_ROOT})
 target_link_libraries(dds PRIVATE dds_messages opencv_core opencv_imgproc opencv_imgcodecs)
 

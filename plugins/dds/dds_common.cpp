@@ -131,10 +131,11 @@ void fill_header(std_msgs_msg_dds__Header_& h, const Timestamp& ts, const std::s
   const int64_t wall = wall_now_ns() - (steady_now_ns() - ts.capture_ns);
   h.stamp.sec = static_cast<int32_t>(wall / 1'000'000'000);
   h.stamp.nanosec = static_cast<uint32_t>(wall % 1'000'000'000);
-  const auto media_ns = static_cast<long long>(std::llround(ts.media_time_s * 1e9));
-  const std::string id = frame_id + "|hf:" + std::to_string(ts.frame) + ":" +
-                         std::to_string(media_ns);
-  h.frame_id = dds_string_dup(id.c_str());
+  // %.17g: the media time's double exactly (filters downstream integrate over it).
+  char stamp[64];
+  std::snprintf(stamp, sizeof stamp, "|hf:%lld:%.17g", static_cast<long long>(ts.frame),
+                ts.media_time_s);
+  h.frame_id = dds_string_dup((frame_id + stamp).c_str());
 }
 
 void free_header(std_msgs_msg_dds__Header_& h) {
@@ -149,10 +150,11 @@ Stamp read_header(const std_msgs_msg_dds__Header_& h) {
   const size_t at = id.rfind("|hf:");
   s.frame_id = id.substr(0, at);
   if (at == std::string::npos) return s;
-  long long frame = -1, media = 0;
-  if (std::sscanf(id.c_str() + at, "|hf:%lld:%lld", &frame, &media) == 2 && frame >= 0) {
+  long long frame = -1;
+  double media = 0;
+  if (std::sscanf(id.c_str() + at, "|hf:%lld:%lf", &frame, &media) == 2 && frame >= 0) {
     s.frame = frame;
-    s.media_ns = media;
+    s.media_s = media;
   }
   return s;
 }

@@ -71,10 +71,10 @@ dds_return_t check_rc(dds_return_t rc, const std::string& what);
 
 // The frame's identity on the wire (std_msgs/Header): stamp = the capture time on the wall clock
 // (the frame's steady-clock capture_ns moved onto CLOCK_REALTIME when it is sent), frame_id =
-// "<frame_id>|hf:<frame index>:<media time in ns>".
+// "<frame_id>|hf:<frame index>:<media time in s, %.17g: the double exactly>".
 struct Stamp {
   int64_t frame = -1;
-  int64_t media_ns = 0;
+  double media_s = 0;
   int64_t wall_ns = 0;  // capture time, CLOCK_REALTIME
   std::string frame_id;
 };

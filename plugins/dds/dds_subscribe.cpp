@@ -229,7 +229,7 @@ void DdsSubscribe::process(ProcessContext& ctx) {
         ++unstamped_;
       }
       if (s.frame == f) {
-        ctx.set_media_time(static_cast<double>(s.media_ns) * 1e-9);
+        ctx.set_media_time(s.media_s);
         if (!held_->corrupt.empty()) {
           ctx.corrupt_input("topic '" + wire_ + "' frame " + std::to_string(f) + ": " +
                             held_->corrupt);

@@ -41,7 +41,7 @@ TEST(DdsTypes, HeaderCarriesFrameMediaTimeAndCaptureTime) {
   const Stamp s = read_header(h);
   free_header(h);
   EXPECT_EQ(s.frame, 1234);
-  EXPECT_EQ(s.media_ns, 41133333300);
+  EXPECT_EQ(s.media_s, 41.1333333);  // exactly the double
   EXPECT_EQ(s.frame_id, "camera_left");
   // The capture was 5 ms before the call: the wall-clock stamp says so (to within the call).
   EXPECT_LE(s.wall_ns, before - 4'000'000);
@@ -115,7 +115,7 @@ TEST(DdsTypes, ImageRoundTripsThroughCyclone) {
   EXPECT_EQ(std::memcmp(got.data._buffer, pixels, sizeof pixels), 0);
   const Stamp st = read_header(got.header);
   EXPECT_EQ(st.frame, 9);
-  EXPECT_EQ(st.media_ns, 300'000'000);
+  EXPECT_EQ(st.media_s, 0.3);
   EXPECT_EQ(st.frame_id, "cam");
   dds_return_loan(reader.get(), s, n);
 }
