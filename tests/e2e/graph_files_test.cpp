@@ -6,13 +6,17 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <iterator>
 #include <map>
 #include <memory>
 #include <opencv2/videoio.hpp>
 #include <regex>
 #include <set>
+#include <thread>
 
 #include "core/data.hpp"
 #include "tests/common/mjpeg_server.hpp"
@@ -133,6 +137,11 @@ TEST_P(GraphFile, ValidatesAndRunsAFewFrames) {
     if (hf::in_ci()) FAIL() << file << " needs the MediaPipe plugin, which is not built";
     GTEST_SKIP() << file << ": the MediaPipe plugin is not built (no XNNPACK)";
   }
+  if (text.find("dds.so") != std::string::npos &&
+      !fs::exists(fs::path(HANDFLOW_PLUGIN_DIR) / "dds.so")) {
+    if (hf::in_ci()) FAIL() << file << " needs the dds plugin, which is not built";
+    GTEST_SKIP() << file << ": the dds plugin is not built (no Cyclone DDS)";
+  }
   if (text.find("freenect.so") != std::string::npos &&
       !fs::exists(fs::path(HANDFLOW_PLUGIN_DIR) / "freenect.so")) {
     if (hf::in_ci()) FAIL() << file << " needs the freenect plugin, which is not built";
@@ -183,9 +192,42 @@ TEST_P(GraphFile, ValidatesAndRunsAFewFrames) {
   }
   const int frames = frames_for(file);
   const fs::path out = dir / "out";
+  // A split graph (plugins/dds) runs beside its other half, on the loopback interface and a
+  // domain of this test's own: the camera writes the rig at open, into the folder the rest
+  // reads it from (../ng2014_stereo_ar_dds_camera/ next to the rest's output folder).
+  const bool dds_camera = file.find(".dds_camera.") != std::string::npos;
+  const bool dds_rest = file.find(".dds_rest.") != std::string::npos;
+  if (dds_camera || dds_rest) {
+    env_extra += "CYCLONEDDS_URI='file://" + std::string(HANDFLOW_SOURCE_DIR) +
+                 "/plugins/dds/cyclonedds_loopback.xml' ROS_DOMAIN_ID=" +
+                 std::to_string(1 + getpid() % 229) + " ";
+    std::string partner = file, partner_out, partner_wait;
+    if (dds_camera) {  // the rest starts once the camera (the graph under test) wrote the rig
+      partner_wait = "for i in $(seq 600); do [ -s '" + (out / "stereo_rig.yml").string() +
+                     "' ] && break; sleep 0.1; done; ";
+      partner.replace(partner.find(".dds_camera."), 12, ".dds_rest.");
+      fs::create_directories(dir / "partner");
+      fs::create_directory_symlink(out, dir / "partner" / "ng2014_stereo_ar_dds_camera");
+      partner_out = (dir / "partner" / "rest").string();
+    } else {
+      partner.replace(partner.find(".dds_rest."), 10, ".dds_camera.");
+      partner_out = (dir / "ng2014_stereo_ar_dds_camera").string();
+    }
+    sh("(" + partner_wait + "cd '" + cwd + "' && " + env + env_extra + kBin + " run '" + (kGraphDir / partner).string() +
+       "' --frames " + std::to_string(frames) + " --out '" + partner_out + "'; echo $? > '" +
+       (dir / "partner.rc").string() + "') > '" + (dir / "partner.log").string() + "' 2>&1 &");
+    if (dds_rest)  // the rig first
+      for (int i = 0; i < 1500 && !fs::exists(fs::path(partner_out) / "stereo_rig.yml"); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   r = sh("cd '" + cwd + "' && " + env + env_extra + kBin + " run '" + graph.string() +
          "' --frames " + std::to_string(frames) + " --out '" + out.string() + "'" + live);
   ASSERT_EQ(r.code, 0) << r.out;
+  if (dds_camera || dds_rest) {  // the other half ended well too
+    for (int i = 0; i < 3000 && !fs::exists(dir / "partner.rc"); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    EXPECT_EQ(read_text(dir / "partner.rc"), "0\n") << read_text(dir / "partner.log");
+  }
   // A graph whose swipe detector asks for a flush frame reports it beside the N frames.
   const std::string said = "graph '" + name + "': ";
   const auto at = r.out.find(said);
