@@ -6,11 +6,11 @@
 // cut edges: reliable with depth 4 when every reader blocks (`overflow: block`, the default),
 // best effort with the readers' largest `capacity` when they all drop (`drop_oldest`). The
 // publisher waits for its subscriber before the first frame, so a reliable cut loses nothing.
+#include <yaml-cpp/yaml.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
-#include <yaml-cpp/yaml.h>
 
 #include "core/cli.hpp"
 #include "core/error.hpp"
@@ -75,7 +75,8 @@ void write_file(const fs::path& path, const std::string& header, const YAML::Nod
   for (const auto& n : root["nodes"]) {
     bool first = true;
     for (const auto& kv : n) {
-      text += (first ? "  - " : "    ") + kv.first.as<std::string>() + ": " + flow(kv.second) + "\n";
+      text +=
+          (first ? "  - " : "    ") + kv.first.as<std::string>() + ": " + flow(kv.second) + "\n";
       first = false;
     }
   }
@@ -109,11 +110,13 @@ int split_command(const std::vector<std::string>& args) {
       rest.push_back(a);
     }
   }
-  if (at.empty()) throw ConfigError("split: --at NODE_ID is needed (the last node of the first part)");
+  if (at.empty())
+    throw ConfigError("split: --at NODE_ID is needed (the last node of the first part)");
   const GraphArgs ga = parse_graph_args(rest, {"--plugin"});
   const ValidGraph g = load_graph(ga);
   const int cut_node = g.find(at);
-  if (cut_node < 0) throw ConfigError("split: --at " + at + ": graph '" + g.name + "' has no node '" + at + "'");
+  if (cut_node < 0)
+    throw ConfigError("split: --at " + at + ": graph '" + g.name + "' has no node '" + at + "'");
 
   // Part A: the cut node and its same-frame ancestors.
   std::vector<bool> in_a(g.nodes.size(), false);
@@ -176,7 +179,8 @@ int split_command(const std::vector<std::string>& args) {
   const fs::path src(ga.graph);
   const YAML::Node root = YAML::LoadFile(src.string());
   const fs::path dir = src.parent_path();
-  const std::string stem = src.filename().string().substr(0, src.filename().string().rfind(".yaml"));
+  const std::string stem =
+      src.filename().string().substr(0, src.filename().string().rfind(".yaml"));
   if (out_a.empty()) out_a = (dir / (stem + ".dds_" + at + ".yaml")).string();
   if (out_b.empty()) out_b = (dir / (stem + ".dds_rest.yaml")).string();
 
@@ -191,7 +195,8 @@ int split_command(const std::vector<std::string>& args) {
   b["graph"] = g.name + "_dds_rest";
   for (YAML::Node* part : {&a, &b}) {
     (*part).remove("evaluation");
-    YAML::Node plugins = (*part)["plugins"] ? (*part)["plugins"] : YAML::Node(YAML::NodeType::Sequence);
+    YAML::Node plugins =
+        (*part)["plugins"] ? (*part)["plugins"] : YAML::Node(YAML::NodeType::Sequence);
     plugins.push_back("${HANDFLOW_BUILD_DIR:-../build}/plugins/dds.so");
     (*part)["plugins"] = plugins;
   }

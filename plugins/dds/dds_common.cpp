@@ -3,9 +3,9 @@
 
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -25,22 +25,32 @@ Kind parse_kind(const std::string& m) {
 
 const char* ros_type(Kind k) {
   switch (k) {
-    case Kind::image: return "sensor_msgs/msg/Image";
-    case Kind::compressed: return "sensor_msgs/msg/CompressedImage";
-    case Kind::pose: return "geometry_msgs/msg/PoseStamped";
-    case Kind::point: return "geometry_msgs/msg/PointStamped";
-    case Kind::json: return "handflow_msgs/msg/Packet";
+    case Kind::image:
+      return "sensor_msgs/msg/Image";
+    case Kind::compressed:
+      return "sensor_msgs/msg/CompressedImage";
+    case Kind::pose:
+      return "geometry_msgs/msg/PoseStamped";
+    case Kind::point:
+      return "geometry_msgs/msg/PointStamped";
+    case Kind::json:
+      return "handflow_msgs/msg/Packet";
   }
   return "";
 }
 
 const dds_topic_descriptor_t* descriptor(Kind k) {
   switch (k) {
-    case Kind::image: return &sensor_msgs_msg_dds__Image__desc;
-    case Kind::compressed: return &sensor_msgs_msg_dds__CompressedImage__desc;
-    case Kind::pose: return &geometry_msgs_msg_dds__PoseStamped__desc;
-    case Kind::point: return &geometry_msgs_msg_dds__PointStamped__desc;
-    case Kind::json: return &handflow_msgs_msg_dds__Packet__desc;
+    case Kind::image:
+      return &sensor_msgs_msg_dds__Image__desc;
+    case Kind::compressed:
+      return &sensor_msgs_msg_dds__CompressedImage__desc;
+    case Kind::pose:
+      return &geometry_msgs_msg_dds__PoseStamped__desc;
+    case Kind::point:
+      return &geometry_msgs_msg_dds__PointStamped__desc;
+    case Kind::json:
+      return &handflow_msgs_msg_dds__Packet__desc;
   }
   return nullptr;
 }

@@ -17,13 +17,20 @@ namespace {
 // sensor_msgs/image_encodings names of the Mats handflow's nodes produce.
 const char* ros_encoding(int cv_type) {
   switch (cv_type) {
-    case CV_8UC1: return "mono8";
-    case CV_8UC3: return "bgr8";
-    case CV_8UC4: return "bgra8";
-    case CV_16UC1: return "16UC1";
-    case CV_16SC1: return "16SC1";
-    case CV_32FC1: return "32FC1";
-    default: return nullptr;
+    case CV_8UC1:
+      return "mono8";
+    case CV_8UC3:
+      return "bgr8";
+    case CV_8UC4:
+      return "bgra8";
+    case CV_16UC1:
+      return "16UC1";
+    case CV_16SC1:
+      return "16SC1";
+    case CV_32FC1:
+      return "32FC1";
+    default:
+      return nullptr;
   }
 }
 
@@ -49,8 +56,7 @@ NodeSpec DdsPublish::spec() {
       .reference("plugins/dds/README.md; ROS 2 rosidl_generator_dds_idl type names")
       .input<AnyType>("in", "the value to publish (empty packets are not sent)")
       .param(&Params::topic, "topic", "ROS 2 topic name, without the rt/ prefix")
-      .param(&Params::domain, "domain", "DDS domain id; -1 = ROS_DOMAIN_ID (0 when unset)", -1,
-             232)
+      .param(&Params::domain, "domain", "DDS domain id; -1 = ROS_DOMAIN_ID (0 when unset)", -1, 232)
       .choice(&Params::message, "message",
               "ROS 2 message: image (sensor_msgs/Image, raw), compressed "
               "(sensor_msgs/CompressedImage), pose (geometry_msgs/PoseStamped, from a "
@@ -126,8 +132,8 @@ void DdsPublish::wait_for_readers(ProcessContext& ctx) {
     dds_publication_matched_status_t st{};
     check_rc(dds_get_publication_matched_status(writer_.get(), &st), "matched status");
     if (st.current_count >= p_.wait_for_subscribers) return;
-    if (p_.wait_s > 0 && std::chrono::steady_clock::now() - start >
-                             std::chrono::duration<double>(p_.wait_s))
+    if (p_.wait_s > 0 &&
+        std::chrono::steady_clock::now() - start > std::chrono::duration<double>(p_.wait_s))
       throw RuntimeError("topic '" + wire_ + "': " + std::to_string(st.current_count) + " of " +
                          std::to_string(p_.wait_for_subscribers) +
                          " subscribers matched within wait_s " + std::to_string(p_.wait_s) +
@@ -139,14 +145,21 @@ void DdsPublish::wait_for_readers(ProcessContext& ctx) {
 }
 
 void DdsPublish::write(const void* sample, ProcessContext& ctx) {
+  const int64_t t0 = steady_now_ns();
   for (;;) {
     const dds_return_t rc = dds_write(writer_.get(), sample);
     if (rc == DDS_RETCODE_OK) break;
     if (rc != DDS_RETCODE_TIMEOUT) check_rc(rc, "topic '" + wire_ + "': write failed");
-    // A reliable subscriber is full: wait (backpressure), unless the run stops.
-    ++blocked_;
+    // A reliable subscriber is still full after max_blocking_time: wait on, unless the run stops.
     if (ctx.stopping()) return;
     check_type_guard();
+  }
+  // A write that took over 1 ms waited for a full subscriber (backpressure): serializing even a
+  // 640x480 BGR frame takes ~0.3 ms.
+  const int64_t took = steady_now_ns() - t0;
+  if (took > 1'000'000) {
+    ++blocked_;
+    blocked_ns_ += took;
   }
   ++sent_;
 }
@@ -157,11 +170,16 @@ void DdsPublish::process(ProcessContext& ctx) {
   if (in.empty()) return;
   if ((sent_ & 63) == 0) check_type_guard();
   switch (kind_) {
-    case Kind::image: return write_image(in, ctx);
-    case Kind::compressed: return write_compressed(in, ctx);
-    case Kind::pose: return write_pose(in, ctx);
-    case Kind::point: return write_point(in, ctx);
-    case Kind::json: return write_json(in, ctx);
+    case Kind::image:
+      return write_image(in, ctx);
+    case Kind::compressed:
+      return write_compressed(in, ctx);
+    case Kind::pose:
+      return write_pose(in, ctx);
+    case Kind::point:
+      return write_point(in, ctx);
+    case Kind::json:
+      return write_json(in, ctx);
   }
 }
 
@@ -201,8 +219,7 @@ void DdsPublish::write_compressed(const Packet& in, ProcessContext& ctx) {
            : std::vector<int>{cv::IMWRITE_PNG_COMPRESSION,
                               std::min(9, static_cast<int>(p_.quality / 10))};
   if (!cv::imencode(jpeg ? ".jpg" : ".png", m, bytes, opts))
-    throw RuntimeError("input 'in': cannot encode a " + describe_mat(m) + " image as " +
-                       p_.format);
+    throw RuntimeError("input 'in': cannot encode a " + describe_mat(m) + " image as " + p_.format);
   // image_transport's compressed format string: "<encoding>; <codec> compressed <encoding>".
   const std::string format =
       std::string(enc) + "; " + p_.format + " compressed " + (m.channels() == 3 ? "bgr8" : enc);
@@ -292,9 +309,10 @@ void DdsPublish::close() {
   std::vector<unsigned char> blank(descriptor(kind_)->m_size, 0);
   dds_dispose(writer_.get(), blank.data());
   if (parse_qos(p_.reliability, p_.depth).reliable) dds_wait_for_acks(writer_.get(), DDS_SECS(2));
-  std::fprintf(stderr, "handflow: dds_publish '%s': %lld samples on %s (waited on %lld writes)\n",
+  std::fprintf(stderr,
+               "handflow: dds_publish '%s': %lld samples on %s (waited on %lld writes, %.3f s)\n",
                id_.c_str(), static_cast<long long>(sent_), wire_.c_str(),
-               static_cast<long long>(blocked_));
+               static_cast<long long>(blocked_), static_cast<double>(blocked_ns_) * 1e-9);
   guard_.reset();
   writer_.reset();
   topic_.reset();

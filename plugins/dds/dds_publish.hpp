@@ -58,7 +58,7 @@ class DdsPublish final : public Node {
   Entity topic_, writer_;
   std::unique_ptr<TypeGuard> guard_;
   bool waited_ = false;
-  int64_t sent_ = 0, blocked_ = 0;
+  int64_t sent_ = 0, blocked_ = 0, blocked_ns_ = 0;
 };
 
 }  // namespace hf::dds

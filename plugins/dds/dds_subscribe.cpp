@@ -53,8 +53,7 @@ NodeSpec DdsSubscribe::spec() {
                        "Mat (image, compressed), RosPoseStamped (pose), RosPointStamped (point) "
                        "or WireJson (json)")
       .param(&Params::topic, "topic", "ROS 2 topic name, without the rt/ prefix")
-      .param(&Params::domain, "domain", "DDS domain id; -1 = ROS_DOMAIN_ID (0 when unset)", -1,
-             232)
+      .param(&Params::domain, "domain", "DDS domain id; -1 = ROS_DOMAIN_ID (0 when unset)", -1, 232)
       .choice(&Params::message, "message",
               "the ROS 2 message the topic carries (as dds_publish's `message`); another type "
               "on the topic is refused",
@@ -105,8 +104,8 @@ void DdsSubscribe::open(const NodeEnv& env) {
   dds_delete_qos(qos);
   reader_ = Entity(check_rc(r, what + ": cannot create the reader"));
   waitset_ = Entity(check_rc(dds_create_waitset(pp), what + ": waitset"));
-  readcond_ = Entity(check_rc(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
-                              what + ": read condition"));
+  readcond_ = Entity(
+      check_rc(dds_create_readcondition(reader_.get(), DDS_ANY_STATE), what + ": read condition"));
   check_rc(dds_waitset_attach(waitset_.get(), readcond_.get(), 0), what + ": waitset");
   guard_ = std::make_unique<TypeGuard>(pp, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, wire_,
                                        descriptor(kind_)->m_typename);
@@ -210,8 +209,8 @@ bool DdsSubscribe::take_one() {
     if (m <= 0) {
       ended_ = true;
       end_reason_ = info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED
-                          ? "the publisher ended the stream"
-                          : "the publisher went away";
+                        ? "the publisher ended the stream"
+                        : "the publisher went away";
     }
   }
   return got;

@@ -35,7 +35,9 @@ inline void to_json(nlohmann::json& j, const RosPose& p) {
 inline void to_json(nlohmann::json& j, const RosPoint& p) {
   j = {{"point", {p.point[0], p.point[1], p.point[2]}}, {"frame_id", p.frame_id}};
 }
-inline void to_json(nlohmann::json& j, const WireJson& w) { j = w.value; }
+inline void to_json(nlohmann::json& j, const WireJson& w) {
+  j = w.value;
+}
 
 }  // namespace hf::dds
 

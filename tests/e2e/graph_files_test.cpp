@@ -213,9 +213,10 @@ TEST_P(GraphFile, ValidatesAndRunsAFewFrames) {
       partner.replace(partner.find(".dds_rest."), 10, ".dds_camera.");
       partner_out = (dir / "ng2014_stereo_ar_dds_camera").string();
     }
-    sh("(" + partner_wait + "cd '" + cwd + "' && " + env + env_extra + kBin + " run '" + (kGraphDir / partner).string() +
-       "' --frames " + std::to_string(frames) + " --out '" + partner_out + "'; echo $? > '" +
-       (dir / "partner.rc").string() + "') > '" + (dir / "partner.log").string() + "' 2>&1 &");
+    sh("(" + partner_wait + "cd '" + cwd + "' && " + env + env_extra + kBin + " run '" +
+       (kGraphDir / partner).string() + "' --frames " + std::to_string(frames) + " --out '" +
+       partner_out + "'; echo $? > '" + (dir / "partner.rc").string() + "') > '" +
+       (dir / "partner.log").string() + "' 2>&1 &");
     if (dds_rest)  // the rig first
       for (int i = 0; i < 1500 && !fs::exists(fs::path(partner_out) / "stereo_rig.yml"); ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));

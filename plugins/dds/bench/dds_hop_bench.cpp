@@ -77,8 +77,7 @@ int subscriber(const Options& o) {
       if (o.jpeg) {
         const auto& msg = *static_cast<const sensor_msgs_msg_dds__CompressedImage_*>(s[0]);
         st = read_header(msg.header);
-        m = cv::imdecode(cv::Mat(1, static_cast<int>(msg.data._length), CV_8UC1,
-                                 msg.data._buffer),
+        m = cv::imdecode(cv::Mat(1, static_cast<int>(msg.data._length), CV_8UC1, msg.data._buffer),
                          cv::IMREAD_UNCHANGED);
       } else {
         const auto& msg = *static_cast<const sensor_msgs_msg_dds__Image_*>(s[0]);
@@ -102,11 +101,11 @@ int subscriber(const Options& o) {
   std::sort(lat.begin(), lat.end());
   const auto pct = [&](double p) { return lat.empty() ? 0.0 : lat[size_t(p * (lat.size() - 1))]; };
   const double secs = (t_last - t_first) * 1e-9;
-  std::printf("%s 640x480 BGR: %lld received, %lld lost; latency p50 %.3f ms, p99 %.3f ms (%zu "
-              "paced at %d fps); throughput %.1f frames/s (%d unpaced)\n",
-              o.jpeg ? "jpeg" : "raw", static_cast<long long>(got), static_cast<long long>(lost),
-              pct(0.5), pct(0.99), lat.size(), o.fps,
-              secs > 0 ? (o.frames - 1) / secs : 0.0, o.frames);
+  std::printf(
+      "%s 640x480 BGR: %lld received, %lld lost; latency p50 %.3f ms, p99 %.3f ms (%zu "
+      "paced at %d fps); throughput %.1f frames/s (%d unpaced)\n",
+      o.jpeg ? "jpeg" : "raw", static_cast<long long>(got), static_cast<long long>(lost), pct(0.5),
+      pct(0.99), lat.size(), o.fps, secs > 0 ? (o.frames - 1) / secs : 0.0, o.frames);
   std::fflush(stdout);
   return got == total && lost == 0 ? 0 : 1;
 }
@@ -167,10 +166,14 @@ int main(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--jpeg") o.jpeg = true;
-    else if (a == "--frames" && i + 1 < argc) o.frames = std::atoi(argv[++i]);
-    else if (a == "--fps" && i + 1 < argc) o.fps = std::atoi(argv[++i]);
-    else if (a == "--domain" && i + 1 < argc) o.domain = std::atoi(argv[++i]);
+    if (a == "--jpeg")
+      o.jpeg = true;
+    else if (a == "--frames" && i + 1 < argc)
+      o.frames = std::atoi(argv[++i]);
+    else if (a == "--fps" && i + 1 < argc)
+      o.fps = std::atoi(argv[++i]);
+    else if (a == "--domain" && i + 1 < argc)
+      o.domain = std::atoi(argv[++i]);
     else {
       std::fprintf(stderr, "usage: dds_hop_bench [--frames N] [--fps F] [--jpeg] [--domain D]\n");
       return 2;

@@ -51,8 +51,8 @@ class DdsE2E : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     env_ = "CYCLONEDDS_URI='file://" + kSrc + "/plugins/dds/cyclonedds_loopback.xml' " +
-           "HANDFLOW_BUILD_DIR='" + std::string(HANDFLOW_BINARY_DIR) + "' ROS_DOMAIN_ID=" +
-           std::to_string(domain_) + " ";
+           "HANDFLOW_BUILD_DIR='" + std::string(HANDFLOW_BINARY_DIR) +
+           "' ROS_DOMAIN_ID=" + std::to_string(domain_) + " ";
   }
   void TearDown() override {
     for (pid_t p : running_) kill(p, SIGKILL), waitpid(p, nullptr, 0);
@@ -63,7 +63,8 @@ class DdsE2E : public ::testing::Test {
   fs::path graph(const std::string& name, const std::string& text) {
     const fs::path p = dir_ / (name + ".yaml");
     std::ofstream(p) << "graph: " << name << "\nplugins: [\"" << HANDFLOW_PLUGIN_DIR
-                     << "/dds.so\"]\n" << text;
+                     << "/dds.so\"]\n"
+                     << text;
     return p;
   }
   // Starts `handflow ARGS` in the background, its stdout and stderr into <log>.log.
@@ -102,8 +103,7 @@ class DdsE2E : public ::testing::Test {
   std::string log(const std::string& name) { return read_text(dir_ / (name + ".log")); }
   std::string topic() const { return "test/t" + std::to_string(domain_); }
   // A publisher of `frames` 64x48 images on topic().
-  fs::path publisher(const std::string& extra_source, const std::string& extra_pub,
-                     int frames) {
+  fs::path publisher(const std::string& extra_source, const std::string& extra_pub, int frames) {
     return graph("pub", "nodes:\n  - id: src\n    type: test_source\n    params: { frames: " +
                             std::to_string(frames) + ", width: 64, height: 48, pattern: noise" +
                             extra_source + " }\n  - id: pub\n    type: dds_publish\n" +
@@ -162,15 +162,15 @@ class DdsE2E : public ::testing::Test {
 // The target: the split graph's poses are the one-process graph's, frame by frame, none lost.
 TEST_F(DdsE2E, SplitStereoGraphGivesTheOneProcessPosesFrameByFrame) {
   const int frames = 240;
-  ASSERT_EQ(run("run graphs/ng2014_stereo_ar.yaml --frames " + std::to_string(frames) +
-                    " --out '" + (dir_ / "one").string() + "'",
+  ASSERT_EQ(run("run graphs/ng2014_stereo_ar.yaml --frames " + std::to_string(frames) + " --out '" +
+                    (dir_ / "one").string() + "'",
                 "one"),
             0)
       << log("one");
-  const pid_t cam = start("run graphs/ng2014_stereo_ar.dds_camera.yaml --frames " +
-                              std::to_string(frames) + " --out '" +
-                              (dir_ / "ng2014_stereo_ar_dds_camera").string() + "'",
-                          "camera");
+  const pid_t cam =
+      start("run graphs/ng2014_stereo_ar.dds_camera.yaml --frames " + std::to_string(frames) +
+                " --out '" + (dir_ / "ng2014_stereo_ar_dds_camera").string() + "'",
+            "camera");
   // The rest reads the rig the camera writes at open.
   ASSERT_TRUE(wait_for_file(dir_ / "ng2014_stereo_ar_dds_camera" / "stereo_rig.yml"))
       << log("camera");
@@ -198,12 +198,11 @@ TEST_F(DdsE2E, SplitStereoGraphGivesTheOneProcessPosesFrameByFrame) {
 
 // Subscriber first: it waits for the publisher, gets every frame, and ends with its stream.
 TEST_F(DdsE2E, SubscriberStartedBeforePublisherGetsEveryFrameAndTheEndOfStream) {
-  const pid_t sub = start("run '" + subscriber("sub", "").string() + "' --out '" +
-                              (dir_ / "sub_out").string() + "'",
-                          "sub");
+  const pid_t sub = start(
+      "run '" + subscriber("sub", "").string() + "' --out '" + (dir_ / "sub_out").string() + "'",
+      "sub");
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_EQ(run("run '" + publisher("", ", wait_for_subscribers: 1", 150).string() + "'", "pub"),
-            0)
+  ASSERT_EQ(run("run '" + publisher("", ", wait_for_subscribers: 1", 150).string() + "'", "pub"), 0)
       << log("pub");
   // The end of stream reaches the subscriber: it exits on its own (no timeout_s set).
   ASSERT_EQ(wait(sub, 60), 0) << log("sub");
@@ -225,8 +224,8 @@ TEST_F(DdsE2E, SubscriberStartedBeforePublisherGetsEveryFrameAndTheEndOfStream) 
 // Subscriber late: the frames before it joined are missing (counted), the rest arrive under their
 // own indices, to the end of the stream.
 TEST_F(DdsE2E, SubscriberStartedAfterPublisherGetsTheRestUnderTheirIndices) {
-  const pid_t pub = start("run '" + publisher(", live: true, fps: 60", "", 300).string() + "'",
-                          "pub");
+  const pid_t pub =
+      start("run '" + publisher(", live: true, fps: 60", "", 300).string() + "'", "pub");
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ASSERT_EQ(run("run '" + subscriber("sub", "").string() + "' --out '" +
                     (dir_ / "sub_out").string() + "'",
@@ -251,12 +250,12 @@ TEST_F(DdsE2E, SubscriberStartedAfterPublisherGetsTheRestUnderTheirIndices) {
 // A subscriber stops (SIGTERM) and another takes its place: the publisher goes on to its last
 // frame without hanging; the second subscriber counts the frames it missed.
 TEST_F(DdsE2E, SubscriberRestartLeavesThePublisherRunning) {
-  const std::string sub1 = "run '" + subscriber("sub", "").string() + "' --out '" +
-                           (dir_ / "sub1_out").string() + "'";
+  const std::string sub1 =
+      "run '" + subscriber("sub", "").string() + "' --out '" + (dir_ / "sub1_out").string() + "'";
   const pid_t first = start(sub1, "sub1");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const pid_t pub = start("run '" + publisher(", live: true, fps: 60", "", 720).string() + "'",
-                          "pub");
+  const pid_t pub =
+      start("run '" + publisher(", live: true, fps: 60", "", 720).string() + "'", "pub");
   // The first subscriber receives (its output file grows), then stops.
   ASSERT_TRUE(wait_for_file(dir_ / "sub1_out" / "frames.partial.jsonl")) << log("sub1");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -313,9 +312,8 @@ TEST_F(DdsE2E, SlowSubscriberBestEffortDropsReliableBackpressures) {
 
 // An image publisher and a pose subscriber on one topic: the subscriber refuses, naming both.
 TEST_F(DdsE2E, MismatchedTypesOnOneTopicAreRefused) {
-  const pid_t pub =
-      start("run '" + publisher("", ", wait_for_subscribers: 1, wait_s: 20", 50).string() + "'",
-            "pub");
+  const pid_t pub = start(
+      "run '" + publisher("", ", wait_for_subscribers: 1, wait_s: 20", 50).string() + "'", "pub");
   const int rc = run("run '" + subscriber("sub", ", message: pose, timeout_s: 30").string() +
                          "' --out '" + (dir_ / "sub_out").string() + "'",
                      "sub");
@@ -349,8 +347,8 @@ TEST_F(DdsE2E, BadParametersAreClearErrors) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.extra + " " + c.env);
     const fs::path g = subscriber("sub", c.extra + ", timeout_s: 1");
-    const int rc = run("run '" + g.string() + "' --out '" + (dir_ / "o").string() + "'", "bad",
-                       c.env);
+    const int rc =
+        run("run '" + g.string() + "' --out '" + (dir_ / "o").string() + "'", "bad", c.env);
     EXPECT_EQ(rc, c.code) << log("bad");
     EXPECT_NE(log("bad").find(c.want), std::string::npos) << log("bad");
     if (c.code == 2) {
@@ -358,10 +356,11 @@ TEST_F(DdsE2E, BadParametersAreClearErrors) {
     }
   }
   // A topic ROS 2 would not take: the graph error names the parameter and why.
-  const fs::path bad_topic = graph(
-      "t", "nodes:\n  - id: sub\n    type: dds_subscribe\n    params: { topic: 'hand-pose' }\n"
-           "  - id: log\n    type: jsonl_writer\n    inputs: { in: sub.out }\n"
-           "    params: { path: x.jsonl }\n");
+  const fs::path bad_topic =
+      graph("t",
+            "nodes:\n  - id: sub\n    type: dds_subscribe\n    params: { topic: 'hand-pose' }\n"
+            "  - id: log\n    type: jsonl_writer\n    inputs: { in: sub.out }\n"
+            "    params: { path: x.jsonl }\n");
   EXPECT_EQ(run("validate '" + bad_topic.string() + "'", "topic"), 2) << log("topic");
   EXPECT_NE(log("topic").find("topic"), std::string::npos) << log("topic");
   EXPECT_NE(log("topic").find("'hand-pose' has the character '-'"), std::string::npos)
@@ -393,8 +392,9 @@ TEST_F(DdsE2E, SplitCommandCutsAGraphAtANode) {
                     "' --out-second '" + b.string() + "'",
                 "feedback"),
             2);
-  EXPECT_NE(log("feedback").find("the feedback edge contour_right.contour@prev -> "
-                                 "rect_right.track would run from the second part back"),
+  EXPECT_NE(log("feedback")
+                .find("the feedback edge contour_right.contour@prev -> "
+                      "rect_right.track would run from the second part back"),
             std::string::npos)
       << log("feedback");
   // At pose: the HandFramePose reaches ar_render, which needs the C++ type, not its JSON.

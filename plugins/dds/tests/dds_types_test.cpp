@@ -76,9 +76,9 @@ TEST(DdsTypes, DomainFromRosDomainId) {
 // (what a ROS 2 reader matches on) is ROS 2's.
 TEST(DdsTypes, ImageRoundTripsThroughCyclone) {
   auto pp = participant(230);
-  Entity topic(check_rc(dds_create_topic(pp->get(), descriptor(Kind::image), "rt/test/roundtrip",
-                                         nullptr, nullptr),
-                        "topic"));
+  Entity topic(check_rc(
+      dds_create_topic(pp->get(), descriptor(Kind::image), "rt/test/roundtrip", nullptr, nullptr),
+      "topic"));
   char name[128] = {};
   ASSERT_GT(dds_get_type_name(topic.get(), name, sizeof name), 0);
   EXPECT_STREQ(name, "sensor_msgs::msg::dds_::Image_");
