@@ -64,6 +64,19 @@ YAML::Node dds_node(const std::string& id, const std::string& type, const YAML::
   return n;
 }
 
+// The plugins: entry for dds.so, as a graph file beside `dir` reads it: the graphs/ form
+// (${HANDFLOW_BUILD_DIR:-../build}/...) where that finds this binary's build, else this binary's
+// build folder as the default.
+std::string dds_plugin_entry(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path build = fs::canonical("/proc/self/exe", ec).parent_path();
+  const fs::path mine = build / "plugins" / "dds.so";
+  if (fs::exists(dir / "../build/plugins/dds.so", ec) &&
+      fs::equivalent(dir / "../build/plugins/dds.so", mine, ec))
+    return "${HANDFLOW_BUILD_DIR:-../build}/plugins/dds.so";
+  return "${HANDFLOW_BUILD_DIR:-" + build.string() + "}/plugins/dds.so";
+}
+
 void write_file(const fs::path& path, const std::string& header, const YAML::Node& root) {
   std::string text = header;
   for (const auto& kv : root) {
@@ -87,6 +100,7 @@ void write_file(const fs::path& path, const std::string& header, const YAML::Nod
 
 int split_command(const std::vector<std::string>& args) {
   std::string at, out_a, out_b, domain;
+  bool force = false;
   std::vector<std::string> rest;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -96,6 +110,8 @@ int split_command(const std::vector<std::string>& args) {
     };
     if (a == "--at") {
       at = value();
+    } else if (a == "--force") {
+      force = true;
     } else if (a == "--out-first") {
       out_a = value();
     } else if (a == "--out-second") {
@@ -184,6 +200,10 @@ int split_command(const std::vector<std::string>& args) {
   if (out_a.empty()) out_a = (dir / (stem + ".dds_" + at + ".yaml")).string();
   if (out_b.empty()) out_b = (dir / (stem + ".dds_rest.yaml")).string();
 
+  for (const std::string& f : {out_a, out_b})
+    if (!force && fs::exists(f))
+      throw ConfigError("split: " + f + " exists (--force replaces it, or --out-first / " +
+                        "--out-second name other files)");
   YAML::Node a, b;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
@@ -193,11 +213,11 @@ int split_command(const std::vector<std::string>& args) {
   }
   a["graph"] = g.name + "_dds_" + at;
   b["graph"] = g.name + "_dds_rest";
-  for (YAML::Node* part : {&a, &b}) {
+  for (auto [part, file] : {std::pair{&a, out_a}, std::pair{&b, out_b}}) {
     (*part).remove("evaluation");
     YAML::Node plugins =
         (*part)["plugins"] ? (*part)["plugins"] : YAML::Node(YAML::NodeType::Sequence);
-    plugins.push_back("${HANDFLOW_BUILD_DIR:-../build}/plugins/dds.so");
+    plugins.push_back(dds_plugin_entry(fs::absolute(file).parent_path()));
     (*part)["plugins"] = plugins;
   }
   YAML::Node nodes_a(YAML::NodeType::Sequence), nodes_b(YAML::NodeType::Sequence);
@@ -260,7 +280,7 @@ int split_command(const std::vector<std::string>& args) {
 
 HF_REGISTER_COMMAND("split",
                     "split GRAPH --at NODE_ID [--out-first FILE] [--out-second FILE] "
-                    "[--domain D] [--plugin PATH]",
+                    "[--domain D] [--plugin PATH] [--force]",
                     "cuts a graph after NODE_ID into two graph files joined by DDS topics "
                     "(plugins/dds)",
                     split_command);

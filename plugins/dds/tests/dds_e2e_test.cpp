@@ -382,11 +382,20 @@ TEST_F(DdsE2E, SplitCommandCutsAGraphAtANode) {
       << log("split");
   const auto body = [](std::string text) {  // without comments; the rig path as committed
     text = std::regex_replace(text, std::regex("(^|\n)#[^\n]*"), "");
+    text = std::regex_replace(text, std::regex("\nplugins: [^\n]*"), "");  // build dir vs ../build
     return std::regex_replace(text, std::regex("\\.\\./ng2014_stereo_ar_dds_camera/"), "");
   };
   EXPECT_EQ(body(read_text(a)), body(read_text(kSrc + "/graphs/ng2014_stereo_ar.dds_camera.yaml")));
   EXPECT_EQ(body(read_text(b)), body(read_text(kSrc + "/graphs/ng2014_stereo_ar.dds_rest.yaml")));
 
+  // Files that exist are not replaced without --force.
+  EXPECT_EQ(run("split graphs/ng2014_stereo_ar.yaml --at camera --out-first '" + a.string() +
+                    "' --out-second '" + (dir_ / "c.yaml").string() + "'",
+                "exists"),
+            2);
+  EXPECT_NE(log("exists").find(a.string() + " exists (--force replaces it"), std::string::npos)
+      << log("exists");
+  EXPECT_FALSE(fs::exists(dir_ / "c.yaml"));
   // At rect_right: contour_right.contour@prev feeds rect_right from the second part.
   EXPECT_EQ(run("split graphs/ng2014_stereo_ar.yaml --at rect_right --out-first '" + a.string() +
                     "' --out-second '" + b.string() + "'",
