@@ -42,7 +42,7 @@ if(HANDFLOW_BUILD_TESTS)
   file(GLOB dds_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(dds_tests ${dds_test_sources} dds_common.cpp)
   target_include_directories(dds_tests PRIVATE ${HANDFLOW_DDS_ROOT})
-  target_link_libraries(dds_tests PRIVATE handflow_builtin dds_messages GTest::gtest
+  target_link_libraries(dds_tests PRIVATE handflow_builtin dds_messages opencv_imgcodecs GTest::gtest
                                           GTest::gtest_main)
   target_compile_definitions(dds_tests PRIVATE
     HANDFLOW_SOURCE_DIR="${HANDFLOW_DDS_ROOT}"

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -306,6 +308,74 @@ TEST_F(DdsE2E, SlowSubscriberBestEffortDropsReliableBackpressures) {
       EXPECT_EQ(s.samples, 200) << log("sub_" + qos);
       EXPECT_EQ(s.missing, 0) << log("sub_" + qos);
       EXPECT_GT(waited(log("pub_" + qos)), 0) << log("pub_" + qos);
+    }
+  }
+}
+
+// CompressedImage: PNG arrives pixel for pixel, JPEG close to it; `json` carries a packet's JSON
+// form as the sender wrote it. Each frame's image is written on both sides and compared.
+TEST_F(DdsE2E, CompressedImagesAndJsonArriveAsSent) {
+  struct Case {
+    std::string message, pattern;
+    double max_mean_error;  // per channel, 0-255
+  };
+  for (const Case& c : {Case{"compressed, format: png", "noise", 0.0},
+                        Case{"compressed, format: jpeg, quality: 95", "gradient", 3.0},
+                        Case{"json", "checker", -1}}) {
+    SCOPED_TRACE(c.message);
+    const fs::path pub =
+        graph("pub",
+              "nodes:\n  - id: src\n    type: test_source\n    params: { frames: 20, width: 160, "
+              "height: 120, pattern: " +
+                  c.pattern +
+                  " }\n  - id: pub\n    type: dds_publish\n"
+                  "    inputs: { in: src.image }\n    params: { topic: " +
+                  topic() + ", wait_for_subscribers: 1, message: " + c.message +
+                  " }\n"
+                  "  - id: img\n    type: image_writer\n    inputs: { image: src.image }\n"
+                  "    params: { path: \"%03d.png\" }\n  - id: log\n    type: jsonl_writer\n"
+                  "    inputs: { in: src.image }\n    params: { path: sent.jsonl }\n");
+    const std::string kind = c.message.substr(0, c.message.find(','));
+    const std::string sink =
+        kind == "json" ? ""
+                       : "  - id: img\n    type: image_writer\n    inputs: { image: sub.out }\n"
+                         "    params: { path: \"%03d.png\" }\n";
+    const fs::path sub = graph("sub",
+                               "nodes:\n  - id: sub\n    type: dds_subscribe\n    params: "
+                               "{ topic: " +
+                                   topic() + ", message: " + kind + " }\n" + sink +
+                                   "  - id: log\n    type: jsonl_writer\n"
+                                   "    inputs: { in: sub.out }\n    params: { path: "
+                                   "got.jsonl }\n");
+    fs::remove_all(dir_ / "a");
+    fs::remove_all(dir_ / "b");
+    const pid_t s =
+        start("run '" + sub.string() + "' --out '" + (dir_ / "b").string() + "'", "sub");
+    ASSERT_EQ(run("run '" + pub.string() + "' --out '" + (dir_ / "a").string() + "'", "pub"), 0)
+        << log("pub");
+    ASSERT_EQ(wait(s, 60), 0) << log("sub");
+    const auto sent = read_jsonl(dir_ / "a" / "sent.jsonl"),
+               got = read_jsonl(dir_ / "b" / "got.jsonl");
+    ASSERT_EQ(got.size(), 20u) << log("sub");
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i]["frame"], sent[i]["frame"]);
+      EXPECT_EQ(got[i]["value"], sent[i]["value"]);  // a Mat's JSON form: its size and type
+    }
+    if (kind == "json") {
+      EXPECT_EQ(got[0]["type"], "WireJson");
+      continue;
+    }
+    for (int f = 0; f < 20; ++f) {
+      char name[16];
+      std::snprintf(name, sizeof name, "%03d.png", f);
+      const cv::Mat a = cv::imread((dir_ / "a" / name).string(), cv::IMREAD_UNCHANGED);
+      const cv::Mat b = cv::imread((dir_ / "b" / name).string(), cv::IMREAD_UNCHANGED);
+      ASSERT_FALSE(a.empty() || b.empty()) << name;
+      ASSERT_EQ(a.size(), b.size());
+      ASSERT_EQ(a.type(), b.type());
+      const cv::Scalar err = cv::mean(cv::abs(a - b) + cv::abs(b - a));
+      for (int ch = 0; ch < 3; ++ch)
+        EXPECT_LE(err[ch], c.max_mean_error) << name << " channel " << ch;
     }
   }
 }
