@@ -75,6 +75,11 @@ TEST(DdsTypes, DomainFromRosDomainId) {
 // Image_ through Cyclone's serializer and back: every field in place, the registered type name
 // (what a ROS 2 reader matches on) is ROS 2's.
 TEST(DdsTypes, ImageRoundTripsThroughCyclone) {
+  // Loopback only (CI may have no other network); domain 230, which the e2e tests never use.
+  setenv("CYCLONEDDS_URI",
+         ("file://" + std::string(HANDFLOW_SOURCE_DIR) + "/plugins/dds/cyclonedds_loopback.xml")
+             .c_str(),
+         1);
   auto pp = participant(230);
   Entity topic(check_rc(
       dds_create_topic(pp->get(), descriptor(Kind::image), "rt/test/roundtrip", nullptr, nullptr),
