@@ -458,6 +458,31 @@ TEST_F(DdsE2E, SplitCommandCutsAGraphAtANode) {
   EXPECT_EQ(body(read_text(a)), body(read_text(kSrc + "/graphs/ng2014_stereo_ar.dds_camera.yaml")));
   EXPECT_EQ(body(read_text(b)), body(read_text(kSrc + "/graphs/ng2014_stereo_ar.dds_rest.yaml")));
 
+  // The QoS follows the cut edge: a drop_oldest edge with capacity 2 becomes best effort, depth 2,
+  // and the subscriber's reader keeps the edge as written.
+  const fs::path g =
+      graph("qos",
+            "nodes:\n  - id: src\n    type: test_source\n    params: { frames: 5 }\n"
+            "  - id: show\n    type: identity\n"
+            "    inputs: { in: { from: src.image, overflow: drop_oldest, capacity: 2 } }\n"
+            "  - id: sink\n    type: null_sink\n    inputs: { in: show.out }\n");
+  ASSERT_EQ(run("split '" + g.string() + "' --at src --out-first '" + (dir_ / "q1.yaml").string() +
+                    "' --out-second '" + (dir_ / "q2.yaml").string() + "'",
+                "qos"),
+            0)
+      << log("qos");
+  EXPECT_NE(log("qos").find("rt/qos/src/image: image, best effort, depth 2"), std::string::npos)
+      << log("qos");
+  const std::string q2 = read_text(dir_ / "q2.yaml");
+  EXPECT_NE(q2.find("{topic: qos/src/image, message: image, reliability: best_effort, depth: 2}"),
+            std::string::npos)
+      << q2;
+  EXPECT_NE(q2.find("inputs: {in: {from: src_image.out, overflow: drop_oldest, capacity: 2}}"),
+            std::string::npos)
+      << q2;
+  EXPECT_EQ(read_text(dir_ / "q1.yaml").find("wait_for_subscribers"), std::string::npos);
+  EXPECT_EQ(run("validate '" + (dir_ / "q2.yaml").string() + "'", "q2"), 0) << log("q2");
+
   // Files that exist are not replaced without --force.
   EXPECT_EQ(run("split graphs/ng2014_stereo_ar.yaml --at camera --out-first '" + a.string() +
                     "' --out-second '" + (dir_ / "c.yaml").string() + "'",
