@@ -17,6 +17,7 @@ add_library(handflow_core SHARED
   scheduler.cpp
   scheduler_sources.cpp
   scheduler_wiring.cpp
+  split.cpp
 )
 target_include_directories(handflow_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                 $<INSTALL_INTERFACE:include/handflow>)
