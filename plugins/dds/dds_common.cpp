@@ -197,4 +197,29 @@ std::optional<std::string> TypeGuard::mismatch() {
   return found;
 }
 
+Entity create_topic(dds_entity_t pp, Kind k, const std::string& wire, const std::string& what) {
+  const dds_entity_t t = dds_create_topic(pp, descriptor(k), wire.c_str(), nullptr, nullptr);
+  if (t < 0)
+    throw RuntimeError(what + ": cannot create the topic as " + descriptor(k)->m_typename + " (" +
+                       dds_strretcode(t) +
+                       "; another node of this process may use the topic with another type)");
+  return Entity(t);
+}
+
+dds_qos_t* endpoint_qos(const QosChoice& q) {
+  dds_qos_t* qos = dds_create_qos();
+  if (q.reliable) {
+    // KEEP_ALL bounded to `depth` unacknowledged samples: a full reader refuses samples and the
+    // writer waits. With KEEP_LAST, Cyclone 0.10 lets a new sample push an unacknowledged one
+    // out when a reader falls behind (measured: 263 of 600 frames lost by dds_hop_bench).
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+    dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_resource_limits(qos, q.depth, DDS_LENGTH_UNLIMITED, q.depth);
+  } else {
+    dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
+  }
+  return qos;
+}
+
 }  // namespace hf::dds

@@ -66,6 +66,14 @@ class Entity {
 // user). Throws RuntimeError with Cyclone's reason.
 std::shared_ptr<Entity> participant(uint32_t domain);
 
+// The topic `wire` of message kind `k` on participant `pp`; `what` names the node and topic in
+// the error (another type on the same topic in this process is the usual cause).
+Entity create_topic(dds_entity_t pp, Kind k, const std::string& wire, const std::string& what);
+
+// A new QoS for either end of a topic with choice `q` (see QosChoice); the caller deletes it
+// (dds_delete_qos). A reliable writer blocks at most 100 ms per try, so a stop is seen.
+dds_qos_t* endpoint_qos(const QosChoice& q);
+
 // Throws RuntimeError("<what>: <Cyclone's message>") when rc < 0; returns rc otherwise.
 dds_return_t check_rc(dds_return_t rc, const std::string& what);
 

@@ -92,27 +92,10 @@ void DdsPublish::open(const NodeEnv& env) {
   participant_ = participant(domain);
   const dds_entity_t pp = participant_->get();
   const std::string what = "node '" + id_ + "': topic '" + wire_ + "'";
-  const dds_entity_t t = dds_create_topic(pp, descriptor(kind_), wire_.c_str(), nullptr, nullptr);
-  if (t < 0)
-    throw RuntimeError(what + ": cannot create the topic as " + descriptor(kind_)->m_typename +
-                       " (" + dds_strretcode(t) +
-                       "; another node of this process may use the topic with another type)");
-  topic_ = Entity(t);
-  dds_qos_t* qos = dds_create_qos();
-  const QosChoice q = parse_qos(p_.reliability, p_.depth);
-  if (q.reliable) {
-    // Blocking is bounded so that a stop (Ctrl-C, an error) is seen: write() retries.
-    // KEEP_ALL bounded to `depth` unacknowledged samples: with KEEP_LAST, Cyclone 0.10 lets a
-    // new sample push an unacknowledged one out when a reader falls behind (measured: 263 of 600
-    // frames lost by dds_hop_bench), where KEEP_ALL makes the writer wait.
-    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-    dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
-    dds_qset_resource_limits(qos, q.depth, DDS_LENGTH_UNLIMITED, q.depth);
-  } else {
-    dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
-    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
-  }
-  const dds_entity_t w = dds_create_writer(pp, t, qos, nullptr);
+  topic_ = create_topic(pp, kind_, wire_, what);
+  // A reliable write blocks at most 100 ms per try, so a stop (Ctrl-C, an error) is seen.
+  dds_qos_t* qos = endpoint_qos(parse_qos(p_.reliability, p_.depth));
+  const dds_entity_t w = dds_create_writer(pp, topic_.get(), qos, nullptr);
   dds_delete_qos(qos);
   writer_ = Entity(check_rc(w, what + ": cannot create the writer"));
   guard_ = std::make_unique<TypeGuard>(pp, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, wire_,

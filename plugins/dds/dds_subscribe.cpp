@@ -82,25 +82,9 @@ void DdsSubscribe::open(const NodeEnv& env) {
   participant_ = participant(domain);
   const dds_entity_t pp = participant_->get();
   const std::string what = "node '" + id_ + "': topic '" + wire_ + "'";
-  const dds_entity_t t = dds_create_topic(pp, descriptor(kind_), wire_.c_str(), nullptr, nullptr);
-  if (t < 0)
-    throw RuntimeError(what + ": cannot create the topic as " + descriptor(kind_)->m_typename +
-                       " (" + dds_strretcode(t) +
-                       "; another node of this process may use the topic with another type)");
-  topic_ = Entity(t);
-  dds_qos_t* qos = dds_create_qos();
-  const QosChoice q = parse_qos(p_.reliability, p_.depth);
-  if (q.reliable) {
-    // KEEP_ALL bounded to `depth`: a full reader refuses samples and the reliable writer waits
-    // for it, where KEEP_LAST would overwrite unread samples (loss) instead.
-    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-    dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
-    dds_qset_resource_limits(qos, q.depth, DDS_LENGTH_UNLIMITED, q.depth);
-  } else {
-    dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
-    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
-  }
-  const dds_entity_t r = dds_create_reader(pp, t, qos, nullptr);
+  topic_ = create_topic(pp, kind_, wire_, what);
+  dds_qos_t* qos = endpoint_qos(parse_qos(p_.reliability, p_.depth));
+  const dds_entity_t r = dds_create_reader(pp, topic_.get(), qos, nullptr);
   dds_delete_qos(qos);
   reader_ = Entity(check_rc(r, what + ": cannot create the reader"));
   waitset_ = Entity(check_rc(dds_create_waitset(pp), what + ": waitset"));

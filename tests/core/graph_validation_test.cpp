@@ -85,9 +85,8 @@ TEST(GraphValidation, UnknownParameterListsKnownOnes) {
   std::string y = kValid;
   y.replace(y.find("frames: 10"), 10, "frame: 10");
   const std::string e = error_of(y);
-  EXPECT_NE(e.find("g.yaml:5:22: unknown parameter 'frame' for node 'src' (test_source); known "
-                   "parameters: frames, "
-                   "width"),
+  EXPECT_NE(e.find("g.yaml:5:22: unknown parameter 'frame' for node 'src' (test_source); did "
+                   "you mean: frames? (its parameters: frames, width"),
             std::string::npos)
       << e;
 }
