@@ -37,6 +37,10 @@ RunReport run_graph(const ValidGraph& g, const RunOptions& opts, bool progress,
 // Prints RunReport::corrupt_input_warnings() on stderr, "handflow: warning: " before each line.
 void print_corrupt_input_warnings(const RunReport& r);
 
+// Writes `text` to `path` whole or not at all (a .partial file renamed into place); throws
+// RuntimeError when it cannot be written.
+void write_file_atomic(const std::string& path, const std::string& text);
+
 // The default output folder of a graph: out/<graph name>/.
 std::string default_out_dir(const ValidGraph& g);
 

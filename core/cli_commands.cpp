@@ -80,16 +80,6 @@ int interrupted_exit_code(const RunReport& r) {
   return 128 + (r.stop_signal ? r.stop_signal : SIGINT);
 }
 
-void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw RuntimeError("cannot write " + path);
-    out << text;
-  }
-  std::filesystem::rename(tmp, path);
-}
-
 // --show: a display sink on every image output of a render-stage node.
 void add_displays(GraphConfig& g) {
   const char* d = std::getenv("DISPLAY");
@@ -263,6 +253,16 @@ HF_REGISTER_COMMAND("nodes", "the node catalogue: every node with its ports and 
                     })
 
 }  // namespace
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out.flush()) throw RuntimeError("cannot write " + path);
+  }
+  std::filesystem::rename(tmp, path);
+}
 
 ValidGraph load_graph(const GraphArgs& a) {
   load_plugins_from_env();

@@ -93,14 +93,7 @@ void write_file(const fs::path& path, const std::string& header, const YAML::Nod
       first = false;
     }
   }
-  // Written whole or not at all: a .partial file renamed into place.
-  const fs::path tmp = path.string() + ".partial";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out.flush()) throw RuntimeError("cannot write " + path.string());
-  }
-  fs::rename(tmp, path);
+  write_file_atomic(path.string(), text);
 }
 
 struct SplitArgs {
